@@ -1,0 +1,30 @@
+"""The typed data model every pipeline stage speaks (pydantic v2, SI units)."""
+
+from ipack.model.constraints import Constraint, Constraints, NoContact, NoStackOn
+from ipack.model.io import load_plan, load_scene, save_json, scene_from_data
+from ipack.model.item import Container, Item, Shape
+from ipack.model.plan import FRAME_DOC, Objective, Placement, Plan, Status, Timings
+from ipack.model.scene import OrientationPolicy, Scene, Settings
+
+__all__ = [
+    "FRAME_DOC",
+    "Constraint",
+    "Constraints",
+    "Container",
+    "Item",
+    "NoContact",
+    "NoStackOn",
+    "Objective",
+    "OrientationPolicy",
+    "Placement",
+    "Plan",
+    "Scene",
+    "Settings",
+    "Shape",
+    "Status",
+    "Timings",
+    "load_plan",
+    "load_scene",
+    "save_json",
+    "scene_from_data",
+]

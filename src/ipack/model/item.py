@@ -1,0 +1,94 @@
+"""Items to pack and containers to pack them into (SI units: metres, kilograms)."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from ipack.typed import Length, Mass
+
+
+class Shape(str, Enum):
+    """Coarse shape class of an item (used by simulation and the knowledge base)."""
+
+    BOX = "box"
+    CYLINDER = "cylinder"
+    SPHERE = "sphere"
+    IRREGULAR = "irregular"
+    BAG = "bag"
+
+
+class Item(BaseModel):
+    """One item. ``dims = [l, w, h]`` in metres along the item's own x, y, z axes."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    id: str = Field(min_length=1, description="Unique item id.")
+    name: str = Field("", description="Free-text description, e.g. '6 eggs in a carton'.")
+    dims: tuple[Length, Length, Length] = Field(description="[l, w, h] in metres.")
+    mass: Mass | None = Field(None, description="Mass in kg, if known.")
+    category: str | None = Field(None, description="Optional class, e.g. a preference class.")
+    shape: Shape | None = None
+    volume: Length | None = Field(
+        None, description="True volume in m^3 (e.g. convex hull) for density; default l*w*h."
+    )
+    allowed_orientations: tuple[int, ...] | None = Field(
+        None, description="Subset of orientation indices 0..5 (see ipack.model.orientation)."
+    )
+    upright: bool = Field(False, description="Keep the item's own h axis vertical.")
+
+    @field_validator("allowed_orientations")
+    @classmethod
+    def _check_orientations(cls, v: tuple[int, ...] | None) -> tuple[int, ...] | None:
+        if v is None:
+            return v
+        if not v:
+            raise ValueError("must list at least one orientation index (0..5)")
+        bad = [k for k in v if not 0 <= k <= 5]
+        if bad:
+            raise ValueError(f"orientation indices must be 0..5, got {bad}")
+        if len(set(v)) != len(v):
+            raise ValueError("orientation indices must be unique")
+        return tuple(v)
+
+    @property
+    def label(self) -> str:
+        """Display name: the name if given, else the id."""
+        return self.name or self.id
+
+    @property
+    def box_volume(self) -> float:
+        """Volume of the bounding box, m^3."""
+        l, w, h = self.dims
+        return l * w * h
+
+    @property
+    def effective_volume(self) -> float:
+        """Volume used for density: ``volume`` if given, else the box volume (m^3)."""
+        return self.volume if self.volume is not None else self.box_volume
+
+
+class Container(BaseModel):
+    """A candidate container. ``dims = [L, W, H]`` are inner dimensions in metres."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    id: str = Field(min_length=1)
+    name: str = ""
+    dims: tuple[Length, Length, Length] = Field(description="Inner [L, W, H] in metres.")
+    max_mass: Mass | None = Field(None, description="Maximum total item mass, kg.")
+    cost: float | None = Field(
+        None, ge=0, allow_inf_nan=False, description="Selection cost; default: inner volume."
+    )
+
+    @property
+    def volume(self) -> float:
+        """Inner volume, m^3."""
+        l, w, h = self.dims
+        return l * w * h
+
+    @property
+    def effective_cost(self) -> float:
+        """The cost used to rank containers: ``cost`` or the inner volume."""
+        return self.cost if self.cost is not None else self.volume

@@ -1,0 +1,103 @@
+"""A solved packing plan: one validated placement per item in one chosen container."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ipack.model.constraints import Constraints
+from ipack.typed import QuatWXYZ, Vec3
+
+FRAME_DOC = (
+    "container frame: origin at the inner floor's min corner, x along L, y along W, z up; "
+    "metres; quaternions (w, x, y, z) rotate item-frame vectors into the container frame"
+)
+
+
+class Status(str, Enum):
+    """Outcome of a solve, common to every backend."""
+
+    OPTIMAL = "optimal"
+    FEASIBLE = "feasible"
+    INFEASIBLE = "infeasible"
+    UNKNOWN = "unknown"
+
+    @property
+    def has_solution(self) -> bool:
+        """True for optimal and feasible."""
+        return self in (Status.OPTIMAL, Status.FEASIBLE)
+
+
+class Placement(BaseModel):
+    """Where one item goes. ``position`` is the min corner of its placed box."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    item_id: str
+    container_id: str
+    position: Vec3 = Field(description="Min corner [x, y, z], metres, container frame.")
+    dims: Vec3 = Field(description="Placed extents [dx, dy, dz], metres.")
+    orientation: int = Field(ge=0, le=5, description="Orientation index (ipack.model.orientation).")
+    center: Vec3 = Field(description="Box centre [x, y, z], metres, container frame.")
+    quat_wxyz: QuatWXYZ = Field(description="Item-to-container rotation, (w, x, y, z).")
+    order: int = Field(ge=0, description="Placement step, 0 = first to place.")
+
+    @property
+    def top(self) -> float:
+        """z of the top face, metres."""
+        return self.position[2] + self.dims[2]
+
+
+class Objective(BaseModel):
+    """Objective values: container cost first, then the sum of bottom z (metres)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    container_cost: float | None = None
+    sum_z: float | None = None
+
+
+class Timings(BaseModel):
+    """Wall-clock seconds spent in each phase."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    total_s: float = 0.0
+    heuristic_s: float = 0.0
+    solve_s: float = 0.0
+    validate_s: float = 0.0
+
+
+class Plan(BaseModel):
+    """The result of planning a scene."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    scene_name: str = ""
+    status: Status
+    solver: str
+    container_id: str | None = None
+    container_dims: Vec3 | None = None
+    placements: tuple[Placement, ...] = ()
+    objective: Objective = Objective()
+    timings: Timings = Timings()
+    constraints: Constraints = Constraints()
+    conflict: tuple[str, ...] = Field(
+        (), description="When infeasible: a small set of constraints that cannot hold together."
+    )
+    message: str = ""
+    validated: bool = Field(False, description="True once ipack.verify passed on this plan.")
+    frame: str = FRAME_DOC
+
+    @property
+    def order(self) -> list[str]:
+        """Item ids in placement order."""
+        return [p.item_id for p in sorted(self.placements, key=lambda p: p.order)]
+
+    def placement(self, item_id: str) -> Placement:
+        """The placement of one item (KeyError if absent)."""
+        for p in self.placements:
+            if p.item_id == item_id:
+                return p
+        raise KeyError(item_id)

@@ -1,0 +1,131 @@
+"""A packing problem: items, candidate containers, constraints and solver settings."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ipack.model.constraints import Constraints
+from ipack.model.item import Container, Item
+from ipack.model.orientation import ALL_ORIENTATIONS, UPRIGHT_ORIENTATIONS, placed_dims
+from ipack.typed import DEFAULT_GRID, Length, NonNegLength
+
+
+class OrientationPolicy(str, Enum):
+    """Which of the six orientations an item may take (per-item settings override it)."""
+
+    ANY = "any"  #: all six axis permutations
+    STABLE = "stable"  #: shortest side vertical (both yaw turns)
+
+
+class Settings(BaseModel):
+    """Solver-facing settings of a scene."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    padding: NonNegLength = Field(
+        0.0,
+        description="Horizontal clearance around every item, metres: items keep 2*padding "
+        "apart side by side and padding from the walls. Stacked items touch. Hardware mode: 0.005.",
+    )
+    orientation: OrientationPolicy = OrientationPolicy.ANY
+    support: bool = Field(
+        True,
+        description="Every item rests on the floor or on one item below that holds the centre "
+        "of its footprint (no floating items).",
+    )
+    time_limit: float = Field(30.0, gt=0, allow_inf_nan=False, description="Seconds per solve.")
+    solver: str = Field("cpsat", description="Backend name: cpsat, scip or greedy.")
+    grid: Length = Field(DEFAULT_GRID, description="Integer grid of the cpsat backend, metres.")
+    threads: int = Field(0, ge=0, description="Solver threads; 0 = all cores (at most 8).")
+    seed: int = Field(0, ge=0, description="Random seed handed to the solver.")
+
+
+class Scene(BaseModel):
+    """Everything a solver needs. Container frame: origin at the inner floor's min corner,
+    x along the container's L, y along W, z up (metres)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    name: str = ""
+    items: tuple[Item, ...] = Field(min_length=1)
+    containers: tuple[Container, ...] = Field(min_length=1)
+    constraints: Constraints = Constraints()
+    settings: Settings = Settings()
+
+    @model_validator(mode="after")
+    def _check_references(self) -> Scene:
+        seen: set[str] = set()
+        for it in self.items:
+            if it.id in seen:
+                raise ValueError(f"duplicate item id '{it.id}'")
+            seen.add(it.id)
+        cids: set[str] = set()
+        for c in self.containers:
+            if c.id in cids:
+                raise ValueError(f"duplicate container id '{c.id}'")
+            cids.add(c.id)
+        for c in self.constraints.no_stack_on:
+            _check_pair(c.describe(), c.bottom, c.top, seen, "bottom", "top")
+        for c in self.constraints.no_contact:
+            _check_pair(c.describe(), c.a, c.b, seen, "a", "b")
+        return self
+
+    def item(self, item_id: str) -> Item:
+        """The item with this id (KeyError if absent)."""
+        for it in self.items:
+            if it.id == item_id:
+                return it
+        raise KeyError(item_id)
+
+    def container(self, container_id: str) -> Container:
+        """The container with this id (KeyError if absent)."""
+        for c in self.containers:
+            if c.id == container_id:
+                return c
+        raise KeyError(container_id)
+
+    def allowed_orientations(self, item: Item) -> tuple[int, ...]:
+        """Orientation indices ``item`` may take: per-item setting, else the scene policy."""
+        if item.allowed_orientations is not None:
+            return item.allowed_orientations
+        if item.upright:
+            return UPRIGHT_ORIENTATIONS
+        if self.settings.orientation is OrientationPolicy.STABLE:
+            shortest = min(item.dims)
+            return tuple(k for k in ALL_ORIENTATIONS if placed_dims(item.dims, k)[2] == shortest)
+        return ALL_ORIENTATIONS
+
+    def with_constraints(self, constraints: Constraints) -> Scene:
+        """A copy with the constraints replaced."""
+        return self.model_copy(update={"constraints": constraints})
+
+    def with_containers(self, containers: tuple[Container, ...] | list[Container]) -> Scene:
+        """A copy with the candidate containers replaced."""
+        return self.model_copy(update={"containers": tuple(containers)})
+
+    def with_settings(self, **changes: object) -> Scene:
+        """A copy with some settings changed (validated)."""
+        data = self.settings.model_dump() | changes
+        return self.model_copy(update={"settings": Settings.model_validate(data)})
+
+    @property
+    def item_volume(self) -> float:
+        """Sum of the items' effective volumes, m^3."""
+        return sum(it.effective_volume for it in self.items)
+
+    @property
+    def total_mass(self) -> float | None:
+        """Sum of item masses in kg, or None if any mass is unknown."""
+        if any(it.mass is None for it in self.items):
+            return None
+        return sum(it.mass for it in self.items)  # type: ignore[misc]
+
+
+def _check_pair(desc: str, a: str, b: str, ids: set[str], fa: str, fb: str) -> None:
+    for field, ref in ((fa, a), (fb, b)):
+        if ref not in ids:
+            raise ValueError(f"constraint names unknown item id '{ref}' in field '{field}': {desc}")
+    if a == b:
+        raise ValueError(f"constraint pairs item '{a}' with itself: {desc}")

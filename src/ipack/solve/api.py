@@ -1,0 +1,113 @@
+"""``plan(scene)``: reduce, seed with the heuristic, solve, explain infeasibility, validate."""
+
+from __future__ import annotations
+
+import time
+
+from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
+from ipack.model.orientation import placed_dims, quat_wxyz
+from ipack.solve.base import Solution, SolveResult
+from ipack.solve.greedy import greedy_solution
+from ipack.solve.problem import Problem, build_problem
+from ipack.solve.registry import available, get_backend
+from ipack.verify import check
+
+
+def _r(v: float) -> float:
+    return round(v, 9) + 0.0
+
+
+def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str) -> Plan:
+    """Turn a grid solution into metric placements with poses and a placement order."""
+    sol = res.solution
+    assert sol is not None
+    box = scene.container(sol.box_id)
+    g = prob.grid
+    rows = []
+    for i, it in enumerate(scene.items):
+        k, (gx, gy, gz) = sol.layout[i]
+        pos = (_r(gx * g), _r(gy * g), _r(gz * g))
+        dims = placed_dims(it.dims, k)
+        rows.append((it.id, pos, dims, k))
+    rows.sort(key=lambda r: (r[1][2], r[1][1], r[1][0]))
+    placements = tuple(
+        Placement(
+            item_id=iid, container_id=box.id, position=pos, dims=dims, orientation=k,
+            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),  # type: ignore[arg-type]
+            quat_wxyz=quat_wxyz(k), order=step,
+        )
+        for step, (iid, pos, dims, k) in enumerate(rows)
+    )
+    return Plan(
+        scene_name=scene.name, status=res.status, solver=solver, container_id=box.id,
+        container_dims=box.dims, placements=placements,
+        objective=Objective(container_cost=box.effective_cost,
+                            sum_z=_r(sum(p.position[2] for p in placements))),
+        constraints=scene.constraints, message=res.message,
+    )
+
+
+def explain_infeasible(scene: Scene, prob: Problem, seconds: float) -> tuple[list[Constraint], str]:
+    """A small set of scene constraints that cannot hold together, found by CP-SAT
+    assumption cores in the largest container and shrunk by deletion filtering."""
+    if "cpsat" not in available() or not prob.boxes:
+        return [], "no conflict analysis available (needs ortools)"
+    from ipack.solve.cpsat import CpSatBackend
+
+    box = max(prob.boxes, key=lambda b: b.dims[0] * b.dims[1] * b.dims[2])
+    keys = CpSatBackend().conflict(prob, box, seconds)
+    if keys is None:
+        return [], "conflict analysis did not finish within the time limit"
+    if not keys:
+        return [], (f"the items do not fit into '{box.id}' even without constraints"
+                    if len(scene.constraints) else "the items do not fit together")
+    stack_pairs = {prob.no_stack[k] for kind, k in keys if kind == "stack"}
+    contact_pairs = {prob.no_contact[k][:2] for kind, k in keys if kind == "contact"}
+    idx = {it.id: n for n, it in enumerate(prob.items)}
+    found: list[Constraint] = [
+        c for c in scene.constraints.no_stack_on if (idx[c.bottom], idx[c.top]) in stack_pairs
+    ]
+    found += [
+        c for c in scene.constraints.no_contact
+        if (min(idx[c.a], idx[c.b]), max(idx[c.a], idx[c.b])) in contact_pairs
+    ]
+    return found, f"these constraints cannot all hold in '{box.id}' (the largest container)"
+
+
+def plan(scene: Scene, solver: str | None = None, time_limit: float | None = None,
+         hint: Solution | None = None, explain: bool = True) -> Plan:
+    """Plan ``scene`` with backend ``solver`` (default: the scene's setting).
+
+    Every returned plan with a solution has passed ``ipack.verify``; infeasible plans list a
+    small conflicting set of constraints when one exists.
+    """
+    t0 = time.perf_counter()
+    name = solver or scene.settings.solver
+    limit = time_limit if time_limit is not None else scene.settings.time_limit
+    backend = get_backend(name)
+    prob = build_problem(scene)
+    th = time.perf_counter()
+    if hint is None and name != "greedy" and backend.capabilities.hints:
+        hint, _ = greedy_solution(prob)
+    heuristic_s = time.perf_counter() - th
+    ts = time.perf_counter()
+    res = backend.solve(prob, max(0.01, limit - heuristic_s), hint)
+    solve_s = time.perf_counter() - ts
+    if res.solution is not None:
+        out = solution_to_plan(scene, prob, res, name)
+    else:
+        conflict: list[Constraint] = []
+        msg = res.message or ("no packing exists" if res.status is Status.INFEASIBLE
+                              else "no packing found within the time limit")
+        if res.status is Status.INFEASIBLE and explain:
+            conflict, why = explain_infeasible(scene, prob, max(1.0, limit))
+            msg = f"{msg}; {why}"
+        out = Plan(scene_name=scene.name, status=res.status, solver=name,
+                   constraints=scene.constraints, message=msg,
+                   conflict=tuple(c.describe() for c in conflict))
+    tv = time.perf_counter()
+    out = check(scene, out)
+    validate_s = time.perf_counter() - tv
+    out.timings = Timings(total_s=time.perf_counter() - t0, heuristic_s=heuristic_s,
+                          solve_s=solve_s, validate_s=validate_s)
+    return out

@@ -1,0 +1,312 @@
+"""OR-Tools CP-SAT backend on the integer grid.
+
+Containers are tried in order of cost class (cheapest first), so an ``optimal`` status means
+every cheaper container was proven infeasible and ``sum z`` is optimal in the chosen one.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from typing import Any
+
+from ipack.errors import SolverError
+from ipack.model import Status
+from ipack.solve.base import Capabilities, Solution, SolveResult, SolverBackend
+from ipack.solve.problem import GridBox, Problem
+from ipack.solve.registry import register
+
+#: a problem-level constraint key: ("stack", index into no_stack) or ("contact", index)
+ConstraintKey = tuple[str, int]
+
+
+def _threads(requested: int) -> int:
+    return requested if requested > 0 else max(1, min(8, os.cpu_count() or 1))
+
+
+class _Builder:
+    """One CP-SAT model of ``prob`` in ``box``.
+
+    With ``assume=True`` every pairwise constraint is guarded by an assumption literal so that
+    an infeasible model yields a core of constraints (conflict analysis).
+    """
+
+    def __init__(self, cp: Any, prob: Problem, box: GridBox, assume: bool = False):
+        self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
+        m = self.m = cp.CpModel()
+        L, W, H = box.dims
+        p, p2 = prob.pad, 2 * prob.pad
+        self.trivially_infeasible = False
+        self.assumption: dict[ConstraintKey, Any] = {}
+        self.x, self.y, self.z, self.d, self.obool = [], [], [], [], []
+        for i, it in enumerate(prob.items):
+            ors = [(k, d) for k, d in it.orients if d[0] + p2 <= L and d[1] + p2 <= W and d[2] <= H]
+            if not ors:
+                self.trivially_infeasible = True
+                return
+            if len(ors) == 1:
+                bools = [(ors[0][0], None)]
+                dims = tuple(ors[0][1])
+            else:
+                bools = [(k, m.NewBoolVar(f"o{i}_{k}")) for k, _ in ors]
+                m.AddExactlyOne(b for _, b in bools)
+                dims = tuple(sum(b * d[a] for (_, b), (_, d) in zip(bools, ors)) for a in range(3))
+            self.obool.append((bools, ors))
+            lo = [min(d[a] for _, d in ors) for a in range(3)]
+            x = m.NewIntVar(p, L - p - lo[0], f"x{i}")
+            y = m.NewIntVar(p, W - p - lo[1], f"y{i}")
+            z = m.NewIntVar(0, H - lo[2], f"z{i}")
+            if len(ors) > 1:
+                m.Add(x + dims[0] <= L - p)
+                m.Add(y + dims[1] <= W - p)
+                m.Add(z + dims[2] <= H)
+            self.x.append(x)
+            self.y.append(y)
+            self.z.append(z)
+            self.d.append(dims)
+        self.rel: dict[tuple[int, int], list[Any]] = {}
+        stack_idx = {pair: k for k, pair in enumerate(prob.no_stack)}
+        contact = {}
+        for k, (a, b, g) in enumerate(prob.no_contact):
+            contact.setdefault((a, b), []).append((k, g))
+        n = prob.n
+        for i in range(n):
+            for j in range(i + 1, n):
+                base = self._relations(i, j, p2, 0, "r")
+                self.rel[(i, j)] = base
+                m.AddBoolOr(base)
+                for a_, b_ in ((0, 1), (2, 3), (4, 5)):
+                    m.AddBoolOr([base[a_].Not(), base[b_].Not()])
+                # no_stack_on (bottom i, top j) forbids "i below j" (base[4]); (j, i) forbids base[5]
+                for pair, lit in (((i, j), base[4]), ((j, i), base[5])):
+                    if pair in stack_idx:
+                        guard = self._guard(("stack", stack_idx[pair]))
+                        if guard is None:
+                            m.Add(lit == 0)
+                        else:
+                            m.AddImplication(guard, lit.Not())
+                for k, g in contact.get((i, j), []):
+                    gap = self._relations(i, j, max(g, p2), g, f"c{k}_")
+                    guard = self._guard(("contact", k))
+                    ct = m.AddBoolOr(gap)
+                    if guard is not None:
+                        ct.OnlyEnforceIf(guard)
+        if prob.support:
+            self._support(stack_idx, contact)
+        self._symmetry()
+        m.Minimize(sum(self.z))
+
+    def _guard(self, key: ConstraintKey) -> Any:
+        """The assumption literal guarding a constraint (None: enforce unconditionally)."""
+        if not self.assume:
+            return None
+        if key not in self.assumption:
+            self.assumption[key] = self.m.NewBoolVar(f"a_{key[0]}{key[1]}")
+        return self.assumption[key]
+
+    def _relations(self, i: int, j: int, side: int, zgap: int, tag: str) -> list[Any]:
+        """Six literals: i left/right/behind/in front of/below/above j (with clearances)."""
+        m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
+        spec = (
+            (x[i] + d[i][0] + side, x[j]), (x[j] + d[j][0] + side, x[i]),
+            (y[i] + d[i][1] + side, y[j]), (y[j] + d[j][1] + side, y[i]),
+            (z[i] + d[i][2] + zgap, z[j]), (z[j] + d[j][2] + zgap, z[i]),
+        )
+        lits = []
+        for s, (lhs, rhs) in enumerate(spec):
+            b = m.NewBoolVar(f"{tag}{i}_{j}_{s}")
+            m.Add(lhs <= rhs).OnlyEnforceIf(b)
+            lits.append(b)
+        return lits
+
+    def _support(self, stack_idx: dict, contact: dict) -> None:
+        m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
+        n = self.prob.n
+        self.floor, self.sup = [], {}
+        for i in range(n):
+            fl = m.NewBoolVar(f"floor{i}")
+            m.Add(z[i] == 0).OnlyEnforceIf(fl)
+            lits = [fl]
+            for j in range(n):
+                if j == i:
+                    continue
+                blocked = (j, i) in stack_idx or any(g > 0 for _, g in
+                                                     contact.get((min(i, j), max(i, j)), []))
+                if blocked and not self.assume:
+                    continue
+                s = m.NewBoolVar(f"sup{i}_{j}")
+                m.Add(z[i] == z[j] + d[j][2]).OnlyEnforceIf(s)
+                m.Add(2 * x[i] + d[i][0] >= 2 * x[j]).OnlyEnforceIf(s)
+                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * d[j][0]).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + d[i][1] >= 2 * y[j]).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * d[j][1]).OnlyEnforceIf(s)
+                below = self.rel[(i, j)][5] if i < j else self.rel[(j, i)][4]  # j below i
+                m.AddImplication(s, below)
+                self.sup[(i, j)] = s
+                lits.append(s)
+            self.floor.append(fl)
+            m.AddBoolOr(lits)
+
+    def _symmetry(self) -> None:
+        """Order interchangeable items (same orientations, same constraint roles) by x."""
+        prob = self.prob
+        roles: dict[int, set] = {i: set() for i in range(prob.n)}
+        for b, t in prob.no_stack:
+            roles[b].add(("b", t))
+            roles[t].add(("t", b))
+        for a, b, g in prob.no_contact:
+            roles[a].add(("c", b, g))
+            roles[b].add(("c", a, g))
+        groups: dict[tuple, list[int]] = {}
+        for i, it in enumerate(prob.items):
+            if not roles[i]:
+                groups.setdefault(it.orients, []).append(i)
+        for members in groups.values():
+            for a, b in zip(members, members[1:]):
+                self.m.Add(self.x[a] <= self.x[b])
+
+    def add_hint(self, sol: Solution) -> None:
+        m = self.m
+        pos = {}
+        for i, (bools, ors) in enumerate(self.obool):
+            k, (xi, yi, zi) = sol.layout[i]
+            dims = dict(ors)[k] if k in dict(ors) else ors[0][1]
+            pos[i] = (int(xi), int(yi), int(zi), dims)
+            m.AddHint(self.x[i], int(xi))
+            m.AddHint(self.y[i], int(yi))
+            m.AddHint(self.z[i], int(zi))
+            for kk, b in bools:
+                if b is not None:
+                    m.AddHint(b, int(kk == k))
+        p2 = 2 * self.prob.pad
+        for (i, j), lits in self.rel.items():
+            xi, yi, zi, di = pos[i]
+            xj, yj, zj, dj = pos[j]
+            vals = (xi + di[0] + p2 <= xj, xj + dj[0] + p2 <= xi, yi + di[1] + p2 <= yj,
+                    yj + dj[1] + p2 <= yi, zi + di[2] <= zj, zj + dj[2] <= zi)
+            for lit, v in zip(lits, vals):
+                m.AddHint(lit, int(v))
+        if self.prob.support:
+            for i, fl in enumerate(self.floor):
+                m.AddHint(fl, int(pos[i][2] == 0))
+            for (i, j), s in self.sup.items():
+                xi, yi, zi, di = pos[i]
+                xj, yj, zj, dj = pos[j]
+                v = (zi == zj + dj[2] and 2 * xj <= 2 * xi + di[0] <= 2 * (xj + dj[0])
+                     and 2 * yj <= 2 * yi + di[1] <= 2 * (yj + dj[1]))
+                m.AddHint(s, int(v))
+
+    def solution(self, solver: Any) -> Solution:
+        layout = {}
+        for i, (bools, ors) in enumerate(self.obool):
+            k = next(kk for kk, b in bools if b is None or solver.BooleanValue(b))
+            layout[i] = (k, (float(solver.Value(self.x[i])), float(solver.Value(self.y[i])),
+                             float(solver.Value(self.z[i]))))
+        return Solution(self.box.id, layout)
+
+
+@register
+class CpSatBackend(SolverBackend):
+    """Exact CP-SAT model: orientation literals, six relative-position literals per pair."""
+
+    name = "cpsat"
+    description = "OR-Tools CP-SAT on an integer grid (default)"
+    capabilities = Capabilities()
+    requires = "ortools"
+    extra = "cpsat"
+
+    def _status_map(self, cp: Any) -> dict[int, Status]:
+        return {cp.OPTIMAL: Status.OPTIMAL, cp.FEASIBLE: Status.FEASIBLE,
+                cp.INFEASIBLE: Status.INFEASIBLE, cp.UNKNOWN: Status.UNKNOWN}
+
+    def _solver(self, cp: Any, prob: Problem, seconds: float, workers: int | None = None) -> Any:
+        solver = cp.CpSolver()
+        solver.parameters.max_time_in_seconds = max(0.01, seconds)
+        solver.parameters.num_workers = workers or _threads(prob.scene.settings.threads)
+        solver.parameters.random_seed = prob.scene.settings.seed
+        return solver
+
+    def solve_box(self, prob: Problem, box: GridBox, seconds: float,
+                  hint: Solution | None = None) -> tuple[Status, Solution | None]:
+        """Solve in one container."""
+        from ortools.sat.python import cp_model as cp
+
+        if not prob.plausible(box):
+            return Status.INFEASIBLE, None
+        b = _Builder(cp, prob, box)
+        if b.trivially_infeasible:
+            return Status.INFEASIBLE, None
+        if hint is not None and hint.box_id == box.id:
+            b.add_hint(hint)
+        solver = self._solver(cp, prob, seconds)
+        code = solver.Solve(b.m)
+        if code == cp.MODEL_INVALID:
+            raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
+        status = self._status_map(cp)[code]
+        return status, (b.solution(solver) if status.has_solution else None)
+
+    def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
+        deadline = time.perf_counter() + time_limit
+        per_box: dict[str, Status] = {}
+        best: tuple[Status, Solution] | None = None
+        all_cheaper_proven = True
+        calls = 0
+        ranks = sorted({b.rank for b in prob.boxes})
+        for rank in ranks:
+            group_proven = True
+            for box in (b for b in prob.boxes if b.rank == rank):
+                left = deadline - time.perf_counter()
+                if left <= 0:
+                    per_box.setdefault(box.id, Status.UNKNOWN)
+                    group_proven = False
+                    continue
+                status, sol = self.solve_box(prob, box, left, hint)
+                calls += 1
+                per_box[box.id] = status
+                if status is not Status.INFEASIBLE and status is not Status.OPTIMAL:
+                    group_proven = False
+                if sol is not None and (best is None or sol.sum_z() < best[1].sum_z()):
+                    best = (status, sol)
+            if best is not None:
+                optimal = all_cheaper_proven and group_proven
+                return SolveResult(Status.OPTIMAL if optimal else Status.FEASIBLE, best[1],
+                                   "", per_box, calls)
+            all_cheaper_proven = all_cheaper_proven and group_proven
+        status = Status.INFEASIBLE if all_cheaper_proven else Status.UNKNOWN
+        return SolveResult(status, None, "", per_box, calls)
+
+    def conflict(self, prob: Problem, box: GridBox, seconds: float) -> list[ConstraintKey] | None:
+        """A small set of constraints that is infeasible in ``box`` (deletion-filtered core).
+
+        Returns [] if the box is infeasible even without constraints, None if undecided.
+        """
+        from ortools.sat.python import cp_model as cp
+
+        deadline = time.perf_counter() + seconds
+        b = _Builder(cp, prob, box, assume=True)
+        if b.trivially_infeasible:
+            return []
+        keys = list(b.assumption)
+        lits = [b.assumption[k] for k in keys]
+        b.m.AddAssumptions(lits)
+        solver = self._solver(cp, prob, seconds, workers=1)
+        code = solver.Solve(b.m)
+        if code != cp.INFEASIBLE:
+            return None
+        core_idx = {v.Index() for v in lits}
+        core = [k for k, lit in zip(keys, lits)
+                if lit.Index() in set(solver.SufficientAssumptionsForInfeasibility()) & core_idx]
+        # deletion filter: drop every constraint whose removal keeps the core infeasible
+        i = 0
+        while i < len(core):
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                break
+            trial = core[:i] + core[i + 1:]
+            b.m.ClearAssumptions()
+            b.m.AddAssumptions([b.assumption[k] for k in trial])
+            if self._solver(cp, prob, left, workers=1).Solve(b.m) == cp.INFEASIBLE:
+                core = trial
+            else:
+                i += 1
+        return core

@@ -1,0 +1,199 @@
+"""Smallest-box search: shrink a box family until the items no longer fit.
+
+Box families (``shape``), all parametrised by one side ``a`` in metres:
+- ``paper``: ``(max(a, floor), a, a)`` from a 0.5 m cube; the first side is never below the
+  largest item dimension + 5 mm + 2 x padding (the paper's evaluation code);
+- ``cube``: ``(a, a, a)``;
+- ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions.
+
+Protocols:
+- ``paper``: halve after a feasible solve, double after an infeasible one; once bracketed,
+  bisect until every side's bracket is at most ``tol``; also stop as soon as the density of two
+  consecutive feasible boxes differs by less than 0.01 (the authors' evaluation);
+- ``ipack`` (default): start the bracket at the proven lower bound (no solve needed) and bisect
+  to full convergence.
+Unknown outcomes (time limit without a solution) count as infeasible for the search and are
+reported as such.
+"""
+
+from __future__ import annotations
+
+import time
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict
+
+from ipack.model import Container, Plan, Scene, Status
+from ipack.model.orientation import placed_dims
+from ipack.solve.api import plan as plan_scene
+from ipack.typed import Vec3
+
+PAPER_START = 0.5
+PAPER_MARGIN = 0.005
+PAPER_DENSITY_STOP = 0.01
+
+
+class BoxShape(str, Enum):
+    PAPER = "paper"
+    CUBE = "cube"
+    PROPORTIONAL = "proportional"
+
+
+class Protocol(str, Enum):
+    PAPER = "paper"
+    IPACK = "ipack"
+
+
+class MinBoxCall(BaseModel):
+    """One feasibility check of the search."""
+
+    model_config = ConfigDict(frozen=True)
+
+    dims: Vec3
+    status: Status
+    seconds: float
+    solved: bool  # False when decided without a solver call (an item cannot fit)
+
+
+class MinBoxResult(BaseModel):
+    """Outcome of a smallest-box search."""
+
+    shape: BoxShape
+    protocol: Protocol
+    solver: str
+    dims: Vec3 | None = None
+    density: float | None = None
+    plan: Plan | None = None
+    calls: list[MinBoxCall] = []
+    solver_calls: int = 0
+    total_s: float = 0.0
+    per_call_s: float = 0.0
+    lower_bound_dims: Vec3
+    lower_bound_volume: float
+    gap: float | None = None  # box volume / lower-bound volume - 1
+    infeasible_below: Vec3 | None = None
+    infeasible_below_proven: bool = False
+    message: str = ""
+
+
+class _Family:
+    def __init__(self, scene: Scene, shape: BoxShape, ref: Vec3 | None):
+        self.shape = shape
+        pad = scene.settings.padding
+        self.floor = max(max(it.dims) for it in scene.items) + PAPER_MARGIN + 2 * pad
+        self.ref = ref
+
+    def dims(self, a: float) -> Vec3:
+        if self.shape is BoxShape.PAPER:
+            return (max(a, self.floor), a, a)
+        if self.shape is BoxShape.CUBE:
+            return (a, a, a)
+        assert self.ref is not None
+        return (a, a * self.ref[1] / self.ref[0], a * self.ref[2] / self.ref[0])
+
+    def start(self) -> float:
+        return self.ref[0] if self.shape is BoxShape.PROPORTIONAL and self.ref else PAPER_START
+
+
+def _fits_alone(scene: Scene, dims: Vec3) -> bool:
+    pad = scene.settings.padding
+    return all(
+        any(
+            d[0] + 2 * pad <= dims[0] and d[1] + 2 * pad <= dims[1] and d[2] <= dims[2]
+            for d in (placed_dims(it.dims, k) for k in scene.allowed_orientations(it))
+        )
+        for it in scene.items
+    )
+
+
+def _volume(d: Vec3) -> float:
+    return d[0] * d[1] * d[2]
+
+
+def lower_bound(scene: Scene, fam: _Family) -> float:
+    """Smallest ``a`` passing the volume bound and the largest-item bound (bisection)."""
+    need = sum(it.box_volume for it in scene.items)
+
+    def ok(a: float) -> bool:
+        d = fam.dims(a)
+        return _volume(d) >= need and _fits_alone(scene, d)
+
+    lo, hi = 0.0, 1.0
+    while not ok(hi):
+        hi *= 2
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if ok(mid) else (mid, hi)
+    return hi
+
+
+def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxShape.PAPER,
+           protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
+           ref: Vec3 | None = None, time_limit: float | None = None,
+           max_calls: int = 80) -> MinBoxResult:
+    """Search the smallest box of a family that holds every item (see module docstring)."""
+    t0 = time.perf_counter()
+    shape, protocol = BoxShape(shape), Protocol(protocol)
+    if shape is BoxShape.PROPORTIONAL and ref is None:
+        ref = scene.containers[0].dims
+    fam = _Family(scene, shape, ref)
+    name = solver or scene.settings.solver
+    lb = lower_bound(scene, fam)
+    res = MinBoxResult(shape=shape, protocol=protocol, solver=name,
+                       lower_bound_dims=fam.dims(lb), lower_bound_volume=_volume(fam.dims(lb)))
+    hi: float | None = None  # smallest feasible a
+    lo: float | None = None  # largest infeasible a
+    lo_proven = False
+    if protocol is Protocol.IPACK:
+        lo = lb * (1 - 1e-9)
+        lo_proven = True
+    a = fam.start() if lo is None else max(fam.start(), 2 * lb) if lb >= fam.start() else fam.start()
+    prev_density: float | None = None
+    while len(res.calls) < max_calls:
+        d = fam.dims(a)
+        tc = time.perf_counter()
+        if not _fits_alone(scene, d):
+            status, p, solved = Status.INFEASIBLE, None, False
+        else:
+            box = Container(id="minbox", dims=d)
+            p = plan_scene(scene.with_containers([box]), name, time_limit, explain=False)
+            status, solved = p.status, True
+        res.calls.append(MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc,
+                                    solved=solved))
+        stop = False
+        if status.has_solution:
+            dens = scene.item_volume / _volume(d)
+            if hi is None or a < hi:
+                hi, res.plan, res.dims, res.density = a, p, d, dens
+            if protocol is Protocol.PAPER and prev_density is not None \
+                    and abs(dens - prev_density) < PAPER_DENSITY_STOP:
+                stop = True
+            prev_density = dens
+        elif lo is None or a > lo:
+            lo, lo_proven = a, status is Status.INFEASIBLE
+        if stop:
+            break
+        if hi is None:
+            if a > 64:
+                res.message = "no feasible box found up to 64 m"
+                break
+            a *= 2
+        elif lo is None:
+            a /= 2
+        else:
+            dh, dl = fam.dims(hi), fam.dims(lo)
+            if max(dh[k] - dl[k] for k in range(3)) <= tol:
+                break
+            a = (lo + hi) / 2
+    else:
+        res.message = f"stopped after {max_calls} calls"
+    res.solver_calls = sum(c.solved for c in res.calls)
+    res.total_s = time.perf_counter() - t0
+    solve_times = [c.seconds for c in res.calls if c.solved]
+    res.per_call_s = sum(solve_times) / len(solve_times) if solve_times else 0.0
+    if lo is not None:
+        res.infeasible_below = fam.dims(lo)
+        res.infeasible_below_proven = lo_proven
+    if res.dims is not None:
+        res.gap = _volume(res.dims) / res.lower_bound_volume - 1
+    return res

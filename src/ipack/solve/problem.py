@@ -1,0 +1,159 @@
+"""Reduction of a scene to the integer-grid problem every backend solves.
+
+Item dims are rounded *up* and container dims *down* to the grid (``settings.grid``), so any
+solution on the grid is valid for the real, unrounded geometry. All lengths here are integers
+in grid units; ``Problem.grid`` converts back to metres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ipack.errors import ItemFitError, SceneError
+from ipack.model import Container, Scene
+from ipack.model.orientation import placed_dims
+
+_EPS = 1e-9
+
+#: (orientation index, (dx, dy, dz) in grid units)
+Orient = tuple[int, tuple[int, int, int]]
+
+
+def to_grid_up(v: float, grid: float) -> int:
+    """Metres -> grid units, rounded up (never shrinks an item)."""
+    return max(0, math.ceil(v / grid - _EPS))
+
+
+def to_grid_down(v: float, grid: float) -> int:
+    """Metres -> grid units, rounded down (never enlarges a container)."""
+    return math.floor(v / grid + _EPS)
+
+
+@dataclass(frozen=True)
+class GridItem:
+    """An item on the grid with its distinct allowed orientations."""
+
+    id: str
+    orients: tuple[Orient, ...]
+    mass: float | None
+    volume: int  # grid units^3 of the rounded box
+
+
+@dataclass(frozen=True)
+class GridBox:
+    """A candidate container on the grid."""
+
+    id: str
+    dims: tuple[int, int, int]
+    cost: float
+    rank: int  # 0 = cheapest cost class
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Grid data shared by all backends. Indices refer to ``items``."""
+
+    scene: Scene
+    grid: float
+    items: tuple[GridItem, ...]
+    boxes: tuple[GridBox, ...]  # sorted by cost, then volume
+    pad: int  # wall clearance; items keep 2 * pad apart side by side
+    support: bool
+    no_stack: tuple[tuple[int, int], ...]  # (bottom, top)
+    no_contact: tuple[tuple[int, int, int], ...]  # (a, b, gap)
+
+    @property
+    def n(self) -> int:
+        return len(self.items)
+
+    def index(self, item_id: str) -> int:
+        for k, it in enumerate(self.items):
+            if it.id == item_id:
+                return k
+        raise KeyError(item_id)
+
+    def box(self, box_id: str) -> GridBox:
+        for b in self.boxes:
+            if b.id == box_id:
+                return b
+        raise KeyError(box_id)
+
+    def fits(self, item: GridItem, box: GridBox) -> bool:
+        """Whether ``item`` fits alone into ``box`` in some allowed orientation."""
+        L, W, H = box.dims
+        p2 = 2 * self.pad
+        return any(d[0] + p2 <= L and d[1] + p2 <= W and d[2] <= H for _, d in item.orients)
+
+    def plausible(self, box: GridBox) -> bool:
+        """Cheap necessary conditions: every item fits alone; total volume fits."""
+        if not all(self.fits(it, box) for it in self.items):
+            return False
+        vol = sum(min(d[0] * d[1] * d[2] for _, d in it.orients) for it in self.items)
+        return vol <= box.dims[0] * box.dims[1] * box.dims[2]
+
+    def with_constraints(self, no_stack, no_contact) -> Problem:  # type: ignore[no-untyped-def]
+        """A copy with other constraint index sets (used by conflict analysis)."""
+        return Problem(self.scene, self.grid, self.items, self.boxes, self.pad, self.support,
+                       tuple(no_stack), tuple(no_contact))
+
+
+def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
+    """Reduce ``scene`` to the grid. Raises ItemFitError if an item fits no container."""
+    s = scene.settings
+    g = s.grid
+    conts = containers if containers is not None else scene.containers
+    total_mass = scene.total_mass
+    for c in conts:
+        if c.max_mass is not None and total_mass is None:
+            unknown = [it.id for it in scene.items if it.mass is None]
+            raise SceneError(f"container '{c.id}' has max_mass but item(s) {unknown} have no "
+                             "mass: give every item a mass or drop max_mass")
+    items = []
+    for it in scene.items:
+        seen: dict[tuple[int, int, int], int] = {}
+        for k in scene.allowed_orientations(it):
+            d = tuple(to_grid_up(v, g) for v in placed_dims(it.dims, k))
+            if min(d) <= 0:
+                raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
+            seen.setdefault(d, k)  # type: ignore[arg-type]
+        orients = tuple((k, d) for d, k in seen.items())
+        vol = min(d[0] * d[1] * d[2] for _, d in orients)
+        items.append(GridItem(it.id, orients, it.mass, vol))  # type: ignore[arg-type]
+    ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
+    ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
+    boxes = tuple(
+        GridBox(c.id, tuple(to_grid_down(v, g) for v in c.dims), c.effective_cost,  # type: ignore
+                ranks[c.effective_cost])
+        for c in ordered
+        if c.max_mass is None or (total_mass is not None and total_mass <= c.max_mass + 1e-9)
+    )
+    if conts and not boxes:
+        raise SceneError(f"total item mass {total_mass:.3f} kg exceeds max_mass of every container")
+    pad = to_grid_up(s.padding, g)
+    idx = {it.id: k for k, it in enumerate(items)}
+    no_stack = tuple(
+        dict.fromkeys((idx[c.bottom], idx[c.top]) for c in scene.constraints.no_stack_on)
+    )
+    no_contact = tuple(
+        dict.fromkeys(
+            (min(idx[c.a], idx[c.b]), max(idx[c.a], idx[c.b]), to_grid_up(c.gap, g))
+            for c in scene.constraints.no_contact
+        )
+    )
+    prob = Problem(scene, g, tuple(items), boxes, pad, s.support, no_stack, no_contact)
+    _check_fit(prob, conts)
+    return prob
+
+
+def _check_fit(prob: Problem, conts: tuple[Container, ...]) -> None:
+    """Raise ItemFitError naming the first item that fits no container."""
+    for it, src in zip(prob.items, prob.scene.items, strict=True):
+        if not any(prob.fits(it, b) for b in prob.boxes):
+            names = ", ".join(f"'{c.id}' {list(c.dims)}" for c in conts)
+            pad = prob.scene.settings.padding
+            extra = f" with padding {pad} m" if pad else ""
+            raise ItemFitError(
+                f"item '{src.id}' with dims {list(src.dims)} m fits no container in any allowed "
+                f"orientation{extra} (containers: {names})"
+            )

@@ -1,0 +1,151 @@
+"""PySCIPOpt MILP backend: the paper's formulation.
+
+Continuous positions, orientation binaries, pairwise big-M non-overlap with six
+relative-position binaries, F forbids "top above bottom" while footprints overlap, and the
+choice among K containers by binaries with big-M relaxation of the unchosen ones. Lengths are
+in grid units (the same conservatively rounded dims the CP-SAT backend uses), positions are
+continuous.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ipack.model import Status
+from ipack.solve.base import Capabilities, Solution, SolveResult, SolverBackend
+from ipack.solve.problem import Problem
+from ipack.solve.registry import register
+
+_STATUS = {"optimal": Status.OPTIMAL, "infeasible": Status.INFEASIBLE}
+
+
+def _snap(v: float) -> float:
+    r = round(v)
+    return float(r) if abs(v - r) < 1e-6 else float(v)
+
+
+@register
+class ScipBackend(SolverBackend):
+    """MILP solved by SCIP, one model over all K candidate containers."""
+
+    name = "scip"
+    description = "PySCIPOpt MILP, the paper's big-M formulation"
+    capabilities = Capabilities()
+    requires = "pyscipopt"
+    extra = "scip"
+
+    def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
+        from pyscipopt import Model, quicksum
+
+        boxes = [b for b in prob.boxes if prob.plausible(b)]
+        per_box = {b.id: Status.INFEASIBLE for b in prob.boxes if b not in boxes}
+        if not boxes:
+            return SolveResult(Status.INFEASIBLE, None, "no container can hold the items",
+                               per_box, 0)
+        m = Model("ipack")
+        m.hideOutput()
+        m.setParam("limits/time", max(0.01, time_limit))
+        m.setParam("randomization/randomseedshift", prob.scene.settings.seed)
+        m.setParam("numerics/feastol", 1e-7)
+        p, p2 = prob.pad, 2 * prob.pad
+        Lm, Wm, Hm = (max(b.dims[a] for b in boxes) for a in range(3))
+        u = {b.id: m.addVar(vtype="B", name=f"u_{b.id}") for b in boxes}
+        m.addCons(quicksum(u.values()) == 1)
+        x, y, z, d, obin = [], [], [], [], []
+        for i, it in enumerate(prob.items):
+            ors = [(k, dd) for k, dd in it.orients
+                   if any(dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1]
+                          and dd[2] <= b.dims[2] for b in boxes)]
+            ob = [(k, m.addVar(vtype="B", name=f"o{i}_{k}")) for k, _ in ors]
+            m.addCons(quicksum(v for _, v in ob) == 1)
+            dims = [quicksum(v * dd[a] for (_, v), (_, dd) in zip(ob, ors)) for a in range(3)]
+            xi = m.addVar(lb=p, ub=Lm, name=f"x{i}")
+            yi = m.addVar(lb=p, ub=Wm, name=f"y{i}")
+            zi = m.addVar(lb=0, ub=Hm, name=f"z{i}")
+            for b in boxes:  # big-M: only the chosen container binds
+                m.addCons(xi + dims[0] <= b.dims[0] - p + (Lm + p) * (1 - u[b.id]))
+                m.addCons(yi + dims[1] <= b.dims[1] - p + (Wm + p) * (1 - u[b.id]))
+                m.addCons(zi + dims[2] <= b.dims[2] + Hm * (1 - u[b.id]))
+            x.append(xi)
+            y.append(yi)
+            z.append(zi)
+            d.append(dims)
+            obin.append((ob, ors))
+        stack = set(prob.no_stack)
+        contact: dict[tuple[int, int], list[int]] = {}
+        for a, b, g in prob.no_contact:
+            contact.setdefault((a, b), []).append(g)
+        n = prob.n
+        rel: dict[tuple[int, int], list[Any]] = {}
+
+        def relations(i: int, j: int, side: int, zg: int, forbid: tuple[bool, ...]) -> list[Any]:
+            spec = ((x[i] + d[i][0] + side - x[j], Lm + side), (x[j] + d[j][0] + side - x[i], Lm + side),
+                    (y[i] + d[i][1] + side - y[j], Wm + side), (y[j] + d[j][1] + side - y[i], Wm + side),
+                    (z[i] + d[i][2] + zg - z[j], Hm + zg), (z[j] + d[j][2] + zg - z[i], Hm + zg))
+            lits = []
+            for s, ((expr, big), off) in enumerate(zip(spec, forbid)):
+                if off:
+                    continue
+                v = m.addVar(vtype="B", name=f"r{i}_{j}_{s}_{side}_{zg}")
+                m.addCons(expr <= big * (1 - v))
+                lits.append((s, v))
+            m.addCons(quicksum(v for _, v in lits) >= 1)
+            return lits
+
+        for i in range(n):
+            for j in range(i + 1, n):
+                # set F: (bottom i, top j) forbids "i below j"; (bottom j, top i) forbids "j below i"
+                forbid = (False, False, False, False, (i, j) in stack, (j, i) in stack)
+                rel[(i, j)] = relations(i, j, p2, 0, forbid)
+                for g in contact.get((i, j), []):
+                    relations(i, j, max(g, p2), g, forbid)
+        if prob.support:
+            for i in range(n):
+                fl = m.addVar(vtype="B", name=f"floor{i}")
+                m.addCons(z[i] <= Hm * (1 - fl))
+                lits = [fl]
+                for j in range(n):
+                    pair = (min(i, j), max(i, j))
+                    if j == i or (j, i) in stack or any(g > 0 for g in contact.get(pair, [])):
+                        continue
+                    s = m.addVar(vtype="B", name=f"sup{i}_{j}")
+                    big = 2 * (Lm + Wm + Hm)
+                    m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
+                    m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
+                    m.addCons(2 * x[j] - 2 * x[i] - d[i][0] <= big * (1 - s))
+                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * d[j][0] <= big * (1 - s))
+                    m.addCons(2 * y[j] - 2 * y[i] - d[i][1] <= big * (1 - s))
+                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * d[j][1] <= big * (1 - s))
+                    lits.append(s)
+                m.addCons(quicksum(lits) >= 1)
+        weight = n * Hm + 1
+        m.setObjective(weight * quicksum(b.rank * u[b.id] for b in boxes) + quicksum(z), "minimize")
+        if hint is not None and hint.box_id in u:
+            sol = m.createPartialSol()
+            for b in boxes:
+                m.setSolVal(sol, u[b.id], float(b.id == hint.box_id))
+            for i, (ob, _) in enumerate(obin):
+                k, (hx, hy, hz) = hint.layout[i]
+                for kk, v in ob:
+                    m.setSolVal(sol, v, float(kk == k))
+                m.setSolVal(sol, x[i], hx)
+                m.setSolVal(sol, y[i], hy)
+                m.setSolVal(sol, z[i], hz)
+            m.addSol(sol)
+        m.optimize()
+        raw = m.getStatus()
+        has = m.getNSols() > 0
+        status = _STATUS.get(raw, Status.FEASIBLE if has else Status.UNKNOWN)
+        if status is Status.INFEASIBLE or not has:
+            for b in boxes:
+                per_box[b.id] = status
+            return SolveResult(status, None, f"SCIP status '{raw}'", per_box, 1)
+        best = m.getBestSol()
+        box = max(boxes, key=lambda b: m.getSolVal(best, u[b.id]))
+        layout = {}
+        for i, (ob, _) in enumerate(obin):
+            k = max(ob, key=lambda kv: m.getSolVal(best, kv[1]))[0]
+            layout[i] = (k, (_snap(m.getSolVal(best, x[i])), _snap(m.getSolVal(best, y[i])),
+                             _snap(m.getSolVal(best, z[i]))))
+        per_box[box.id] = status
+        return SolveResult(status, Solution(box.id, layout), f"SCIP status '{raw}'", per_box, 1)

@@ -1,0 +1,201 @@
+"""Independent plan validator: re-checks a plan from the scene alone, in floating point.
+
+It shares no code with the solvers. Geometry follows the scene's documented semantics:
+- items keep ``padding`` from the walls and ``2 * padding`` from each other side by side;
+  stacked items may touch;
+- ``no_contact`` pairs keep ``max(gap, 2 * padding)`` apart side by side or ``gap`` stacked;
+- ``no_stack_on(bottom, top)``: where footprints overlap, ``top`` is not above ``bottom``;
+- support: an item's bottom lies on the floor or on the top face of one item whose footprint
+  holds the centre of its own footprint, to within ``grid`` (the solvers' resolution).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ipack.errors import PlanInvalidError
+from ipack.model import Plan, Scene
+from ipack.model.orientation import matrix_from_quat_wxyz, placed_dims
+from ipack.typed import GEOM_TOL
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One broken rule: which kind, which items, and a readable message."""
+
+    kind: str
+    items: tuple[str, ...]
+    message: str
+
+
+@dataclass
+class Report:
+    """Validator result: ``ok`` is True when there are no violations."""
+
+    violations: list[Violation] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.violations
+
+    def add(self, kind: str, items: tuple[str, ...], message: str) -> None:
+        self.violations.append(Violation(kind, items, message))
+
+    def summary(self, limit: int = 5) -> str:
+        """The first few violation messages on one line."""
+        if self.ok:
+            return "valid"
+        head = "; ".join(v.message for v in self.violations[:limit])
+        more = len(self.violations) - limit
+        return head + (f"; ... and {more} more" if more > 0 else "")
+
+
+def _sep(lo_a: float, hi_a: float, lo_b: float, hi_b: float) -> float:
+    """Signed gap between two intervals along one axis (negative = they overlap)."""
+    return max(lo_b - hi_a, lo_a - hi_b)
+
+
+def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
+    """Check ``plan`` against ``scene``; returns every violation found."""
+    rep = Report()
+    constraints = scene.constraints.merged(plan.constraints)
+    missing = [c for c in scene.constraints.all() if c not in set(plan.constraints.all())]
+    for c in missing:
+        rep.add("constraint_dropped", (), f"scene constraint missing from plan: {c.describe()}")
+    if not plan.status.has_solution:
+        if plan.placements:
+            rep.add("status", (), f"plan with status '{plan.status.value}' has placements")
+        return rep
+    if plan.container_id is None:
+        rep.add("container", (), "plan has a solution status but no container")
+        return rep
+    try:
+        box = scene.container(plan.container_id)
+    except KeyError:
+        rep.add("container", (), f"plan uses unknown container '{plan.container_id}'")
+        return rep
+    if plan.container_dims is not None and not np.allclose(plan.container_dims, box.dims, atol=tol):
+        rep.add("container", (), f"plan's container dims {plan.container_dims} != scene {box.dims}")
+
+    s = scene.settings
+    pad = s.padding
+    stol = s.grid + tol  # support / stacking tolerance: the solvers' grid resolution
+    ids = [it.id for it in scene.items]
+    by_id = {}
+    for p in plan.placements:
+        if p.item_id in by_id:
+            rep.add("duplicate", (p.item_id,), f"item '{p.item_id}' is placed twice")
+        by_id[p.item_id] = p
+    for p in plan.placements:
+        if p.item_id not in ids:
+            rep.add("unknown_item", (p.item_id,), f"plan places unknown item '{p.item_id}'")
+    for i in ids:
+        if i not in by_id:
+            rep.add("missing", (i,), f"item '{i}' is not placed")
+    placed = [i for i in ids if i in by_id]
+
+    L, W, H = box.dims
+    for i in placed:
+        it, p = scene.item(i), by_id[i]
+        if p.container_id != box.id:
+            rep.add("container", (i,), f"item '{i}' is in container '{p.container_id}', plan "
+                    f"chose '{box.id}'")
+        if p.orientation not in scene.allowed_orientations(it):
+            rep.add("orientation", (i,), f"item '{i}' uses orientation {p.orientation}, allowed "
+                    f"{list(scene.allowed_orientations(it))}")
+        expect = placed_dims(it.dims, p.orientation)
+        if not np.allclose(p.dims, expect, atol=tol):
+            rep.add("dims", (i,), f"item '{i}' placed dims {p.dims} != {expect} for orientation "
+                    f"{p.orientation}")
+        rot = matrix_from_quat_wxyz(p.quat_wxyz)
+        if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6):
+            rep.add("pose", (i,), f"item '{i}' quaternion is not a unit rotation")
+        elif not np.allclose(np.abs(rot) @ np.asarray(it.dims), p.dims, atol=tol):
+            rep.add("pose", (i,), f"item '{i}' quaternion does not turn dims {it.dims} into {p.dims}")
+        centre = np.asarray(p.position) + np.asarray(p.dims) / 2
+        if not np.allclose(centre, p.center, atol=tol):
+            rep.add("pose", (i,), f"item '{i}' centre {p.center} != position + dims/2")
+        x, y, z = p.position
+        dx, dy, dz = p.dims
+        if (x < pad - tol or y < pad - tol or z < -tol or x + dx > L - pad + tol
+                or y + dy > W - pad + tol or z + dz > H + tol):
+            rep.add("containment", (i,), f"item '{i}' at {p.position} size {p.dims} sticks out of "
+                    f"container '{box.id}' {box.dims} (padding {pad} m)")
+
+    def seps(a: str, b: str) -> tuple[float, float, float]:
+        pa, pb = by_id[a], by_id[b]
+        return tuple(  # type: ignore[return-value]
+            _sep(pa.position[k], pa.position[k] + pa.dims[k], pb.position[k],
+                 pb.position[k] + pb.dims[k]) for k in range(3)
+        )
+
+    for ai, a in enumerate(placed):
+        for b in placed[ai + 1:]:
+            sx, sy, sz = seps(a, b)
+            if not (sx >= 2 * pad - tol or sy >= 2 * pad - tol or sz >= -tol):
+                rep.add("overlap", (a, b), f"items '{a}' and '{b}' overlap (or are closer than "
+                        f"2 x padding = {2 * pad} m side by side)")
+
+    for c in constraints.no_contact:
+        if c.a not in by_id or c.b not in by_id:
+            continue
+        sx, sy, sz = seps(c.a, c.b)
+        side = max(c.gap, 2 * pad)
+        if not (sx >= side - tol or sy >= side - tol or sz >= c.gap - tol):
+            rep.add("no_contact", (c.a, c.b), f"violated {c.describe()}")
+
+    for c in constraints.no_stack_on:
+        if c.bottom not in by_id or c.top not in by_id:
+            continue
+        sx, sy, _ = seps(c.bottom, c.top)
+        overlap = sx < -tol and sy < -tol
+        if overlap and by_id[c.top].position[2] >= by_id[c.bottom].top - stol:
+            rep.add("no_stack_on", (c.bottom, c.top), f"violated {c.describe()}")
+
+    if s.support:
+        for i in placed:
+            p = by_id[i]
+            if p.position[2] <= stol:
+                continue
+            cx, cy = p.center[0], p.center[1]
+            held = any(
+                abs(p.position[2] - by_id[j].top) <= stol
+                and by_id[j].position[0] - tol <= cx <= by_id[j].position[0] + by_id[j].dims[0] + tol
+                and by_id[j].position[1] - tol <= cy <= by_id[j].position[1] + by_id[j].dims[1] + tol
+                for j in placed if j != i
+            )
+            if not held:
+                rep.add("support", (i,), f"item '{i}' at z = {p.position[2]:.4f} m floats: no item "
+                        "below holds the centre of its footprint")
+
+    masses = [scene.item(i).mass for i in placed]
+    if box.max_mass is not None:
+        if any(m is None for m in masses):
+            rep.add("mass", (), f"container '{box.id}' has max_mass but some item masses are unknown")
+        elif sum(masses) > box.max_mass + 1e-9:  # type: ignore[arg-type]
+            rep.add("mass", (), f"total mass {sum(masses):.3f} kg exceeds max_mass "  # type: ignore
+                    f"{box.max_mass} kg of '{box.id}'")
+
+    orders = sorted(by_id[i].order for i in placed)
+    if orders != list(range(len(placed))):
+        rep.add("order", (), f"placement orders are not 0..{len(placed) - 1}: {orders}")
+    for ai, a in enumerate(placed):
+        for b in placed[ai + 1:]:
+            sx, sy, _ = seps(a, b)
+            if sx < -tol and sy < -tol:
+                lo, hi = (a, b) if by_id[a].position[2] < by_id[b].position[2] else (b, a)
+                if by_id[lo].order > by_id[hi].order:
+                    rep.add("order", (lo, hi), f"item '{hi}' is placed before '{lo}' below it")
+    return rep
+
+
+def check(scene: Scene, plan: Plan) -> Plan:
+    """Validate and return the plan marked ``validated``; raise PlanInvalidError otherwise."""
+    rep = validate(scene, plan)
+    if not rep.ok:
+        raise PlanInvalidError(f"plan from '{plan.solver}' is invalid: {rep.summary()}",
+                               rep.violations)
+    return plan.model_copy(update={"validated": True})
+
