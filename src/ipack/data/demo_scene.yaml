@@ -36,3 +36,4 @@ constraints:
     - {a: spinach, b: bread, reason: "condensation from the frozen pack makes bread soggy"}
 settings:
   time_limit: 10
+  orientation: stable

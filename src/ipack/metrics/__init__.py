@@ -1,0 +1,5 @@
+"""Evaluation metrics of plans."""
+
+from ipack.metrics.density import density
+
+__all__ = ["density"]

@@ -1,0 +1,3 @@
+from ipack.cli.app import main
+
+main()
