@@ -1,0 +1,117 @@
+"""The command line as a user runs it (subprocesses, real files)."""
+
+import json
+
+import pytest
+
+from ipack import load_plan, load_scene, validate
+from tests.conftest import run_cli
+
+
+def test_demo_offline_writes_plan_and_png(tmp_path):
+    r = run_cli("demo", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "optimal" in r.stdout and "eggs" in r.stdout
+    plan = load_plan(tmp_path / "PLAN.json")
+    assert plan.validated and len(plan.placements) == 9
+    png = (tmp_path / "PLAN.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+
+
+def test_plan_validate_roundtrip(tmp_path, demo):
+    scene = tmp_path / "scene.json"
+    scene.write_text(demo.model_dump_json())
+    out = tmp_path / "plan.json"
+    r = run_cli("plan", str(scene), "-o", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["status"] in ("optimal", "feasible") and data["validated"]
+    assert validate(load_scene(scene), load_plan(out)).ok
+    r = run_cli("validate", str(scene), str(out))
+    assert r.returncode == 0 and "valid" in r.stdout
+
+
+def test_validate_rejects_tampered_plan(tmp_path, demo):
+    scene = tmp_path / "scene.json"
+    scene.write_text(demo.model_dump_json())
+    out = tmp_path / "plan.json"
+    assert run_cli("plan", str(scene), "-o", str(out)).returncode == 0
+    data = json.loads(out.read_text())
+    data["placements"][1]["position"] = data["placements"][0]["position"]
+    data["placements"][1]["center"] = [a + b / 2 for a, b in zip(data["placements"][1]["position"],
+                                                                  data["placements"][1]["dims"])]
+    out.write_text(json.dumps(data))
+    r = run_cli("validate", str(scene), str(out), "--json")
+    assert r.returncode == 1
+    kinds = {v["kind"] for v in json.loads(r.stdout)["violations"]}
+    assert "overlap" in kinds
+
+
+def test_minbox_json(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("items:\n" + "".join(f"  - {{id: c{i}, dims: [0.1, 0.1, 0.1]}}\n"
+                                          for i in range(4))
+                     + "containers:\n  - {id: c, dims: [1, 1, 1]}\n")
+    out = tmp_path / "p.json"
+    r = run_cli("minbox", str(scene), "--shape", "cube", "--json", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["dims"][0] == pytest.approx(0.2, abs=0.0021)
+    assert data["solver_calls"] >= 2 and load_plan(out).validated
+
+
+def test_schema_is_json_schema():
+    r = run_cli("schema")
+    assert r.returncode == 0
+    assert "items" in json.loads(r.stdout)["properties"]
+    assert "placements" in json.loads(run_cli("schema", "plan").stdout)["properties"]
+
+
+BAD = {
+    "neg.yaml": ("items:\n  - {id: eggs, dims: [0.1, -0.1, 0.1]}\ncontainers:\n"
+                 "  - {id: c, dims: [1, 1, 1]}\n", "item 'eggs' field 'dims'"),
+    "nan.json": ('{"items": [{"id": "a", "dims": [NaN, 0.1, 0.1]}], '
+                 '"containers": [{"id": "c", "dims": [1, 1, 1]}]}', "item 'a' field 'dims'"),
+    "dup.yaml": ("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
+                 "containers:\n  - {id: c, dims: [1, 1, 1]}\n", "duplicate item id 'a'"),
+    "ref.yaml": ("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\ncontainers:\n"
+                 "  - {id: c, dims: [1, 1, 1]}\nconstraints:\n  no_stack_on:\n"
+                 "    - {bottom: a, top: ghost}\n", "unknown item id 'ghost'"),
+    "fit.yaml": ("items:\n  - {id: pole, dims: [2, 0.1, 0.1]}\ncontainers:\n"
+                 "  - {id: c, dims: [1, 1, 1]}\n", "item 'pole' with dims [2.0, 0.1, 0.1]"),
+    "syntax.json": ('{"items": [\n  {"id": "a",\n}', "syntax.json:3"),
+    "syntax.yaml": ("items: [\n  {id: a\ncontainers: x\n", "syntax.yaml:"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_bad_input_is_one_line_exit_2(tmp_path, name):
+    text, expect = BAD[name]
+    p = tmp_path / name
+    p.write_text(text)
+    r = run_cli("plan", str(p))
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr and "Traceback" not in r.stdout
+    assert expect in " ".join(r.stderr.split()), r.stderr
+    assert len(r.stderr.strip().splitlines()) <= 3
+
+
+def test_infeasible_scene_lists_conflict(tmp_path):
+    p = tmp_path / "cycle.yaml"
+    p.write_text(
+        "items:\n" + "".join(f"  - {{id: {k}, dims: [0.15, 0.15, 0.05], upright: true}}\n"
+                             for k in "abc")
+        + "containers:\n  - {id: box, dims: [0.2, 0.2, 0.2]}\n"
+        + "constraints:\n  no_stack_on:\n    - {bottom: a, top: b}\n    - {bottom: b, top: c}\n"
+        + "    - {bottom: c, top: a}\n")
+    r = run_cli("plan", str(p), "--json")
+    assert r.returncode == 1
+    data = json.loads(r.stdout)
+    assert data["status"] == "infeasible" and len(data["conflict"]) == 3
+
+
+def test_unknown_solver_exit_2(tmp_path, demo):
+    p = tmp_path / "s.json"
+    p.write_text(demo.model_dump_json())
+    r = run_cli("plan", str(p), "--solver", "nope")
+    assert r.returncode == 2 and "unknown solver 'nope'" in r.stderr

@@ -1,0 +1,167 @@
+"""Every installed backend on the same canned scenes, each plan checked twice."""
+
+import pytest
+
+from ipack import Container, Item, ItemFitError, NoContact, NoStackOn, Scene, SceneError, Status
+from ipack import plan as solve
+from ipack.model import Constraints
+from ipack.solve import get_backend
+from ipack.errors import SolverError
+
+from tests.conftest import ALL, EXACT, cubes, independent_check
+
+
+def _ok(scene, p):
+    assert p.validated
+    assert independent_check(scene, p) == []
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_eight_cubes_fill_a_box(solver):
+    sc = cubes(8, 0.1, (0.2, 0.2, 0.2))
+    p = solve(sc, solver=solver, time_limit=5)
+    assert p.status.has_solution
+    _ok(sc, p)
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_optimal_sum_z(solver):
+    sc = cubes(2, 0.1, (0.2, 0.1, 0.2))
+    p = solve(sc, solver=solver)
+    assert p.status is Status.OPTIMAL and p.objective.sum_z == pytest.approx(0)
+    _ok(sc, p)
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_infeasible_without_constraints(solver):
+    items = [Item(id=f"t{i}", dims=(0.15, 0.15, 0.11), upright=True) for i in range(2)]
+    sc = Scene(items=items, containers=[Container(id="box", dims=(0.2, 0.2, 0.2))])
+    p = solve(sc, solver=solver)
+    assert p.status is Status.INFEASIBLE and not p.placements and p.validated
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_cycle_of_no_stack_is_infeasible_and_explained(solver):
+    items = [Item(id=k, dims=(0.15, 0.15, 0.05), upright=True) for k in "abcd"]
+    cyc = (NoStackOn(bottom="a", top="b", reason="r1"), NoStackOn(bottom="b", top="c"),
+           NoStackOn(bottom="c", top="a"))
+    extra = (NoStackOn(bottom="d", top="a"),)  # not needed for the conflict
+    box = Container(id="box", dims=(0.2, 0.2, 0.2))
+    sc = Scene(items=items, containers=[box], constraints=Constraints(no_stack_on=cyc + extra))
+    p = solve(sc, solver=solver)
+    assert p.status is Status.INFEASIBLE
+    assert len(p.conflict) == 3 and all(c.describe() in p.conflict for c in cyc)
+    free = sc.with_constraints(Constraints(no_stack_on=extra))
+    q = solve(free, solver=solver)
+    assert q.status.has_solution
+    _ok(free, q)
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_no_stack_on_respected(solver):
+    items = [Item(id="eggs", dims=(0.15, 0.15, 0.05), upright=True),
+             Item(id="can", dims=(0.15, 0.15, 0.05), upright=True)]
+    box = Container(id="box", dims=(0.16, 0.16, 0.2))
+    sc = Scene(items=items, containers=[box],
+               constraints=Constraints(no_stack_on=(NoStackOn(bottom="eggs", top="can"),)))
+    p = solve(sc, solver=solver)
+    assert p.status.has_solution
+    assert p.placement("can").position[2] == 0 and p.placement("eggs").position[2] > 0
+    _ok(sc, p)
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_no_contact_gap(solver):
+    gap = Constraints(no_contact=(NoContact(a="c0", b="c1", gap=0.01),))
+    tight = cubes(2, 0.1, (0.205, 0.1, 0.1)).with_constraints(gap)
+    assert solve(tight, solver=solver).status is Status.INFEASIBLE
+    roomy = cubes(2, 0.1, (0.21, 0.1, 0.1)).with_constraints(gap)
+    p = solve(roomy, solver=solver)
+    assert p.status.has_solution
+    _ok(roomy, p)
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_padding(solver):
+    assert solve(cubes(2, 0.1, (0.2, 0.1, 0.1)), solver=solver).status.has_solution
+    padded = cubes(2, 0.1, (0.2, 0.11, 0.1), padding=0.005)
+    assert solve(padded, solver=solver).status is Status.INFEASIBLE
+    ok = cubes(2, 0.1, (0.22, 0.11, 0.1), padding=0.005)
+    p = solve(ok, solver=solver)
+    assert p.status.has_solution
+    _ok(ok, p)
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_smallest_feasible_container_chosen(solver):
+    sc = cubes(4, 0.1, (0.2, 0.2, 0.1)).with_containers([
+        Container(id="huge", dims=(1, 1, 1)),
+        Container(id="tiny", dims=(0.15, 0.15, 0.15)),
+        Container(id="fit", dims=(0.2, 0.2, 0.1)),
+        Container(id="roomy", dims=(0.3, 0.3, 0.3)),
+    ])
+    p = solve(sc, solver=solver)
+    assert p.container_id == "fit"
+    _ok(sc, p)
+    if solver != "greedy":
+        assert p.status is Status.OPTIMAL
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_explicit_cost_beats_volume(solver):
+    sc = cubes(2, 0.1, (1, 1, 1)).with_containers([
+        Container(id="small", dims=(0.2, 0.1, 0.1), cost=5.0),
+        Container(id="big-cheap", dims=(0.4, 0.4, 0.4), cost=1.0),
+    ])
+    assert solve(sc, solver=solver).container_id == "big-cheap"
+
+
+def test_mass_limit_filters_containers():
+    sc = cubes(2, 0.1, (1, 1, 1)).with_containers([
+        Container(id="weak", dims=(0.3, 0.3, 0.3), max_mass=0.15),
+        Container(id="strong", dims=(0.4, 0.4, 0.4), max_mass=5),
+    ])
+    assert solve(sc).container_id == "strong"
+
+
+def test_item_that_fits_nowhere_is_named():
+    sc = Scene(items=[Item(id="pole", dims=(2.0, 0.05, 0.05))],
+               containers=[Container(id="box", dims=(0.5, 0.5, 0.5))])
+    with pytest.raises(ItemFitError, match="item 'pole' with dims"):
+        solve(sc)
+
+
+def test_max_mass_needs_masses():
+    sc = Scene(items=[Item(id="a", dims=(0.1, 0.1, 0.1))],
+               containers=[Container(id="box", dims=(0.5, 0.5, 0.5), max_mass=1)])
+    with pytest.raises(SceneError, match="no mass"):
+        solve(sc)
+
+
+def test_unknown_solver_is_a_clear_error():
+    with pytest.raises(SolverError, match="unknown solver 'gurobi'"):
+        get_backend("gurobi")
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_time_limit_returns_validated_incumbent(solver):
+    import random
+
+    rng = random.Random(3)
+    items = [Item(id=f"i{k}", dims=tuple(rng.choice([0.05, 0.07, 0.09, 0.11]) for _ in range(3)))
+             for k in range(14)]
+    sc = Scene(items=items, containers=[Container(id="box", dims=(0.3, 0.25, 0.2))])
+    p = solve(sc, solver=solver, time_limit=1.0)
+    assert p.status in (Status.OPTIMAL, Status.FEASIBLE, Status.UNKNOWN, Status.INFEASIBLE)
+    assert p.timings.total_s < 15
+    if p.status.has_solution:
+        _ok(sc, p)
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_demo_scene(solver, demo):
+    p = solve(demo, solver=solver, time_limit=5)
+    assert p.status.has_solution and p.container_id == "small"
+    if solver == "cpsat":
+        assert p.status is Status.OPTIMAL
+    _ok(demo, p)

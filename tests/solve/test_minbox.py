@@ -1,0 +1,63 @@
+import pytest
+
+from ipack import Item, Scene, Container, Status
+from ipack.solve.minbox import BoxShape, Protocol, lower_bound, minbox, _Family
+
+from tests.conftest import EXACT, cubes, independent_check
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_cube_search_finds_the_tight_cube(solver):
+    n = 8 if solver == "cpsat" else 2  # the MILP needs a minute for eight cubes
+    sc = cubes(n, 0.1, (1, 1, 1), time_limit=10)
+    res = minbox(sc, solver=solver, shape="cube")
+    assert res.dims is not None and res.plan is not None and res.plan.validated
+    assert 0.2 <= res.dims[0] <= 0.2 + 0.002 + 1e-9
+    assert res.density == pytest.approx(n * 0.001 / res.dims[0] ** 3)
+    assert res.infeasible_below is not None and res.infeasible_below[0] < 0.2
+    assert res.gap is not None and 0 <= res.gap < (0.04 if n == 8 else 3.1)
+    boxed = sc.with_containers([Container(id="minbox", dims=res.dims)])
+    assert independent_check(boxed, res.plan) == []
+
+
+def test_lower_bound_is_sound_and_tight_for_cubes():
+    sc = cubes(8, 0.1, (1, 1, 1))
+    fam = _Family(sc, BoxShape.CUBE, None)
+    assert lower_bound(sc, fam) == pytest.approx(0.2, rel=1e-6)
+    long = Scene(items=[Item(id="p", dims=(0.4, 0.01, 0.01))],
+                 containers=[Container(id="c", dims=(1, 1, 1))])
+    assert lower_bound(long, _Family(long, BoxShape.CUBE, None)) == pytest.approx(0.4, rel=1e-6)
+
+
+def test_paper_shape_floors_the_first_side():
+    sc = cubes(2, 0.1, (1, 1, 1), padding=0.005)
+    fam = _Family(sc, BoxShape.PAPER, None)
+    assert fam.dims(0.01)[0] == pytest.approx(0.1 + 0.005 + 0.01)
+    res = minbox(sc, shape="paper", protocol="paper")
+    assert res.dims is not None and res.dims[0] >= 0.115 - 1e-12
+    assert res.calls[0].dims == (0.5, 0.5, 0.5)  # the paper starts from a 0.5 m cube
+
+
+def test_paper_protocol_stops_early_on_density():
+    sc = cubes(8, 0.1, (1, 1, 1))
+    paper = minbox(sc, shape="cube", protocol="paper")
+    full = minbox(sc, shape="cube", protocol="ipack")
+    assert paper.density is not None and full.density is not None
+    assert full.density >= paper.density - 1e-9
+    # halving from 0.5 then bisection: the first calls follow the published schedule
+    assert [c.dims[0] for c in paper.calls[:3]] == [0.5, 0.25, 0.125]
+
+
+def test_proportional_keeps_aspect():
+    sc = cubes(4, 0.1, (0.4, 0.2, 0.2))  # 4 in a row: (a, a/2, a/2) needs a = 0.4
+    res = minbox(sc, shape="proportional")
+    assert res.dims is not None
+    assert res.dims[0] / res.dims[1] == pytest.approx(2.0)
+    assert res.dims[0] == pytest.approx(0.4, abs=0.0025)
+
+
+def test_every_call_recorded():
+    res = minbox(cubes(3, 0.1, (1, 1, 1)), shape="cube")
+    assert res.solver_calls == sum(c.solved for c in res.calls)
+    assert all(c.status in tuple(Status) for c in res.calls)
+    assert res.total_s >= sum(c.seconds for c in res.calls) - 1e-6

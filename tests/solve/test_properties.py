@@ -1,0 +1,68 @@
+"""Property tests: random and adversarial scenes, every backend validated, exact ones agree."""
+
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from ipack import Container, Item, NoContact, NoStackOn, Scene, Status
+from ipack import plan as solve
+from ipack.model import Constraints
+
+from tests.conftest import ALL, EXACT, independent_check
+
+mm = st.integers(min_value=20, max_value=160).map(lambda v: v / 1000)
+
+
+@st.composite
+def scenes(draw):
+    n = draw(st.integers(2, 6))
+    items = []
+    for i in range(n):
+        dims = (draw(mm), draw(mm), draw(mm))
+        up = draw(st.booleans())
+        items.append(Item(id=f"i{i}", dims=dims, upright=up, mass=0.2))
+    big = max(max(it.dims) for it in items) + 0.01  # every item fits alone (with padding)
+    side = st.integers(0, 1000).map(lambda v: round(big * (1 + 0.6 * v / 1000), 3))
+    boxes = [Container(id=f"b{k}", dims=(draw(side), draw(side), draw(side)))
+             for k in range(draw(st.integers(1, 2)))]
+    ids = [it.id for it in items]
+    pairs = st.tuples(st.sampled_from(ids), st.sampled_from(ids)).filter(lambda p: p[0] != p[1])
+    stack = draw(st.lists(pairs, max_size=4, unique=True))
+    contact = draw(st.lists(pairs, max_size=2, unique=True))
+    cons = Constraints(
+        no_stack_on=tuple(NoStackOn(bottom=a, top=b) for a, b in stack),
+        no_contact=tuple(NoContact(a=a, b=b, gap=draw(st.sampled_from([0.0, 0.01])))
+                         for a, b in contact),
+    )
+    sc = Scene(items=items, containers=boxes, constraints=cons)
+    return sc.with_settings(
+        padding=draw(st.sampled_from([0.0, 0.005])),
+        orientation=draw(st.sampled_from(["any", "stable"])),
+        support=draw(st.booleans()),
+        time_limit=20,
+    )
+
+
+def _plans(sc):
+    return {s: solve(sc, solver=s) for s in ALL}
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scenes())
+def test_backends_validate_and_agree(sc):
+    plans = _plans(sc)
+    event(f"cpsat: {plans['cpsat'].status.value}")
+    for name, p in plans.items():
+        assert p.validated, name
+        assert independent_check(sc, p) == [], name
+    finished = {s: plans[s] for s in EXACT
+                if plans[s].status in (Status.OPTIMAL, Status.INFEASIBLE)}
+    if len(finished) == 2:
+        a, b = finished.values()
+        assert a.status == b.status
+        if a.status is Status.OPTIMAL:
+            assert a.objective.container_cost == pytest.approx(b.objective.container_cost)
+            assert a.objective.sum_z == pytest.approx(b.objective.sum_z, abs=1e-6)
+    if plans.get("greedy") and plans["greedy"].status.has_solution:
+        for s in EXACT:
+            assert plans[s].status is not Status.INFEASIBLE
