@@ -10,7 +10,8 @@ from ipack.model import Constraints
 
 from tests.conftest import ALL, EXACT, independent_check
 
-mm = st.integers(min_value=20, max_value=160).map(lambda v: v / 1000)
+# 0.1 mm resolution: exercises the conservative rounding onto the 1 mm grid
+mm = st.integers(min_value=200, max_value=1600).map(lambda v: v / 10000)
 
 
 @st.composite

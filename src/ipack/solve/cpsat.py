@@ -38,19 +38,22 @@ class _Builder:
         p, p2 = prob.pad, 2 * prob.pad
         self.trivially_infeasible = False
         self.assumption: dict[ConstraintKey, Any] = {}
-        self.x, self.y, self.z, self.d, self.obool = [], [], [], [], []
+        self.x, self.y, self.z, self.d, self.dd, self.obool = [], [], [], [], [], []
         for i, it in enumerate(prob.items):
             ors = [(k, d) for k, d in it.orients if d[0] + p2 <= L and d[1] + p2 <= W and d[2] <= H]
             if not ors:
                 self.trivially_infeasible = True
                 return
+            downs = [it.down_of(k) for k, _ in ors]
             if len(ors) == 1:
                 bools = [(ors[0][0], None)]
                 dims = tuple(ors[0][1])
+                down = tuple(downs[0])
             else:
                 bools = [(k, m.NewBoolVar(f"o{i}_{k}")) for k, _ in ors]
                 m.AddExactlyOne(b for _, b in bools)
                 dims = tuple(sum(b * d[a] for (_, b), (_, d) in zip(bools, ors)) for a in range(3))
+                down = tuple(sum(b * dn[a] for (_, b), dn in zip(bools, downs)) for a in range(3))
             self.obool.append((bools, ors))
             lo = [min(d[a] for _, d in ors) for a in range(3)]
             x = m.NewIntVar(p, L - p - lo[0], f"x{i}")
@@ -64,6 +67,7 @@ class _Builder:
             self.y.append(y)
             self.z.append(z)
             self.d.append(dims)
+            self.dd.append(down)
         self.rel: dict[tuple[int, int], list[Any]] = {}
         stack_idx = {pair: k for k, pair in enumerate(prob.no_stack)}
         contact = {}
@@ -120,7 +124,7 @@ class _Builder:
         return lits
 
     def _support(self, stack_idx: dict, contact: dict) -> None:
-        m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
+        m, x, y, z, d, dd = self.m, self.x, self.y, self.z, self.d, self.dd
         n = self.prob.n
         self.floor, self.sup = [], {}
         for i in range(n):
@@ -136,10 +140,11 @@ class _Builder:
                     continue
                 s = m.NewBoolVar(f"sup{i}_{j}")
                 m.Add(z[i] == z[j] + d[j][2]).OnlyEnforceIf(s)
-                m.Add(2 * x[i] + d[i][0] >= 2 * x[j]).OnlyEnforceIf(s)
-                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * d[j][0]).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + d[i][1] >= 2 * y[j]).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * d[j][1]).OnlyEnforceIf(s)
+                # the real centre of i lies over the real footprint of j (conservative rounding)
+                m.Add(2 * x[i] + dd[i][0] >= 2 * x[j]).OnlyEnforceIf(s)
+                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * dd[j][0]).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + dd[i][1] >= 2 * y[j]).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * dd[j][1]).OnlyEnforceIf(s)
                 below = self.rel[(i, j)][5] if i < j else self.rel[(j, i)][4]  # j below i
                 m.AddImplication(s, below)
                 self.sup[(i, j)] = s
@@ -170,8 +175,9 @@ class _Builder:
         pos = {}
         for i, (bools, ors) in enumerate(self.obool):
             k, (xi, yi, zi) = sol.layout[i]
-            dims = dict(ors)[k] if k in dict(ors) else ors[0][1]
-            pos[i] = (int(xi), int(yi), int(zi), dims)
+            if k not in dict(ors):
+                return  # the hint uses an orientation this box excludes: no hint
+            pos[i] = (int(xi), int(yi), int(zi), dict(ors)[k], self.prob.items[i].down_of(k))
             m.AddHint(self.x[i], int(xi))
             m.AddHint(self.y[i], int(yi))
             m.AddHint(self.z[i], int(zi))
@@ -180,8 +186,8 @@ class _Builder:
                     m.AddHint(b, int(kk == k))
         p2 = 2 * self.prob.pad
         for (i, j), lits in self.rel.items():
-            xi, yi, zi, di = pos[i]
-            xj, yj, zj, dj = pos[j]
+            xi, yi, zi, di, _ = pos[i]
+            xj, yj, zj, dj, _ = pos[j]
             vals = (xi + di[0] + p2 <= xj, xj + dj[0] + p2 <= xi, yi + di[1] + p2 <= yj,
                     yj + dj[1] + p2 <= yi, zi + di[2] <= zj, zj + dj[2] <= zi)
             for lit, v in zip(lits, vals):
@@ -190,10 +196,10 @@ class _Builder:
             for i, fl in enumerate(self.floor):
                 m.AddHint(fl, int(pos[i][2] == 0))
             for (i, j), s in self.sup.items():
-                xi, yi, zi, di = pos[i]
-                xj, yj, zj, dj = pos[j]
-                v = (zi == zj + dj[2] and 2 * xj <= 2 * xi + di[0] <= 2 * (xj + dj[0])
-                     and 2 * yj <= 2 * yi + di[1] <= 2 * (yj + dj[1]))
+                xi, yi, zi, di, ni = pos[i]
+                xj, yj, zj, dj, nj = pos[j]
+                v = (zi == zj + dj[2] and 2 * xj <= 2 * xi + ni[0] and 2 * xi + di[0] <= 2 * (xj + nj[0])
+                     and 2 * yj <= 2 * yi + ni[1] and 2 * yi + di[1] <= 2 * (yj + nj[1]))
                 m.AddHint(s, int(v))
 
     def solution(self, solver: Any) -> Solution:

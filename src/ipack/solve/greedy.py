@@ -22,6 +22,7 @@ class _Packer:
         self.L, self.W, self.H = box.dims
         self.pad = prob.pad
         self.stack = set(prob.no_stack)
+        self.down = [dict(zip((d for _, d in it.orients), it.down)) for it in prob.items]
         self.gap: dict[tuple[int, int], int] = {}
         for a, b, g in prob.no_contact:
             self.gap[(a, b)] = max(self.gap.get((a, b), 0), g)
@@ -47,10 +48,20 @@ class _Packer:
                     return False
                 if (i, k) in self.stack and zk >= z + dz:
                     return False
-                if (not supported and z == zk + dzk and 2 * xk <= 2 * x + dx <= 2 * (xk + dxk)
-                        and 2 * yk <= 2 * y + dy <= 2 * (yk + dyk)):
+                if not supported and z == zk + dzk and self.holds(i, k, x, y, d, xk, yk,
+                                                                  (dxk, dyk, dzk)):
                     supported = True
         return supported
+
+    def holds(self, i: int, k: int, x: int, y: int, d: tuple[int, int, int], xk: int, yk: int,
+              dk: tuple[int, int, int]) -> bool:
+        """Whether item k at (xk, yk) holds the real centre of item i: the centre lies between
+        the rounded-down and rounded-up half extents, the real footprint of k beyond its
+        rounded-down extent."""
+        lo = self.down[i][d]
+        hi = self.down[k][dk]
+        return (2 * xk <= 2 * x + lo[0] and 2 * x + d[0] <= 2 * (xk + hi[0])
+                and 2 * yk <= 2 * y + lo[1] and 2 * y + d[1] <= 2 * (yk + hi[1]))
 
     def pack(self, order: Sequence[int]) -> Layout | None:
         placed: list[_Placed] = []

@@ -38,6 +38,16 @@ class GridItem:
     orients: tuple[Orient, ...]
     mass: float | None
     volume: int  # grid units^3 of the rounded box
+    #: dims rounded *down*, aligned with ``orients``: support checks use them so that the real
+    #: centre of an item provably lies over the real footprint of the item below it
+    down: tuple[tuple[int, int, int], ...] = ()
+
+    def down_of(self, k: int) -> tuple[int, int, int]:
+        """Rounded-down placed dims of orientation ``k``."""
+        for (kk, _), d in zip(self.orients, self.down):
+            if kk == k:
+                return d
+        raise KeyError(k)
 
 
 @dataclass(frozen=True)
@@ -118,8 +128,10 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
                 raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
             seen.setdefault(d, k)  # type: ignore[arg-type]
         orients = tuple((k, d) for d, k in seen.items())
+        down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k))
+                     for k, _ in orients)
         vol = min(d[0] * d[1] * d[2] for _, d in orients)
-        items.append(GridItem(it.id, orients, it.mass, vol))  # type: ignore[arg-type]
+        items.append(GridItem(it.id, orients, it.mass, vol, down))  # type: ignore[arg-type]
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(

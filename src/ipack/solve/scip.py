@@ -51,7 +51,7 @@ class ScipBackend(SolverBackend):
         Lm, Wm, Hm = (max(b.dims[a] for b in boxes) for a in range(3))
         u = {b.id: m.addVar(vtype="B", name=f"u_{b.id}") for b in boxes}
         m.addCons(quicksum(u.values()) == 1)
-        x, y, z, d, obin = [], [], [], [], []
+        x, y, z, d, dn, obin = [], [], [], [], [], []
         for i, it in enumerate(prob.items):
             ors = [(k, dd) for k, dd in it.orients
                    if any(dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1]
@@ -59,6 +59,7 @@ class ScipBackend(SolverBackend):
             ob = [(k, m.addVar(vtype="B", name=f"o{i}_{k}")) for k, _ in ors]
             m.addCons(quicksum(v for _, v in ob) == 1)
             dims = [quicksum(v * dd[a] for (_, v), (_, dd) in zip(ob, ors)) for a in range(3)]
+            down = [quicksum(v * it.down_of(k)[a] for k, v in ob) for a in range(3)]
             xi = m.addVar(lb=p, ub=Lm, name=f"x{i}")
             yi = m.addVar(lb=p, ub=Wm, name=f"y{i}")
             zi = m.addVar(lb=0, ub=Hm, name=f"z{i}")
@@ -70,6 +71,7 @@ class ScipBackend(SolverBackend):
             y.append(yi)
             z.append(zi)
             d.append(dims)
+            dn.append(down)
             obin.append((ob, ors))
         stack = set(prob.no_stack)
         contact: dict[tuple[int, int], list[int]] = {}
@@ -112,10 +114,11 @@ class ScipBackend(SolverBackend):
                     big = 2 * (Lm + Wm + Hm)
                     m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
                     m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
-                    m.addCons(2 * x[j] - 2 * x[i] - d[i][0] <= big * (1 - s))
-                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * d[j][0] <= big * (1 - s))
-                    m.addCons(2 * y[j] - 2 * y[i] - d[i][1] <= big * (1 - s))
-                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * d[j][1] <= big * (1 - s))
+                    # real centre of i over the real footprint of j (conservative rounding)
+                    m.addCons(2 * x[j] - 2 * x[i] - dn[i][0] <= big * (1 - s))
+                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] <= big * (1 - s))
+                    m.addCons(2 * y[j] - 2 * y[i] - dn[i][1] <= big * (1 - s))
+                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] <= big * (1 - s))
                     lits.append(s)
                 m.addCons(quicksum(lits) >= 1)
         weight = n * Hm + 1
