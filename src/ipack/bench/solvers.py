@@ -22,10 +22,12 @@ def _median(xs: list[float]) -> float | None:
 
 def run_solver_bench(n: int = 5, seed: int = 0, solvers: list[str] | None = None,
                      time_limit: float = 30.0, protocol: str = "paper", shape: str = "paper",
-                     csv_path: Path | None = None, progress: bool = True) -> dict[str, Any]:
+                     csv_path: Path | None = None, progress: bool = True,
+                     threads: int = 0) -> dict[str, Any]:
     """Run min-box on ``n`` seeded scenes with each solver; return trials and summaries."""
     solvers = solvers or ["cpsat", "scip"]
-    scenes = [s.with_settings(time_limit=time_limit) for s in grocery_scenes(n, seed)]
+    scenes = [s.with_settings(time_limit=time_limit, threads=threads)
+              for s in grocery_scenes(n, seed)]
     trials: list[dict[str, Any]] = []
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("min-box", total=len(scenes) * len(solvers))
@@ -65,7 +67,7 @@ def run_solver_bench(n: int = 5, seed: int = 0, solvers: list[str] | None = None
             w.writeheader()
             w.writerows(trials)
     return {"config": {"n": n, "seed": seed, "time_limit": time_limit, "protocol": protocol,
-                       "shape": shape, "solvers": solvers},
+                       "shape": shape, "solvers": solvers, "threads": threads},
             "trials": trials, "summary": summary, "ratios": ratios,
             "median_time_ratio": _median([r["scip_over_cpsat_time"] for r in ratios])}
 
@@ -77,8 +79,10 @@ def _f(v: float | None, fmt: str) -> str:
 def print_report(console: Console, report: dict[str, Any]) -> None:
     """Tables: per-solver medians and the pairwise time ratio."""
     cfg = report["config"]
+    threads = cfg["threads"] or "all"
     t = Table(title=f"bench solvers: {cfg['n']} scenes, seed {cfg['seed']}, protocol "
-              f"{cfg['protocol']}, {cfg['time_limit']} s per call", title_justify="left")
+              f"{cfg['protocol']}, {cfg['time_limit']} s per call, cpsat threads {threads} "
+              "(scip is single-threaded)", title_justify="left")
     for col in ("solver", "median density", "median gap to LB", "median total [s]",
                 "median per call [s]", "timed-out calls", "all validated"):
         t.add_column(col)

@@ -207,6 +207,7 @@ def bench_solvers(
     solvers_: str = typer.Option("cpsat,scip", "--solvers", help="Comma-separated backends."),
     time_limit: float = typer.Option(30.0, "--time-limit", help="Seconds per solve."),
     protocol: str = typer.Option("paper"),
+    threads: int = typer.Option(0, help="CP-SAT workers (0 = all cores, at most 8)."),
     csv_path: Optional[Path] = typer.Option(None, "--csv", help="Write every trial here."),
     as_json: bool = JsonOpt,
 ) -> None:
@@ -215,7 +216,7 @@ def bench_solvers(
 
     report = run_solver_bench(n=n, seed=seed, solvers=solvers_.split(","),
                               time_limit=time_limit, protocol=protocol, csv_path=csv_path,
-                              progress=not as_json)
+                              progress=not as_json, threads=threads)
     if as_json:
         _emit_json(report)
     else:
