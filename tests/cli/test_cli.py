@@ -115,3 +115,40 @@ def test_unknown_solver_exit_2(tmp_path, demo):
     p.write_text(demo.model_dump_json())
     r = run_cli("plan", str(p), "--solver", "nope")
     assert r.returncode == 2 and "unknown solver 'nope'" in r.stderr
+
+
+def test_constraints_command_explains(tmp_path, demo):
+    p = tmp_path / "s.json"
+    p.write_text(demo.model_dump_json())
+    r = run_cli("constraints", str(p))
+    assert r.returncode == 0
+    assert "egg_carton" in r.stdout and "heavy_on_fragile" in r.stdout
+    data = json.loads(run_cli("constraints", str(p), "--json").stdout)
+    assert data["constraints"]["no_stack_on"] and data["matches"]["eggs"]["class_id"] == "egg_carton"
+
+
+def test_demo_derives_constraints_with_reasons(tmp_path):
+    r = run_cli("demo", "--out", str(tmp_path))
+    assert r.returncode == 0
+    assert "knowledge base" in r.stdout and "[knowledge]" in r.stdout
+    plan = load_plan(tmp_path / "PLAN.json")
+    assert len(plan.constraints) > 10
+    assert all(c.source == "knowledge" and c.reason for c in plan.constraints.all())
+
+
+def test_score_command(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text(
+        "items:\n"
+        "  - {id: can, name: tomato soup can, category: 005_tomato_soup_can, dims: [0.1, 0.1, 0.1]}\n"
+        "  - {id: bread, name: bread, category: 101_bread, dims: [0.1, 0.1, 0.05]}\n"
+        "containers:\n  - {id: box, dims: [0.1, 0.1, 0.16]}\n")
+    plan = tmp_path / "p.json"
+    assert run_cli("plan", str(scene), "-c", "none", "-o", str(plan)).returncode == 0
+    r = run_cli("score", str(scene), str(plan), "--json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["N_o"] == 1 and data["C"] in (0, 1)
+    # the knowledge base keeps the can off the bread, so C is 0
+    assert run_cli("plan", str(scene), "-o", str(plan)).returncode == 0
+    assert json.loads(run_cli("score", str(scene), str(plan), "--json").stdout)["C"] == 0

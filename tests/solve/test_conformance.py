@@ -165,3 +165,18 @@ def test_demo_scene(solver, demo):
     if solver == "cpsat":
         assert p.status is Status.OPTIMAL
     _ok(demo, p)
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_support_margin(solver):
+    items = [Item(id="base", dims=(0.1, 0.1, 0.05), upright=True),
+             Item(id="top", dims=(0.18, 0.1, 0.05), upright=True)]
+    box = Container(id="box", dims=(0.19, 0.1, 0.1))
+    sc = Scene(items=items, containers=[box])
+    p = solve(sc, solver=solver)
+    assert p.status.has_solution
+    _ok(sc, p)
+    strict = sc.with_settings(support_margin=0.06)  # centre must lie 6 cm inside a 10 cm base
+    q = solve(strict, solver=solver)
+    if solver != "greedy":
+        assert q.status is Status.INFEASIBLE

@@ -40,6 +40,7 @@ def scenes(draw):
         padding=draw(st.sampled_from([0.0, 0.005])),
         orientation=draw(st.sampled_from(["any", "stable"])),
         support=draw(st.booleans()),
+        support_margin=draw(st.sampled_from([0.0, 0.01])),
         time_limit=20,
     )
 

@@ -40,22 +40,99 @@ def _settings(scene: Scene, solver: str | None, time_limit: float | None) -> Sce
     return scene.with_settings(**changes) if changes else scene
 
 
+ConstraintsOpt = typer.Option(
+    "knowledge", "--constraints", "-c",
+    help="Constraint generator: none, knowledge (offline, default), or a fallback chain "
+         "'a,b'. The scene's own constraints are always kept.")
+
+
+def _with_generated(scene: Scene, spec: str, quiet: bool = False) -> Scene:
+    from ipack.semantics import apply_generator
+
+    out, derivation = apply_generator(scene, spec)
+    if not quiet:
+        for w in derivation.warnings:
+            err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
+    return out
+
+
 @app.command()
 def plan(
     scene_path: Path = typer.Argument(..., metavar="SCENE", help="Scene JSON or YAML."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write PLAN.json here."),
     png: Optional[Path] = typer.Option(None, "--png", help="Also draw the plan to a PNG."),
+    constraints: str = ConstraintsOpt,
     solver: Optional[str] = SolverOpt,
     time_limit: Optional[float] = LimitOpt,
     as_json: bool = JsonOpt,
 ) -> None:
     """Pack SCENE into the cheapest feasible candidate container."""
-    from ipack.cli.render import print_plan
     from ipack.solve import plan as solve_plan
 
-    scene = _settings(load_scene(scene_path), solver, time_limit)
+    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
+                            as_json)
     result = solve_plan(scene)
     _finish(scene, result, output, png, as_json)
+
+
+@app.command("constraints")
+def constraints_cmd(
+    scene_path: Path = typer.Argument(..., metavar="SCENE"),
+    generator: str = typer.Option("knowledge", "--constraints", "-c", help="Generator name."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Print the constraints a generator derives for SCENE, each with its reason."""
+    from ipack.semantics import get_generator
+
+    scene = load_scene(scene_path)
+    d = get_generator(generator).generate(scene)
+    if as_json:
+        _emit_json({"constraints": d.constraints.model_dump(mode="json"),
+                    "matches": {k: m.__dict__ for k, m in d.matches.items()},
+                    "upright": sorted(d.upright), "warnings": d.warnings})
+        return
+    for iid, m in d.matches.items():
+        cls = m.class_id or "UNKNOWN"
+        console.print(f"{iid:>16s}: {scene.item(iid).label!r} -> {cls} "
+                      f"({m.method}, confidence {m.confidence:.2f})", highlight=False)
+    for w in d.warnings:
+        console.print(f"[yellow]warning[/]: {w}", highlight=False)
+    console.print(f"[bold]{len(d.constraints)} constraints[/] from '{generator}':")
+    for c in d.constraints.all():
+        console.print(f"  - {c.describe()} (rule {c.rule})", highlight=False, markup=False)
+
+
+@app.command()
+def score(
+    scene_path: Path = typer.Argument(..., metavar="SCENE"),
+    plan_path: Path = typer.Argument(..., metavar="PLAN"),
+    prefs: Optional[Path] = typer.Option(None, "--prefs", help="Preference CSV (default: the "
+                                         "bundled BoxED dev table)."),
+    classes: Optional[Path] = typer.Option(None, "--classes", help="CSV item_id,class; default: "
+                                           "each item's category."),
+    theta: float = typer.Option(0.4, help="Violation threshold on P(lower <= upper)."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Packing Consistency Score C, overlaps N_o and density of PLAN."""
+    from ipack.metrics import consistency, density, load_class_mapping, load_preferences
+
+    scene, p = load_scene(scene_path), load_plan(plan_path)
+    mapping = load_class_mapping(classes) if classes else None
+    rep = consistency(scene, p, load_preferences(prefs), mapping, theta)
+    out = {"C": rep.c, "N_o": rep.n_o, "density": density(scene, p), "theta": theta,
+           "violations": [{"lower": a, "upper": b, "p": v} for a, b, v in rep.violations],
+           "unscored_pairs": [list(u) for u in rep.unscored]}
+    if as_json:
+        _emit_json(out)
+        return
+    d = out["density"]
+    console.print(f"C = {rep.c}   N_o = {rep.n_o}   density = "
+                  f"{'-' if d is None else format(d, '.3f')}   (theta {theta})")
+    for a, b, v in rep.violations:
+        console.print(f"  - '{b}' above '{a}': P = {v:.2f} < {theta}", highlight=False)
+    if rep.unscored:
+        console.print(f"[yellow]{len(rep.unscored)} stacked pair(s) not in the table[/]: "
+                      f"{rep.unscored}")
 
 
 def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
@@ -85,6 +162,7 @@ def minbox(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
     output: Optional[Path] = typer.Option(None, "-o", "--output",
                                           help="Write the plan of the smallest box here."),
+    constraints: str = ConstraintsOpt,
     shape: str = typer.Option("paper", help="paper (0.5 m cube, first side floored), cube, "
                               "or proportional (keeps the first container's proportions)."),
     protocol: str = typer.Option("ipack", help="ipack (full convergence from the lower "
@@ -103,7 +181,8 @@ def minbox(
     except ValueError as e:
         raise IpackError(f"{e}; shapes: paper, cube, proportional; protocols: ipack, paper") \
             from None
-    scene = _settings(load_scene(scene_path), solver, time_limit)
+    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
+                            as_json)
     res = search(scene, shape=shp, protocol=proto, tol=tol)
     if output and res.plan is not None:
         save_json(res.plan, output)
@@ -185,16 +264,22 @@ def demo(
     time_limit: Optional[float] = LimitOpt,
     as_json: bool = JsonOpt,
 ) -> None:
-    """Pack the embedded grocery example offline; write PLAN.json and PLAN.png."""
+    """Pack the embedded grocery example offline; write PLAN.json and PLAN.png.
+
+    The product-integrity constraints are derived from the item names by the offline
+    knowledge base; each is printed with the reason it exists."""
+    from ipack.semantics import apply_generator
     from ipack.solve import plan as solve_plan
 
-    scene = _settings(demo_scene(), solver, time_limit)
+    scene, d = apply_generator(_settings(demo_scene(), solver, time_limit), "knowledge")
     if not as_json:
         console.print(f"[bold]ipack demo[/]: {len(scene.items)} groceries, "
-                      f"{len(scene.containers)} candidate boxes, "
-                      f"{len(scene.constraints)} product-integrity constraints")
+                      f"{len(scene.containers)} candidate boxes; the offline knowledge base "
+                      f"derived {len(d.constraints)} product-integrity constraints:")
         for c in scene.constraints.all():
-            console.print(f"  - {c.describe()}")
+            console.print(f"  - {c.describe()}", highlight=False, markup=False)
+        if d.upright:
+            console.print(f"  kept upright: {', '.join(sorted(d.upright))}")
     out.mkdir(parents=True, exist_ok=True)
     result = solve_plan(scene)
     _finish(scene, result, out / "PLAN.json", out / "PLAN.png", as_json)
@@ -221,6 +306,29 @@ def bench_solvers(
         _emit_json(report)
     else:
         print_report(console, report)
+
+
+@bench_app.command("semantics")
+def bench_semantics(
+    n: int = typer.Option(10, "--n", help="Number of seeded BoxED scenes."),
+    seed: int = typer.Option(0),
+    solver: str = typer.Option("cpsat", "--solver"),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    protocol: str = typer.Option("paper"),
+    theta: float = typer.Option(0.4),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Evaluation preference CSV."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Vanilla vs knowledge-base vs oracle constraints: median density and aC."""
+    from ipack.bench.semantics import print_semantics, run_semantics_bench
+
+    report = run_semantics_bench(n=n, seed=seed, solver=solver, time_limit=time_limit,
+                                 protocol=protocol, theta=theta, prefs_path=prefs,
+                                 progress=not as_json)
+    if as_json:
+        _emit_json(report)
+    else:
+        print_semantics(console, report)
 
 
 def main() -> None:

@@ -35,7 +35,7 @@ def print_plan(console: Console, scene: Scene, plan: Plan) -> None:
     if not plan.status.has_solution:
         console.print(f"[bold red]{plan.status.value}[/]: {plan.message}")
         for c in plan.conflict:
-            console.print(f"  - {c}")
+            console.print(f"  - {c}", markup=False, highlight=False)
         return
     console.print(plan_table(scene, plan))
     d = density(scene, plan)

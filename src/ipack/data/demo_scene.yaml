@@ -1,5 +1,6 @@
 # ipack demo: a grocery checkout with two candidate boxes (SI units: metres, kilograms).
-# Until the knowledge base derives them, the product-integrity constraints are written here.
+# The product-integrity constraints are derived from the item names by `ipack demo`
+# (offline knowledge base); add your own under `constraints:` and they are kept.
 name: demo-groceries
 items:
   - {id: eggs, name: "6 eggs in a carton", dims: [0.155, 0.105, 0.070], mass: 0.40, upright: true}
@@ -12,28 +13,9 @@ items:
   - {id: milk, name: "1 L milk carton", dims: [0.070, 0.070, 0.195], mass: 1.05, upright: true}
   - {id: spinach, name: "frozen spinach 450 g", dims: [0.170, 0.120, 0.040], mass: 0.45}
 containers:
-  - {id: small, name: "small box", dims: [0.40, 0.30, 0.20]}
+  - {id: small, name: "small box", dims: [0.42, 0.32, 0.22]}
   - {id: large, name: "large box", dims: [0.50, 0.35, 0.30]}
-constraints:
-  no_stack_on:
-    - {bottom: eggs, top: water, reason: "heavy bottle would crack the eggs"}
-    - {bottom: eggs, top: milk, reason: "heavy carton would crack the eggs"}
-    - {bottom: eggs, top: beans, reason: "heavy can would crack the eggs"}
-    - {bottom: eggs, top: soup, reason: "heavy can would crack the eggs"}
-    - {bottom: bread, top: water, reason: "heavy bottle would squash the bread"}
-    - {bottom: bread, top: milk, reason: "heavy carton would squash the bread"}
-    - {bottom: bread, top: beans, reason: "can would squash the bread"}
-    - {bottom: bread, top: soup, reason: "can would squash the bread"}
-    - {bottom: bananas, top: water, reason: "heavy bottle would bruise the bananas"}
-    - {bottom: bananas, top: milk, reason: "heavy carton would bruise the bananas"}
-    - {bottom: bananas, top: beans, reason: "can would bruise the bananas"}
-    - {bottom: strawberries, top: water, reason: "berries are crushed by any weight"}
-    - {bottom: strawberries, top: milk, reason: "berries are crushed by any weight"}
-    - {bottom: strawberries, top: beans, reason: "berries are crushed by any weight"}
-    - {bottom: strawberries, top: soup, reason: "berries are crushed by any weight"}
-    - {bottom: strawberries, top: bread, reason: "berries are crushed by any weight"}
-  no_contact:
-    - {a: spinach, b: bread, reason: "condensation from the frozen pack makes bread soggy"}
 settings:
   time_limit: 10
   orientation: stable
+  support_margin: 0.02   # the centre of each item lies >= 2 cm inside what holds it

@@ -35,6 +35,11 @@ class Settings(BaseModel):
         description="Every item rests on the floor or on one item below that holds the centre "
         "of its footprint (no floating items).",
     )
+    support_margin: NonNegLength = Field(
+        0.0,
+        description="How far (metres) the centre of an item's footprint must lie inside the "
+        "footprint of the item holding it; 0 allows the centre on the edge.",
+    )
     time_limit: float = Field(30.0, gt=0, allow_inf_nan=False, description="Seconds per solve.")
     solver: str = Field("cpsat", description="Backend name: cpsat, scip or greedy.")
     grid: Length = Field(DEFAULT_GRID, description="Integer grid of the cpsat backend, metres.")

@@ -126,6 +126,7 @@ class _Builder:
     def _support(self, stack_idx: dict, contact: dict) -> None:
         m, x, y, z, d, dd = self.m, self.x, self.y, self.z, self.d, self.dd
         n = self.prob.n
+        mg = 2 * self.prob.margin
         self.floor, self.sup = [], {}
         for i in range(n):
             fl = m.NewBoolVar(f"floor{i}")
@@ -141,10 +142,10 @@ class _Builder:
                 s = m.NewBoolVar(f"sup{i}_{j}")
                 m.Add(z[i] == z[j] + d[j][2]).OnlyEnforceIf(s)
                 # the real centre of i lies over the real footprint of j (conservative rounding)
-                m.Add(2 * x[i] + dd[i][0] >= 2 * x[j]).OnlyEnforceIf(s)
-                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * dd[j][0]).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + dd[i][1] >= 2 * y[j]).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * dd[j][1]).OnlyEnforceIf(s)
+                m.Add(2 * x[i] + dd[i][0] >= 2 * x[j] + mg).OnlyEnforceIf(s)
+                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * dd[j][0] - mg).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + dd[i][1] >= 2 * y[j] + mg).OnlyEnforceIf(s)
+                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * dd[j][1] - mg).OnlyEnforceIf(s)
                 below = self.rel[(i, j)][5] if i < j else self.rel[(j, i)][4]  # j below i
                 m.AddImplication(s, below)
                 self.sup[(i, j)] = s
@@ -198,8 +199,10 @@ class _Builder:
             for (i, j), s in self.sup.items():
                 xi, yi, zi, di, ni = pos[i]
                 xj, yj, zj, dj, nj = pos[j]
-                v = (zi == zj + dj[2] and 2 * xj <= 2 * xi + ni[0] and 2 * xi + di[0] <= 2 * (xj + nj[0])
-                     and 2 * yj <= 2 * yi + ni[1] and 2 * yi + di[1] <= 2 * (yj + nj[1]))
+                mg = 2 * self.prob.margin
+                v = (zi == zj + dj[2] and 2 * xj + mg <= 2 * xi + ni[0]
+                     and 2 * xi + di[0] <= 2 * (xj + nj[0]) - mg
+                     and 2 * yj + mg <= 2 * yi + ni[1] and 2 * yi + di[1] <= 2 * (yj + nj[1]) - mg)
                 m.AddHint(s, int(v))
 
     def solution(self, solver: Any) -> Solution:

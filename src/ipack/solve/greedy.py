@@ -60,8 +60,9 @@ class _Packer:
         rounded-down extent."""
         lo = self.down[i][d]
         hi = self.down[k][dk]
-        return (2 * xk <= 2 * x + lo[0] and 2 * x + d[0] <= 2 * (xk + hi[0])
-                and 2 * yk <= 2 * y + lo[1] and 2 * y + d[1] <= 2 * (yk + hi[1]))
+        mg = 2 * self.prob.margin
+        return (2 * xk + mg <= 2 * x + lo[0] and 2 * x + d[0] <= 2 * (xk + hi[0]) - mg
+                and 2 * yk + mg <= 2 * y + lo[1] and 2 * y + d[1] <= 2 * (yk + hi[1]) - mg)
 
     def pack(self, order: Sequence[int]) -> Layout | None:
         placed: list[_Placed] = []

@@ -72,6 +72,7 @@ class Problem:
     support: bool
     no_stack: tuple[tuple[int, int], ...]  # (bottom, top)
     no_contact: tuple[tuple[int, int, int], ...]  # (a, b, gap)
+    margin: int = 0  # support margin: the centre lies this far inside the supporter
 
     @property
     def n(self) -> int:
@@ -105,7 +106,7 @@ class Problem:
     def with_constraints(self, no_stack, no_contact) -> Problem:  # type: ignore[no-untyped-def]
         """A copy with other constraint index sets (used by conflict analysis)."""
         return Problem(self.scene, self.grid, self.items, self.boxes, self.pad, self.support,
-                       tuple(no_stack), tuple(no_contact))
+                       tuple(no_stack), tuple(no_contact), self.margin)
 
 
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
@@ -153,7 +154,8 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
             for c in scene.constraints.no_contact
         )
     )
-    prob = Problem(scene, g, tuple(items), boxes, pad, s.support, no_stack, no_contact)
+    prob = Problem(scene, g, tuple(items), boxes, pad, s.support, no_stack, no_contact,
+                   to_grid_up(s.support_margin, g))
     _check_fit(prob, conts)
     return prob
 

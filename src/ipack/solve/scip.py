@@ -115,10 +115,11 @@ class ScipBackend(SolverBackend):
                     m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
                     m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
                     # real centre of i over the real footprint of j (conservative rounding)
-                    m.addCons(2 * x[j] - 2 * x[i] - dn[i][0] <= big * (1 - s))
-                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] <= big * (1 - s))
-                    m.addCons(2 * y[j] - 2 * y[i] - dn[i][1] <= big * (1 - s))
-                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] <= big * (1 - s))
+                    mg = 2 * prob.margin
+                    m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
+                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
+                    m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
+                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
                     lits.append(s)
                 m.addCons(quicksum(lits) >= 1)
         weight = n * Hm + 1

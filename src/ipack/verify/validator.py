@@ -160,10 +160,11 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
             if p.position[2] <= stol:
                 continue
             cx, cy = p.center[0], p.center[1]
+            mg = s.support_margin - tol
             held = any(
                 abs(p.position[2] - by_id[j].top) <= stol
-                and by_id[j].position[0] - tol <= cx <= by_id[j].position[0] + by_id[j].dims[0] + tol
-                and by_id[j].position[1] - tol <= cy <= by_id[j].position[1] + by_id[j].dims[1] + tol
+                and by_id[j].position[0] + mg <= cx <= by_id[j].position[0] + by_id[j].dims[0] - mg
+                and by_id[j].position[1] + mg <= cy <= by_id[j].position[1] + by_id[j].dims[1] - mg
                 for j in placed if j != i
             )
             if not held:

@@ -1,0 +1,138 @@
+"""Constraint generators behind one interface, chosen by name (``none``, ``knowledge``,
+or a fallback chain such as ``llm:openai/gpt-5,knowledge``)."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from ipack.errors import IpackError, ProviderError
+from ipack.model import Constraints, Item, Scene
+from ipack.semantics.matching import Match, Matcher, default_matcher
+from ipack.semantics.profile import Profile, profile
+from ipack.semantics.rules import derive
+
+log = logging.getLogger("ipack.semantics")
+
+
+@dataclass
+class Derivation:
+    """Generated constraints plus what the generator learnt about each item."""
+
+    constraints: Constraints
+    matches: dict[str, Match] = field(default_factory=dict)
+    upright: set[str] = field(default_factory=set)
+    warnings: list[str] = field(default_factory=list)
+    source: str = ""
+
+
+class ConstraintGenerator(Protocol):
+    """From a scene's items to product-integrity constraints."""
+
+    name: str
+
+    def generate(self, scene: Scene) -> Derivation: ...
+
+
+class NoConstraints:
+    """Vanilla packing: no generated constraints."""
+
+    name = "none"
+
+    def generate(self, scene: Scene) -> Derivation:
+        return Derivation(Constraints(), source=self.name)
+
+
+class KnowledgeGenerator:
+    """Offline generator: open-vocabulary matching into the knowledge base, then rules.
+
+    ``hardware=None`` turns hardware mode (unstable-stacking rules) on when the scene has
+    padding, as the paper's hardware setting does.
+    """
+
+    name = "knowledge"
+
+    def __init__(self, matcher: Matcher | None = None, hardware: bool | None = None):
+        self.matcher = matcher or default_matcher()
+        self.hardware = hardware
+
+    def profiles(self, items: tuple[Item, ...]) -> list[Profile]:
+        return [profile(it, self.matcher) for it in items]
+
+    def generate(self, scene: Scene) -> Derivation:
+        profs = self.profiles(scene.items)
+        hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
+        stacks, contacts = derive(profs, hardware=hardware)
+        d = Derivation(Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts)),
+                       source=self.name)
+        for p in profs:
+            d.matches[p.item.id] = p.match
+            if p.match.class_id is None:
+                msg = (f"item '{p.item.id}' ({p.label!r}) is not in the knowledge base: "
+                       "treated as moderately fragile with a poor stacking base")
+                d.warnings.append(msg)
+                log.warning(msg)
+            elif p.props.upright:
+                d.upright.add(p.item.id)
+        return d
+
+
+_FACTORIES: dict[str, Callable[[str], ConstraintGenerator]] = {
+    "none": lambda spec: NoConstraints(),
+    "knowledge": lambda spec: KnowledgeGenerator(),
+}
+
+
+def register_generator(prefix: str, factory: Callable[[str], ConstraintGenerator]) -> None:
+    """Make generators available under ``prefix`` (e.g. 'llm' for 'llm:openai/gpt-5')."""
+    _FACTORIES[prefix] = factory
+
+
+def get_generator(spec: str) -> ConstraintGenerator:
+    """A generator by name; 'a,b' is a fallback chain tried in order."""
+    parts = [p.strip() for p in spec.split(",") if p.strip()]
+    if len(parts) > 1:
+        return FallbackChain([get_generator(p) for p in parts])
+    if not parts:
+        raise IpackError("empty constraint generator name")
+    head = parts[0].split(":", 1)[0]
+    if head not in _FACTORIES:
+        raise IpackError(f"unknown constraint generator '{parts[0]}'; choose one of "
+                         f"{sorted(_FACTORIES)} (or a comma-separated fallback chain)")
+    return _FACTORIES[head](parts[0])
+
+
+class FallbackChain:
+    """Try generators in order; the first that succeeds wins."""
+
+    def __init__(self, chain: list[ConstraintGenerator]):
+        self.chain = chain
+        self.name = ",".join(g.name for g in chain)
+
+    def generate(self, scene: Scene) -> Derivation:
+        errors = []
+        for g in self.chain:
+            try:
+                return g.generate(scene)
+            except ProviderError as e:
+                errors.append(f"{g.name}: {e}")
+                log.warning("constraint generator %s failed, trying the next: %s", g.name, e)
+        raise ProviderError("every constraint generator failed: " + "; ".join(errors))
+
+
+def apply_generator(scene: Scene, spec: str | ConstraintGenerator = "knowledge"
+                    ) -> tuple[Scene, Derivation]:
+    """The scene with generated constraints merged into its own (the user's are kept) and
+    upright set on items the generator knows must stay upright (unless the scene says)."""
+    gen = get_generator(spec) if isinstance(spec, str) else spec
+    d = gen.generate(scene)
+    items = tuple(
+        it.model_copy(update={"upright": True})
+        if it.id in d.upright and it.allowed_orientations is None and not it.upright else it
+        for it in scene.items
+    )
+    out = scene.model_copy(update={"items": items,
+                                   "constraints": scene.constraints.merged(d.constraints)})
+    return out, d

@@ -1,0 +1,112 @@
+"""Rules from item properties to product-integrity constraints. Each rule is named and
+every constraint it makes carries a readable reason. Deterministic; no network."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ipack.model import NoContact, NoStackOn
+from ipack.semantics.kb import Contamination, Rigidity, Temperature
+from ipack.semantics.profile import Profile
+from ipack.typed import DEFAULT_CONTACT_GAP
+
+SOURCE = "knowledge"
+StackRule = Callable[[Profile, Profile], str | None]  # (bottom, top) -> reason or None
+ContactRule = Callable[[Profile, Profile], str | None]  # (a, b) -> reason or None
+
+
+def heavy_on_fragile(b: Profile, t: Profile) -> str | None:
+    """The top's mass exceeds the load the bottom survives (anything on berries, eggs...)."""
+    crush = b.props.crush_kg
+    if t.mass > crush:
+        if crush == 0:
+            return f"nothing may rest on {b.label}"
+        return f"{t.label} ({t.mass:.2f} kg) is heavier than {b.label} bears ({crush:g} kg)"
+    return None
+
+
+def hard_on_soft(b: Profile, t: Profile) -> str | None:
+    """A rigid item (can, glass, hard box) dents or bruises a soft one."""
+    if b.props.rigidity is Rigidity.SOFT and t.props.rigidity is Rigidity.RIGID:
+        return f"rigid {t.label} would dent or bruise soft {b.label}"
+    return None
+
+
+def poor_base(b: Profile, t: Profile) -> str | None:
+    """Round, irregular or squashy items give no stable base: an item that is heavier or
+    wider than them slides or tips off (small, light items may rest among them, as loose
+    fruit does in a bag)."""
+    if b.props.stack_base == "poor" and (t.mass > b.mass or t.footprint > b.footprint):
+        return (f"{b.label} ({b.props.shape.value}) gives no stable base for the heavier or "
+                f"wider {t.label}")
+    return None
+
+
+def round_on_round(b: Profile, t: Profile) -> str | None:
+    """Hardware mode: cylinders and spheres do not stack stably on each other."""
+    round_ = ("cylinder", "sphere")
+    if b.props.shape.value in round_ and t.props.shape.value in round_:
+        return f"unstable stacking: round {t.label} on round {b.label}"
+    return None
+
+
+def large_on_small(b: Profile, t: Profile) -> str | None:
+    """Hardware mode: a much larger item tips over on a small base."""
+    if t.footprint > 1.5 * b.footprint:
+        return f"unstable stacking: large {t.label} on the small base of {b.label}"
+    return None
+
+
+def condensation(a: Profile, b: Profile) -> str | None:
+    """Frozen or wet items make moisture-sensitive ones (bread, paper, cardboard) soggy."""
+    if (a.props.temperature is Temperature.FROZEN or a.props.wet) and b.props.moisture_sensitive:
+        kind = "frozen" if a.props.temperature is Temperature.FROZEN else "wet"
+        return f"condensation from {kind} {a.label} would make {b.label} soggy"
+    return None
+
+
+def chemical_near_food(a: Profile, b: Profile) -> str | None:
+    """Cleaning products and chemicals stay away from food."""
+    if a.props.contamination is Contamination.CHEMICAL and b.props.food:
+        return f"chemical {a.label} must not touch food ({b.label})"
+    return None
+
+
+def raw_meat_near_ready(a: Profile, b: Profile) -> str | None:
+    """Raw meat or fish juices must not reach ready-to-eat food."""
+    if (a.props.contamination is Contamination.RAW_MEAT and b.props.ready_to_eat
+            and b.props.contamination is not Contamination.RAW_MEAT):
+        return f"raw {a.label} could contaminate ready-to-eat {b.label}"
+    return None
+
+
+STACK_RULES: tuple[StackRule, ...] = (heavy_on_fragile, hard_on_soft, poor_base)
+HARDWARE_STACK_RULES: tuple[StackRule, ...] = (round_on_round, large_on_small)
+CONTACT_RULES: tuple[ContactRule, ...] = (condensation, chemical_near_food, raw_meat_near_ready)
+
+
+def derive(profiles: list[Profile], hardware: bool = False,
+           gap: float = DEFAULT_CONTACT_GAP) -> tuple[list[NoStackOn], list[NoContact]]:
+    """Apply every rule to every pair; the first rule that fires gives the reason."""
+    stack_rules = STACK_RULES + (HARDWARE_STACK_RULES if hardware else ())
+    stacks: list[NoStackOn] = []
+    contacts: list[NoContact] = []
+    for b in profiles:
+        for t in profiles:
+            if b is t:
+                continue
+            for rule in stack_rules:
+                why = rule(b, t)
+                if why:
+                    stacks.append(NoStackOn(bottom=b.item.id, top=t.item.id, reason=why,
+                                            source=SOURCE, rule=rule.__name__))
+                    break
+    for i, a in enumerate(profiles):
+        for b in profiles[i + 1:]:
+            for rule in CONTACT_RULES:
+                why = rule(a, b) or rule(b, a)
+                if why:
+                    contacts.append(NoContact(a=a.item.id, b=b.item.id, gap=gap, reason=why,
+                                              source=SOURCE, rule=rule.__name__))
+                    break
+    return stacks, contacts
