@@ -54,3 +54,13 @@ def test_threshold_rejects_weak_matches():
     name = "Tiefkühlpizza Margherita"  # a partial (token) match, confidence < 0.9
     assert 0.6 <= match_name(name).confidence < 0.9
     assert Matcher(threshold=0.99).match(name).class_id is None
+
+
+def test_holdout_accuracy(capsys):
+    """Names written after the matcher was tuned and never used to tune it."""
+    path = Path(__file__).parent / "product_names_holdout.csv"
+    rows = list(csv.DictReader(path.open(encoding="utf-8")))
+    hits = sum(match_name(r["name"]).class_id == r["expected"] for r in rows)
+    with capsys.disabled():
+        print(f"\nhold-out matching accuracy: {hits}/{len(rows)} = {hits / len(rows):.1%}")
+    assert len(rows) >= 50 and hits / len(rows) >= 0.8

@@ -8,7 +8,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from ipack.errors import IpackError, ProviderError
+from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
 from ipack.semantics.matching import Match, Matcher, default_matcher
 from ipack.semantics.profile import Profile, profile
@@ -79,9 +79,18 @@ class KnowledgeGenerator:
         return d
 
 
+def _knowledge_embed(spec: str) -> ConstraintGenerator:
+    from ipack.semantics.embedding import EmbeddingMatcher
+
+    gen = KnowledgeGenerator(matcher=EmbeddingMatcher())
+    gen.name = "knowledge-embed"
+    return gen
+
+
 _FACTORIES: dict[str, Callable[[str], ConstraintGenerator]] = {
     "none": lambda spec: NoConstraints(),
     "knowledge": lambda spec: KnowledgeGenerator(),
+    "knowledge-embed": _knowledge_embed,
 }
 
 
@@ -116,7 +125,7 @@ class FallbackChain:
         for g in self.chain:
             try:
                 return g.generate(scene)
-            except ProviderError as e:
+            except (ProviderError, MissingDependencyError) as e:
                 errors.append(f"{g.name}: {e}")
                 log.warning("constraint generator %s failed, trying the next: %s", g.name, e)
         raise ProviderError("every constraint generator failed: " + "; ".join(errors))

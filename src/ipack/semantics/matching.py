@@ -95,6 +95,9 @@ class Matcher:
             self.exact.setdefault(na, cid)
         self.alias_tokens = [(set(na.split()), na, cid) for na, cid in self.aliases]
         self.choices = [na for na, _ in self.aliases]
+        #: one-word aliases long enough to be the head of a German compound ('...brot')
+        self.heads = sorted({na for na, _ in self.aliases if " " not in na and len(na) >= 4},
+                            key=len, reverse=True)
 
     def match(self, name: str) -> Match:
         """Best class for ``name`` with a confidence."""
@@ -104,6 +107,11 @@ class Matcher:
         if norm in self.exact:
             return Match(name, self.exact[norm], 1.0, "exact", norm)
         order = norm.split()
+        for w in list(order):  # compounds: 'vollkornbrot' also reads as 'brot'
+            if len(w) >= 7:
+                suffix = next((h for h in self.heads if w.endswith(h) and w != h), None)
+                if suffix and suffix not in order:
+                    order.append(suffix)
         toks = set(order)
         head = _head_tokens(name)
         hits = [(atoks, na, cid) for atoks, na, cid in self.alias_tokens if atoks <= toks]
@@ -127,7 +135,7 @@ class Matcher:
             if conf >= self.threshold:
                 return Match(name, cid, round(conf, 3), "tokens", na)
             return Match(name, None, 0.0, "unknown", na)
-        hit = process.extractOne(norm, self.choices, scorer=fuzz.WRatio)
+        hit = process.extractOne(norm, self.choices, scorer=fuzz.ratio)
         if hit is not None:
             na, score, idx = hit
             conf = round(0.9 * score / 100, 3)
