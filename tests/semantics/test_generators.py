@@ -134,3 +134,10 @@ def test_generator_never_opens_a_preference_table(monkeypatch):
     assert len(d.constraints) > 0
     assert any("knowledge_base.yaml" in p for p in opened)  # the spy saw the KB being read
     assert not any("preference" in p.lower() for p in opened)
+
+
+def test_frozen_modifier_makes_any_product_frozen():
+    berries = Item(id="fb", name="frozen blueberries 500 g", dims=(0.2, 0.15, 0.05))
+    d = KnowledgeGenerator().generate(scene(berries, BREAD))
+    assert d.matches["fb"].class_id == "blueberries"
+    assert [c.rule for c in d.constraints.no_contact] == ["condensation"]

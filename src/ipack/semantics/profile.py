@@ -6,7 +6,11 @@ from dataclasses import dataclass
 
 from ipack.model import Item
 from ipack.semantics.kb import UNKNOWN, KnowledgeBase, Properties, default_kb
-from ipack.semantics.matching import Match, Matcher, default_matcher
+from ipack.semantics.kb import Temperature
+from ipack.semantics.matching import Match, Matcher, default_matcher, normalize
+
+#: words that make any product frozen ("frozen blueberries" are frozen, not fresh berries)
+FROZEN_WORDS = {"frozen", "tiefkuehl", "tiefgekuehlt", "tk", "surgele", "congele", "deep-frozen"}
 
 
 @dataclass(frozen=True)
@@ -40,6 +44,10 @@ def profile(item: Item, matcher: Matcher | None = None, kb: KnowledgeBase | None
     else:
         cls = kb.get(m.class_id)
         props, typical, src = cls.props, cls.typical_mass, "knowledge"
+    toks = set(normalize(item.name or item.id).split())
+    if toks & FROZEN_WORDS and props.temperature is not Temperature.FROZEN:
+        props = props.model_copy(update={"temperature": Temperature.FROZEN, "wet": True,
+                                         "rigidity": props.rigidity.RIGID})
     if item.mass is not None:
         return Profile(item, m, props, item.mass, "scene")
     return Profile(item, m, props, typical, src)
