@@ -39,6 +39,17 @@ def read_data(path: str | Path) -> Any:
         raise SceneError(f"{p}:{where}: malformed YAML: {problem}") from None
 
 
+_LISTS = {"items": "item", "containers": "container", "no_stack_on": "no_stack_on constraint",
+          "no_contact": "no_contact constraint"}
+
+
+def _child(node: Any, key: Any) -> Any:
+    try:
+        return node[key]
+    except (KeyError, IndexError, TypeError):
+        return None
+
+
 def _describe_loc(data: Any, loc: tuple[Any, ...]) -> str:
     """Turn a pydantic error location into words naming the item / container / field."""
     parts: list[str] = []
@@ -47,33 +58,14 @@ def _describe_loc(data: Any, loc: tuple[Any, ...]) -> str:
     while i < len(loc):
         key = loc[i]
         nxt = loc[i + 1] if i + 1 < len(loc) else None
-        if key in ("items", "containers") and isinstance(nxt, int):
-            kind = "item" if key == "items" else "container"
-            ident = None
-            try:
-                ident = node[key][nxt].get("id")
-            except (KeyError, IndexError, TypeError, AttributeError):
-                pass
-            parts.append(f"{kind} '{ident}'" if ident else f"{kind} #{nxt + 1}")
-            try:
-                node = node[key][nxt]
-            except (KeyError, IndexError, TypeError):
-                node = None
-            i += 2
-            continue
-        if key in ("no_stack_on", "no_contact") and isinstance(nxt, int):
-            parts.append(f"{key} constraint #{nxt + 1}")
-            try:
-                node = node[key][nxt]
-            except (KeyError, IndexError, TypeError):
-                node = None
+        if key in _LISTS and isinstance(nxt, int):
+            node = _child(_child(node, key), nxt)
+            ident = node.get("id") if isinstance(node, dict) else None
+            parts.append(f"{_LISTS[key]} '{ident}'" if ident else f"{_LISTS[key]} #{nxt + 1}")
             i += 2
             continue
         parts.append(f"field '{key}'" if not isinstance(key, int) else f"[{key}]")
-        try:
-            node = node[key]
-        except (KeyError, IndexError, TypeError):
-            node = None
+        node = _child(node, key)
         i += 1
     return " ".join(parts)
 
