@@ -26,9 +26,10 @@ def heavy_on_fragile(b: Profile, t: Profile) -> str | None:
 
 
 def hard_on_soft(b: Profile, t: Profile) -> str | None:
-    """A rigid item (can, glass, hard box) dents or bruises a soft one."""
-    if b.props.rigidity is Rigidity.SOFT and t.props.rigidity is Rigidity.RIGID:
-        return f"rigid {t.label} would dent or bruise soft {b.label}"
+    """A rigid or firm item (can, glass, hard fruit, hard plastic) concentrates its weight
+    and dents or bruises a soft one (bread, berries, ripe fruit)."""
+    if b.props.rigidity is Rigidity.SOFT and t.props.rigidity is not Rigidity.SOFT:
+        return f"{t.props.rigidity.value} {t.label} would dent or bruise soft {b.label}"
     return None
 
 
