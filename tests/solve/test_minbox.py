@@ -61,3 +61,13 @@ def test_every_call_recorded():
     assert res.solver_calls == sum(c.solved for c in res.calls)
     assert all(c.status in tuple(Status) for c in res.calls)
     assert res.total_s >= sum(c.seconds for c in res.calls) - 1e-6
+
+
+def test_free_shape_never_worse_than_the_family():
+    sc = cubes(4, 0.1, (1, 1, 1))
+    fam = minbox(sc, shape="paper", protocol="paper")
+    free = minbox(sc, shape="free", protocol="paper")
+    assert free.density >= fam.density - 1e-12
+    assert free.plan is not None and free.plan.validated
+    # four 10 cm cubes fit a 20 x 20 x 10 cm box: the free search gets close to it
+    assert free.density >= 0.9

@@ -18,7 +18,8 @@ BOXED_FRAGILE = ("100_half_egg_carton", "101_bread", "011_banana", "012_strawber
 
 @dataclass(frozen=True)
 class CatalogItem:
-    """One row of a bundled table. dims in metres; mass in kg or None."""
+    """One row of a bundled table. dims in metres; mass in kg or None; ``pref_class`` is the
+    BoxED preference class used to score metric C (None: unscored)."""
 
     key: str
     name: str
@@ -27,6 +28,7 @@ class CatalogItem:
     mass: float | None
     fragile: bool
     source: str
+    pref_class: str | None = None
 
 
 def _rows(name: str) -> list[dict[str, str]]:
@@ -37,10 +39,12 @@ def _rows(name: str) -> list[dict[str, str]]:
 @lru_cache(maxsize=1)
 def hope_catalog() -> tuple[CatalogItem, ...]:
     """The 33 items of the paper's benchmark (hull volumes for density; masses unknown)."""
+    classes = {r["hope_name"]: r["boxed_class"] for r in _rows("hope_boxed_classes.csv")}
     return tuple(
         CatalogItem(r["name"], r["description"],
                     (float(r["extent_x_m"]), float(r["extent_y_m"]), float(r["extent_z_m"])),
-                    float(r["hull_volume_m3"]), None, r["fragile_extension"] == "yes", "hope")
+                    float(r["hull_volume_m3"]), None, r["fragile_extension"] == "yes", "hope",
+                    classes.get(r["name"]))
         for r in _rows("hope_objects.csv")
     )
 
@@ -51,7 +55,7 @@ def boxed_catalog() -> tuple[CatalogItem, ...]:
     return tuple(
         CatalogItem(r["class"], r["name_readable"],
                     (float(r["length_m"]), float(r["width_m"]), float(r["height_m"])), None,
-                    float(r["mass_kg"]), r["class"] in BOXED_FRAGILE, "boxed")
+                    float(r["mass_kg"]), r["class"] in BOXED_FRAGILE, "boxed", r["class"])
         for r in _rows("boxed_objects.csv")
     )
 
@@ -74,7 +78,7 @@ def draw_scene(catalog: tuple[CatalogItem, ...], n_fragile: int, n_other: int,
     picks = [*(frag[k] for k in rng.choice(len(frag), n_fragile, replace=n_fragile > len(frag))),
              *(other[k] for k in rng.choice(len(other), n_other, replace=n_other > len(other)))]
     items = [Item(id=f"{k}_{c.key}".replace(" ", "_"), name=c.name, dims=c.dims, mass=c.mass,
-                  volume=c.volume) for k, c in enumerate(picks)]
+                  volume=c.volume, category=c.pref_class) for k, c in enumerate(picks)]
     fragile_ids = {it.id for it, c in zip(items, picks) if c.fragile}
     cons = fragile_constraints(items, fragile_ids) if constrained else Constraints()
     return Scene(name=name, items=tuple(items),
@@ -92,3 +96,27 @@ def grocery_scenes(n: int, seed: int = 0, constrained: bool = True) -> list[Scen
         else:
             out.append(draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained))
     return out
+
+
+def paper_scenes(trials: int = 10, seed: int = 0) -> list[Scene]:
+    """The paper's planning set: per trial 5 HOPE items + 4 fragile-extension items."""
+    rng = np.random.default_rng(seed)
+    return [draw_scene(hope_catalog(), 4, 5, rng, f"paper-{seed}-{k}", constrained=False)
+            for k in range(trials)]
+
+
+def grocery_set(trials: int = 10, seed: int = 0) -> list[Scene]:
+    """BoxED grocery set: per trial 4 fragile + 5 non-fragile classes."""
+    rng = np.random.default_rng(seed)
+    return [draw_scene(boxed_catalog(), 4, 5, rng, f"grocery-{seed}-{k}", constrained=False)
+            for k in range(trials)]
+
+
+def random_scenes(n: int, trials: int = 3, seed: int = 0) -> list[Scene]:
+    """Scaling study: ``n`` items drawn from both tables (with replacement when n is large),
+    fragile share about 40 %."""
+    rng = np.random.default_rng(seed * 1000 + n)
+    cat = boxed_catalog() + hope_catalog()
+    n_frag = round(0.4 * n)
+    return [draw_scene(cat, n_frag, n - n_frag, rng, f"scale{n}-{seed}-{k}", constrained=False)
+            for k in range(trials)]

@@ -17,7 +17,7 @@ from rich.table import Table
 
 from ipack.bench.instances import boxed_catalog, draw_scene
 from ipack.metrics import PreferenceTable, consistency, load_preferences
-from ipack.model import Constraints, Item, NoStackOn, Scene
+from ipack.model import Constraints, NoStackOn, Scene
 from ipack.semantics import apply_generator
 from ipack.solve.minbox import minbox
 
@@ -41,13 +41,8 @@ def oracle_constraints(scene: Scene, prefs: PreferenceTable, theta: float) -> Co
 def semantic_scenes(n: int, seed: int) -> list[Scene]:
     """Seeded BoxED scenes: 4 fragile + 5 non-fragile classes, category = BoxED class."""
     rng = np.random.default_rng(seed)
-    out = []
-    for k in range(n):
-        sc = draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained=False)
-        items = tuple(Item(**(it.model_dump() | {"category": it.id.split("_", 1)[1]}))
-                      for it in sc.items)
-        out.append(sc.model_copy(update={"items": items}))
-    return out
+    return [draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained=False)
+            for k in range(n)]
 
 
 def run_semantics_bench(n: int = 10, seed: int = 0, solver: str = "cpsat",

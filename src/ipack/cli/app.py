@@ -287,25 +287,95 @@ def demo(
 
 @bench_app.command("solvers")
 def bench_solvers(
-    n: int = typer.Option(5, "--n", help="Number of seeded random 9-item scenes."),
+    n: int = typer.Option(5, "--n", "--trials", help="Number of seeded random 9-item scenes."),
     seed: int = typer.Option(0),
     solvers_: str = typer.Option("cpsat,scip", "--solvers", help="Comma-separated backends."),
     time_limit: float = typer.Option(30.0, "--time-limit", help="Seconds per solve."),
     protocol: str = typer.Option("paper"),
-    threads: int = typer.Option(0, help="CP-SAT workers (0 = all cores, at most 8)."),
     csv_path: Optional[Path] = typer.Option(None, "--csv", help="Write every trial here."),
     as_json: bool = JsonOpt,
 ) -> None:
-    """Min-box protocol on seeded random grocery scenes, every backend side by side."""
+    """Min-box protocol on seeded random grocery scenes, every backend side by side
+    (serially, one thread per solve, so the timings compare)."""
     from ipack.bench.solvers import print_report, run_solver_bench
 
     report = run_solver_bench(n=n, seed=seed, solvers=solvers_.split(","),
                               time_limit=time_limit, protocol=protocol, csv_path=csv_path,
-                              progress=not as_json, threads=threads)
+                              progress=not as_json)
     if as_json:
         _emit_json(report)
     else:
         print_report(console, report)
+
+
+PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
+
+
+def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit: float,
+               executor: str, prefs: Optional[str], out: Path, title: str, as_json: bool,
+               scaling: bool = False) -> None:
+    from ipack.bench.harness import run_trials, summarize, write_outputs
+
+    names = [m.strip() for m in methods.split(",") if m.strip()]
+    trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
+                        executor=executor, prefs=prefs, progress=not as_json, shape=shape)
+    md, files = write_outputs(trials, names, out, title, scaling=scaling)
+    if as_json:
+        _emit_json({"summary": summarize(trials, names), "files": [str(f) for f in files],
+                    "trials": [t.__dict__ for t in trials]})
+        return
+    console.print(md, markup=False, highlight=False)
+    console.print("wrote " + ", ".join(str(f) for f in files), highlight=False)
+
+
+@bench_app.command("paper")
+def bench_paper(
+    trials: int = typer.Option(10, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    methods: str = typer.Option(PAPER_METHODS, "--methods", help="Comma-separated methods."),
+    dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
+    protocol: str = typer.Option("paper", help="paper or ipack (full convergence)."),
+    shape: str = typer.Option("paper", help="paper (the authors' box family) or free "
+                              "(ipack: every side shrunk on its own afterwards)."),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    executor: str = typer.Option("process", help="process (local pool) or serial."),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
+    out: Path = typer.Option(Path("bench-out/paper"), "--out"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Reproduce the paper's Table I: every method on the same seeded trials."""
+    from ipack.bench.instances import grocery_set, paper_scenes
+
+    if dataset not in ("hope", "grocery"):
+        raise IpackError(f"unknown set '{dataset}'; choose hope or grocery")
+    scenes = paper_scenes(trials, seed) if dataset == "hope" else grocery_set(trials, seed)
+    title = (f"{dataset} set, {trials} trials, seed {seed}, protocol {protocol}, shape {shape}, "
+             f"{time_limit:g} s per call")
+    _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
+               as_json)
+
+
+@bench_app.command("scale")
+def bench_scale(
+    sizes: str = typer.Option("6,8,10,12,16,20,30", "--sizes"),
+    trials: int = typer.Option(3, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    methods: str = typer.Option("ipack,greedy", "--methods"),
+    protocol: str = typer.Option("paper"),
+    time_limit: float = typer.Option(10.0, "--time-limit"),
+    executor: str = typer.Option("process"),
+    prefs: Optional[str] = typer.Option(None, "--prefs"),
+    out: Path = typer.Option(Path("bench-out/scale"), "--out"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Scaling study: density, aC and time against the number of items."""
+    from ipack.bench.instances import random_scenes
+
+    scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in
+              random_scenes(n, trials, seed)]
+    title = f"scaling, n = {sizes}, {trials} trials each, {time_limit:g} s per call"
+    _bench_run(scenes, methods, protocol, "paper", time_limit, executor, prefs, out, title,
+               as_json, scaling=True)
 
 
 @bench_app.command("semantics")

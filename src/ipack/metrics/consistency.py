@@ -91,31 +91,37 @@ def overlap_pairs(plan: Plan, tol: float = GEOM_TOL, z_tol: float = 2e-3) -> lis
     return out
 
 
-def item_classes(scene: Scene, mapping: dict[str, str] | None = None) -> dict[str, str]:
+def item_classes(scene: Scene, mapping: dict[str, str] | None = None,
+                 strict: bool = True) -> dict[str, str | None]:
     """Preference class of every item: ``mapping`` first, else the item's ``category``.
-    An item with neither is an error (never guessed)."""
-    out = {}
+    An item with neither is an error (never guessed) unless ``strict`` is False, when its
+    pairs are reported as unscored."""
+    out: dict[str, str | None] = {}
     for it in scene.items:
         cls = (mapping or {}).get(it.id) or it.category
-        if not cls:
+        if not cls and strict:
             raise SceneError(f"item '{it.id}' has no preference class: set its 'category' or "
                              "give a class mapping")
-        out[it.id] = cls
+        out[it.id] = cls or None
     return out
 
 
 def consistency(scene: Scene, plan: Plan, prefs: PreferenceTable | None = None,
-                mapping: dict[str, str] | None = None,
-                theta: float = DEFAULT_THETA) -> ConsistencyReport:
-    """C and N_o of one plan."""
+                mapping: dict[str, str] | None = None, theta: float = DEFAULT_THETA,
+                strict: bool = True) -> ConsistencyReport:
+    """C and N_o of one plan (``strict=False``: items without a class are unscored)."""
     prefs = prefs or load_preferences()
-    classes = item_classes(scene, mapping)
+    classes = item_classes(scene, mapping, strict)
     pairs = overlap_pairs(plan)
     rep = ConsistencyReport(c=0, n_o=len(pairs), theta=theta)
     for lo, up in pairs:
-        p = prefs.below(classes[lo], classes[up])
+        a, b = classes[lo], classes[up]
+        if a is None or b is None:
+            rep.unscored.append((a or f"<{lo}>", b or f"<{up}>"))
+            continue
+        p = prefs.below(a, b)
         if p is None:
-            rep.unscored.append((classes[lo], classes[up]))
+            rep.unscored.append((a, b))
         elif p < theta:
             rep.c += 1
             rep.violations.append((lo, up, p))

@@ -4,7 +4,10 @@ Box families (``shape``), all parametrised by one side ``a`` in metres:
 - ``paper``: ``(max(a, floor), a, a)`` from a 0.5 m cube; the first side is never below the
   largest item dimension + 5 mm + 2 x padding (the paper's evaluation code);
 - ``cube``: ``(a, a, a)``;
-- ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions.
+- ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions;
+- ``free``: the ``paper`` family first, then coordinate descent: each side in turn is bisected
+  on its own (the others fixed) down to ``tol``, which finds flatter or narrower boxes the
+  one-parameter families cannot express.
 
 Protocols:
 - ``paper``: halve after a feasible solve, double after an infeasible one; once bracketed,
@@ -19,6 +22,7 @@ reported as such.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from enum import Enum
 
 from pydantic import BaseModel, ConfigDict
@@ -26,6 +30,7 @@ from pydantic import BaseModel, ConfigDict
 from ipack.model import Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
+from ipack.solve.base import Solution
 from ipack.typed import Vec3
 
 PAPER_START = 0.5
@@ -37,6 +42,7 @@ class BoxShape(str, Enum):
     PAPER = "paper"
     CUBE = "cube"
     PROPORTIONAL = "proportional"
+    FREE = "free"  #: paper family first, then every side shrunk on its own
 
 
 class Protocol(str, Enum):
@@ -106,6 +112,53 @@ def _fits_alone(scene: Scene, dims: Vec3) -> bool:
     )
 
 
+def _side_floor(scene: Scene, axis: int) -> float:
+    """No box side can be shorter than what every item needs along ``axis`` alone."""
+    pad = 2 * scene.settings.padding if axis < 2 else 0.0
+    return max(min(placed_dims(it.dims, k)[axis] for k in scene.allowed_orientations(it))
+               for it in scene.items) + pad
+
+
+def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None,
+                  tol: float, max_calls: int, check: Callable[[Scene], Plan] | None) -> None:
+    """Coordinate descent on the box found: bisect each side alone, tallest side first."""
+    assert res.dims is not None
+    for axis in sorted(range(3), key=lambda a: -res.dims[a]):  # type: ignore[index]
+        hi = res.dims[axis]
+        lo = _side_floor(scene, axis)
+        vol_other = res.dims[(axis + 1) % 3] * res.dims[(axis + 2) % 3]
+        lo = max(lo, sum(it.box_volume for it in scene.items) / vol_other)
+        while hi - lo > tol and len(res.calls) < max_calls:
+            mid = (lo + hi) / 2
+            d = list(res.dims)
+            d[axis] = mid
+            dims: Vec3 = (d[0], d[1], d[2])
+            if not _fits_alone(scene, dims):
+                lo = mid
+                continue
+            tc = time.perf_counter()
+            boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+            p = check(boxed) if check is not None else plan_scene(boxed, name, time_limit,
+                                                                    explain=False)
+            res.calls.append(MinBoxCall(dims=dims, status=p.status,
+                                        seconds=time.perf_counter() - tc, solved=True))
+            if p.status.has_solution:
+                hi = mid
+                res.dims, res.plan = dims, p
+                res.density = scene.item_volume / _volume(dims)
+            else:
+                lo = mid
+
+
+def _as_hint(scene: Scene, p: Plan) -> Solution:
+    """A feasible layout as a solver hint for the next (smaller) box, on the grid."""
+    g = scene.settings.grid
+    idx = {it.id: k for k, it in enumerate(scene.items)}
+    layout = {idx[q.item_id]: (q.orientation, tuple(round(v / g) * 1.0 for v in q.position))
+              for q in p.placements}
+    return Solution("minbox", layout)  # type: ignore[arg-type]
+
+
 def _volume(d: Vec3) -> float:
     return d[0] * d[1] * d[2]
 
@@ -130,13 +183,20 @@ def lower_bound(scene: Scene, fam: _Family) -> float:
 def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxShape.PAPER,
            protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
            ref: Vec3 | None = None, time_limit: float | None = None,
-           max_calls: int = 80) -> MinBoxResult:
-    """Search the smallest box of a family that holds every item (see module docstring)."""
+           max_calls: int = 80, check: Callable[[Scene], Plan] | None = None,
+           hints: bool = True) -> MinBoxResult:
+    """Search the smallest box of a family that holds every item (see module docstring).
+
+    ``check`` replaces the planner as the feasibility oracle (e.g. an external packer); it
+    gets the scene with one candidate container and returns a Plan. With ``hints`` the ipack
+    protocol seeds each solve with the last feasible layout.
+    """
     t0 = time.perf_counter()
     shape, protocol = BoxShape(shape), Protocol(protocol)
     if shape is BoxShape.PROPORTIONAL and ref is None:
         ref = scene.containers[0].dims
-    fam = _Family(scene, shape, ref)
+    free = shape is BoxShape.FREE
+    fam = _Family(scene, BoxShape.PAPER if free else shape, ref)
     name = solver or scene.settings.solver
     lb = lower_bound(scene, fam)
     res = MinBoxResult(shape=shape, protocol=protocol, solver=name,
@@ -149,6 +209,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
         lo_proven = True
     a = fam.start() if lo is None else max(fam.start(), 2 * lb) if lb >= fam.start() else fam.start()
     prev_density: float | None = None
+    hint: Solution | None = None
     while len(res.calls) < max_calls:
         d = fam.dims(a)
         tc = time.perf_counter()
@@ -156,8 +217,15 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             status, p, solved = Status.INFEASIBLE, None, False
         else:
             box = Container(id="minbox", dims=d)
-            p = plan_scene(scene.with_containers([box]), name, time_limit, explain=False)
+            boxed = scene.with_containers([box])
+            if check is not None:
+                p = check(boxed)
+            else:
+                use = hint if protocol is Protocol.IPACK and hints else None
+                p = plan_scene(boxed, name, time_limit, hint=use, explain=False)
             status, solved = p.status, True
+            if status.has_solution and check is None:
+                hint = _as_hint(scene, p)
         res.calls.append(MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc,
                                     solved=solved))
         stop = False
@@ -187,6 +255,8 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             a = (lo + hi) / 2
     else:
         res.message = f"stopped after {max_calls} calls"
+    if free and res.dims is not None:
+        _shrink_sides(scene, res, name, time_limit, tol, max_calls, check)
     res.solver_calls = sum(c.solved for c in res.calls)
     res.total_s = time.perf_counter() - t0
     solve_times = [c.seconds for c in res.calls if c.solved]

@@ -1,0 +1,187 @@
+"""One benchmark harness for ``ipack bench paper | scale | solvers``.
+
+A trial = (instance scene, method): the min-box protocol with the method as feasibility oracle,
+then metrics of the final plan. Trials run serially or in a local process pool (default);
+each CP-SAT solve uses one thread so results do not depend on the executor.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import statistics
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from rich.progress import Progress
+
+from ipack.bench.methods import get_method
+from ipack.errors import IpackError
+from ipack.metrics import consistency, load_preferences
+from ipack.model import Scene
+from ipack.solve.minbox import minbox
+
+
+@dataclass
+class Trial:
+    """Everything measured for one (instance, method)."""
+
+    instance: str
+    method: str
+    n_items: int
+    status: str  # ok | no-box | error
+    density: float | None = None
+    C: int | None = None
+    N_o: int | None = None
+    unscored: int | None = None
+    time_per_box_s: float | None = None  # whole search, the paper's "time per box"
+    per_call_s: float | None = None
+    total_s: float = 0.0
+    calls: int = 0
+    timed_out_calls: int = 0
+    validated: bool | None = None
+    constraints: int = 0
+    dims: tuple[float, float, float] | None = None
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """A picklable description of one trial."""
+
+    scene_json: str
+    method: str
+    protocol: str
+    time_limit: float
+    prefs: str | None = None
+    theta: float = 0.4
+    shape: str = "paper"
+
+
+def run_trial(spec: TrialSpec) -> Trial:
+    """Run one trial; failures are recorded, never raised."""
+    scene = Scene.model_validate_json(spec.scene_json).with_settings(time_limit=spec.time_limit,
+                                                                       threads=1)
+    t0 = time.perf_counter()
+    trial = Trial(instance=scene.name, method=spec.method, n_items=len(scene.items), status="ok")
+    try:
+        method = get_method(spec.method)
+        run = method.prepare(scene)
+        trial.constraints = len(run.constraints)
+        res = minbox(run, solver=method.backend if method.packer is None else None,
+                     protocol=spec.protocol, shape=spec.shape,
+                     check=method.check if method.packer is not None else None)
+        trial.calls = res.solver_calls
+        trial.per_call_s = res.per_call_s
+        trial.timed_out_calls = sum(c.status.value == "unknown" for c in res.calls)
+        if res.plan is None:
+            trial.status = "no-box"
+        else:
+            trial.density, trial.dims = res.density, res.dims
+            trial.validated = res.plan.validated
+            rep = consistency(run, res.plan, load_preferences(spec.prefs), theta=spec.theta,
+                              strict=False)
+            trial.C, trial.N_o, trial.unscored = rep.c, rep.n_o, len(rep.unscored)
+    except (IpackError, ImportError) as e:
+        trial.status, trial.error = "error", f"{type(e).__name__}: {e}"
+    trial.total_s = time.perf_counter() - t0
+    trial.time_per_box_s = trial.total_s
+    return trial
+
+
+def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = "paper",
+               time_limit: float = 30.0, executor: str = "process", workers: int | None = None,
+               prefs: str | None = None, theta: float = 0.4, progress: bool = True,
+               shape: str = "paper") -> list[Trial]:
+    """Every method on every scene; results in (scene, method) order whatever the executor."""
+    specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape)
+             for sc in scenes for m in methods]
+    for m in methods:
+        get_method(m)  # unknown names fail before any work starts
+    results: list[Trial] = []
+    with Progress(disable=not progress, transient=True) as bar:
+        task = bar.add_task(f"{len(specs)} trials", total=len(specs))
+        if executor == "serial":
+            for s in specs:
+                results.append(run_trial(s))
+                bar.advance(task)
+        elif executor == "process":
+            n = workers or max(1, min(len(specs), os.cpu_count() or 1))
+            with ProcessPoolExecutor(max_workers=n) as pool:
+                for t in pool.map(run_trial, specs):
+                    results.append(t)
+                    bar.advance(task)
+        else:
+            raise IpackError(f"unknown executor '{executor}'; choose serial or process")
+    return results
+
+
+def _stats(xs: list[float]) -> tuple[float | None, float | None]:
+    xs = [x for x in xs if x is not None]
+    return (statistics.mean(xs), statistics.median(xs)) if xs else (None, None)
+
+
+def summarize(trials: Sequence[Trial], methods: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """Mean and median of every metric per method; failures counted."""
+    out: dict[str, dict[str, Any]] = {}
+    for m in methods:
+        rows = [t for t in trials if t.method == m]
+        ok = [t for t in rows if t.status == "ok"]
+        s: dict[str, Any] = {"trials": len(rows), "ok": len(ok),
+                             "failed": len(rows) - len(ok),
+                             "validated": sum(bool(t.validated) for t in ok)}
+        for key in ("density", "C", "N_o", "time_per_box_s", "per_call_s", "calls"):
+            s[f"mean_{key}"], s[f"median_{key}"] = _stats([getattr(t, key) for t in ok])
+        s["aC"] = s["mean_C"]
+        s["unscored"] = sum(t.unscored or 0 for t in ok)
+        out[m] = s
+    return out
+
+
+def _fmt(v: Any, spec: str) -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
+    """The layout of the paper's Table I (means over trials; medians in brackets)."""
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| | Density | aC (↓) | N_o | Time [s] | valid plans | failed |",
+              "|---|---|---|---|---|---|---|"]
+    for m, s in summary.items():
+        lines.append(
+            f"| {m} | {_fmt(s['mean_density'], '.3f')} ({_fmt(s['median_density'], '.3f')}) "
+            f"| {_fmt(s['aC'], '.2f')} | {_fmt(s['mean_N_o'], '.1f')} "
+            f"| {_fmt(s['mean_time_per_box_s'], '.3f')} ({_fmt(s['median_time_per_box_s'], '.3f')})"
+            f" | {s['validated']}/{s['ok']} | {s['failed']} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(trials: Sequence[Trial], path: Path) -> None:
+    """Every trial, one row each."""
+    rows = [asdict(t) for t in trials]
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["instance"])
+        w.writeheader()
+        w.writerows(rows)
+
+
+def write_outputs(trials: Sequence[Trial], methods: Sequence[str], out: Path, title: str,
+                  scaling: bool = False) -> tuple[str, list[Path]]:
+    """Markdown table, CSV of every trial and the figures, all under ``out``."""
+    from ipack.bench import plots
+
+    out.mkdir(parents=True, exist_ok=True)
+    summary = summarize(trials, methods)
+    md = table_markdown(summary, title)
+    files = [out / "table.md", out / "trials.csv"]
+    files[0].write_text(md, encoding="utf-8")
+    write_csv(trials, files[1])
+    files.append(plots.density_vs_ac(trials, methods, out / "density_vs_aC.png"))
+    files.append(plots.time_per_method(trials, methods, out / "time_per_method.png"))
+    if scaling:
+        files.append(plots.scaling(trials, methods, out / "scaling.png"))
+    return md, files

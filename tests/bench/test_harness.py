@@ -1,0 +1,91 @@
+"""Benchmark harness: instance sets, methods, plug-ins, executors, outputs."""
+
+import pytest
+
+from ipack.bench.harness import run_trials, summarize, table_markdown, write_outputs
+from ipack.bench.instances import grocery_set, paper_scenes, random_scenes
+from ipack.bench.methods import get_method, register_packer
+from ipack.errors import IpackError
+
+
+def test_paper_set_is_seeded_and_balanced():
+    a, b = paper_scenes(3, seed=7), paper_scenes(3, seed=7)
+    assert a == b and paper_scenes(3, seed=8) != a
+    for sc in a:
+        names = [it.id.split("_", 1)[1] for it in sc.items]
+        assert len(names) == 9
+        assert sum(n in ("Apple", "Avocado", "Eggs", "Orange", "Yogurt_Cup") for n in names) == 4
+        assert all(it.volume is not None for it in sc.items)  # hull volumes for density
+
+
+def test_grocery_and_random_sets():
+    g = grocery_set(2, 0)[0]
+    assert len(g.items) == 9 and all(it.category for it in g.items)
+    assert len(random_scenes(30, 1, 0)[0].items) == 30
+
+
+def row_packer(items, dims):
+    """Places items side by side along x, lying as given; None if they do not fit."""
+    x, out = 0.0, []
+    for it in items:
+        l, w, h = it.dims
+        if x + l > dims[0] or w > dims[1] or h > dims[2]:
+            return None
+        out.append((it.id, (x, 0.0, 0.0), (l, w, h)))
+        x += l
+    return out
+
+
+def broken_packer(items, dims):
+    raise IpackError("this packer always fails")
+
+
+register_packer("row", row_packer)
+register_packer("broken", broken_packer)
+
+
+def test_plugged_in_packer_is_measured_and_failures_recorded():
+    scenes = paper_scenes(1, 0)
+    trials = run_trials(scenes, ["row", "broken", "greedy"], time_limit=5, executor="serial",
+                        progress=False)
+    by = {t.method: t for t in trials}
+    assert by["row"].status == "ok" and by["row"].density > 0 and by["row"].validated
+    assert by["broken"].status == "error" and "always fails" in by["broken"].error
+    assert by["greedy"].status == "ok" and by["greedy"].validated
+
+
+def test_py3dbp_baseline_is_validated_not_trusted():
+    pytest.importorskip("py3dbp")
+    trials = run_trials(paper_scenes(1, 0), ["py3dbp"], time_limit=5, executor="serial",
+                        progress=False)
+    t = trials[0]
+    assert t.status == "ok" and t.density > 0 and t.validated in (True, False)
+
+
+def test_unknown_method_is_a_clear_error():
+    with pytest.raises(IpackError, match="unknown method 'nope'"):
+        get_method("nope")
+    with pytest.raises(IpackError, match="taken"):
+        register_packer("ipack", row_packer)
+
+
+def test_executors_agree():
+    scenes = paper_scenes(2, 3)
+    methods = ["ipack", "greedy", "row"]
+    a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
+    b = run_trials(scenes, methods, time_limit=10, executor="process", workers=2,
+                   progress=False)
+    key = [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in a]
+    assert key == [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in b]
+
+
+def test_outputs(tmp_path):
+    trials = run_trials(paper_scenes(1, 0), ["greedy", "row"], time_limit=5,
+                        executor="serial", progress=False)
+    md, files = write_outputs(trials, ["greedy", "row"], tmp_path, "t", scaling=True)
+    assert "| greedy |" in md and "| row |" in md and "aC" in md
+    for f in files:
+        assert f.exists() and f.stat().st_size > 0
+    s = summarize(trials, ["greedy", "row"])
+    assert s["greedy"]["ok"] == 1 and "mean_density" in s["row"]
+    assert table_markdown(s).count("\n") == 4
