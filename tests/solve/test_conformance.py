@@ -180,3 +180,14 @@ def test_support_margin(solver):
     q = solve(strict, solver=solver)
     if solver != "greedy":
         assert q.status is Status.INFEASIBLE
+
+
+def test_greedy_keeps_gaps_for_no_contact_items():
+    """An item that must not touch any other still finds a place (gap extreme points)."""
+    items = [Item(id=f"c{i}", dims=(0.1, 0.1, 0.1)) for i in range(4)]
+    cons = Constraints(no_contact=tuple(NoContact(a="c0", b=f"c{i}", gap=0.01) for i in (1, 2, 3)))
+    sc = Scene(items=items, containers=[Container(id="box", dims=(0.5, 0.5, 0.5))],
+               constraints=cons)
+    p = solve(sc, solver="greedy")
+    assert p.status.has_solution
+    _ok(sc, p)

@@ -40,6 +40,7 @@ class Trial:
     unscored: int | None = None
     time_per_box_s: float | None = None  # whole search, the paper's "time per box"
     per_call_s: float | None = None
+    max_call_s: float | None = None
     total_s: float = 0.0
     calls: int = 0
     timed_out_calls: int = 0
@@ -77,6 +78,7 @@ def run_trial(spec: TrialSpec) -> Trial:
                      check=method.check if method.packer is not None else None)
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
+        trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)
         trial.timed_out_calls = sum(c.status.value == "unknown" for c in res.calls)
         if res.plan is None:
             trial.status = "no-box"
@@ -183,5 +185,26 @@ def write_outputs(trials: Sequence[Trial], methods: Sequence[str], out: Path, ti
     files.append(plots.density_vs_ac(trials, methods, out / "density_vs_aC.png"))
     files.append(plots.time_per_method(trials, methods, out / "time_per_method.png"))
     if scaling:
+        md += "\n" + scaling_markdown(trials, methods)
+        files[0].write_text(md, encoding="utf-8")
         files.append(plots.scaling(trials, methods, out / "scaling.png"))
     return md, files
+
+
+def scaling_markdown(trials: Sequence[Trial], methods: Sequence[str]) -> str:
+    """Per method and item count: density, aC, search time, time per solver call, validity."""
+    lines = ["| method | n | density | aC | time per box [s] | per call [s] | max per call [s] "
+             "| valid |", "|---|---|---|---|---|---|---|---|"]
+    for m in methods:
+        for n in sorted({t.n_items for t in trials if t.method == m}):
+            ok = [t for t in trials if t.method == m and t.n_items == n and t.status == "ok"]
+            rows = [t for t in trials if t.method == m and t.n_items == n]
+            dens, _ = _stats([t.density for t in ok])
+            ac, _ = _stats([t.C for t in ok])
+            tb, _ = _stats([t.time_per_box_s for t in ok])
+            pc, _ = _stats([t.per_call_s for t in ok])
+            mx = max((t.max_call_s or 0 for t in ok), default=None)
+            lines.append(f"| {m} | {n} | {_fmt(dens, '.3f')} | {_fmt(ac, '.2f')} | "
+                         f"{_fmt(tb, '.2f')} | {_fmt(pc, '.3f')} | {_fmt(mx, '.2f')} | "
+                         f"{sum(bool(t.validated) for t in ok)}/{len(rows)} |")
+    return "\n".join(lines) + "\n"

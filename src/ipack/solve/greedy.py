@@ -24,9 +24,12 @@ class _Packer:
         self.stack = set(prob.no_stack)
         self.down = [dict(zip((d for _, d in it.orients), it.down)) for it in prob.items]
         self.gap: dict[tuple[int, int], int] = {}
+        self.gmax: dict[int, int] = {}
         for a, b, g in prob.no_contact:
             self.gap[(a, b)] = max(self.gap.get((a, b), 0), g)
             self.gap[(b, a)] = self.gap[(a, b)]
+            self.gmax[a] = max(self.gmax.get(a, 0), g)
+            self.gmax[b] = max(self.gmax.get(b, 0), g)
 
     def ok(self, i: int, x: int, y: int, z: int, d: tuple[int, int, int],
            placed: Sequence[_Placed]) -> bool:
@@ -84,7 +87,11 @@ class _Packer:
             placed.append((i, x, y, z, *d))
             layout[i] = (k, (float(x), float(y), float(z)))
             eps.discard((x, y, z))
-            for e in ((x + d[0] + p2, y, z), (x, y + d[1] + p2, z), (x, y, z + d[2])):
+            g = max(p2, self.gmax.get(i, 0))  # room for items that must keep a gap from i
+            cands = [(x + d[0] + p2, y, z), (x, y + d[1] + p2, z), (x, y, z + d[2])]
+            if g > p2:
+                cands += [(x + d[0] + g, y, z), (x, y + d[1] + g, z), (x, y, z + d[2] + g)]
+            for e in cands:
                 eps.add(e)
                 if e[2] > 0:  # project down onto the floor and onto tops below
                     eps.add((e[0], e[1], 0))
