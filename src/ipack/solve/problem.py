@@ -103,11 +103,6 @@ class Problem:
         vol = sum(min(d[0] * d[1] * d[2] for _, d in it.orients) for it in self.items)
         return vol <= box.dims[0] * box.dims[1] * box.dims[2]
 
-    def with_constraints(self, no_stack, no_contact) -> Problem:  # type: ignore[no-untyped-def]
-        """A copy with other constraint index sets (used by conflict analysis)."""
-        return Problem(self.scene, self.grid, self.items, self.boxes, self.pad, self.support,
-                       tuple(no_stack), tuple(no_contact), self.margin)
-
 
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
     """Reduce ``scene`` to the grid. Raises ItemFitError if an item fits no container."""
