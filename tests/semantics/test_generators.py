@@ -107,7 +107,7 @@ def test_registry():
 def test_generator_never_opens_a_preference_table(monkeypatch):
     """The knowledge generator must derive constraints from semantics only."""
     opened: list[str] = []
-    real_open, real_io_open, real_path_open = builtins.open, io.open, pathlib.Path.open
+    real_open, _real_io_open, real_path_open = builtins.open, io.open, pathlib.Path.open
 
     def spy(file, *a, **k):
         opened.append(str(file))

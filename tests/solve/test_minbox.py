@@ -1,7 +1,7 @@
 import pytest
 
 from ipack import Item, Scene, Container, Status
-from ipack.solve.minbox import BoxShape, Protocol, lower_bound, minbox, _Family
+from ipack.solve.minbox import BoxShape, lower_bound, minbox, _Family
 
 from tests.conftest import EXACT, cubes, independent_check
 
