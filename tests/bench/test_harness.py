@@ -56,10 +56,17 @@ def test_plugged_in_packer_is_measured_and_failures_recorded():
 
 def test_py3dbp_baseline_is_validated_not_trusted():
     pytest.importorskip("py3dbp")
+    from ipack import Container
+    from ipack.bench.methods import external_plan, py3dbp_packer
+    from ipack.verify import validate
+
     trials = run_trials(paper_scenes(1, 0), ["py3dbp"], time_limit=5, executor="serial",
                         progress=False)
-    t = trials[0]
-    assert t.status == "ok" and t.density > 0 and t.validated in (True, False)
+    assert trials[0].status == "ok" and trials[0].density > 0
+    # the validator's verdict is recorded, whatever py3dbp claims
+    sc = paper_scenes(1, 0)[0].with_containers([Container(id="b", dims=(0.3, 0.3, 0.3))])
+    plan = external_plan(sc, "py3dbp", py3dbp_packer)
+    assert plan.status.has_solution and plan.validated == validate(sc, plan).ok
 
 
 def test_unknown_method_is_a_clear_error():

@@ -152,7 +152,6 @@ def test_time_limit_returns_validated_incumbent(solver):
              for k in range(14)]
     sc = Scene(items=items, containers=[Container(id="box", dims=(0.3, 0.25, 0.2))])
     p = solve(sc, solver=solver, time_limit=1.0)
-    assert p.status in (Status.OPTIMAL, Status.FEASIBLE, Status.UNKNOWN, Status.INFEASIBLE)
     assert p.timings.total_s < 15
     if p.status.has_solution:
         _ok(sc, p)

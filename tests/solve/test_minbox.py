@@ -1,6 +1,6 @@
 import pytest
 
-from ipack import Item, Scene, Container, Status
+from ipack import Item, Scene, Container
 from ipack.solve.minbox import BoxShape, lower_bound, minbox, _Family
 
 from tests.conftest import EXACT, cubes, independent_check
@@ -59,7 +59,7 @@ def test_proportional_keeps_aspect():
 def test_every_call_recorded():
     res = minbox(cubes(3, 0.1, (1, 1, 1)), shape="cube")
     assert res.solver_calls == sum(c.solved for c in res.calls)
-    assert all(c.status in tuple(Status) for c in res.calls)
+    assert res.calls[-1].solved and any(c.status.has_solution for c in res.calls)
     assert res.total_s >= sum(c.seconds for c in res.calls) - 1e-6
 
 

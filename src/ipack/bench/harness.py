@@ -14,6 +14,7 @@ import time
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +22,7 @@ from rich.progress import Progress
 
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError
-from ipack.metrics import consistency, load_preferences
+from ipack.metrics import PreferenceTable, consistency, load_preferences
 from ipack.model import Scene
 from ipack.solve.minbox import minbox
 
@@ -63,6 +64,12 @@ class TrialSpec:
     shape: str = "paper"
 
 
+@lru_cache(maxsize=4)
+def _prefs(path: str | None) -> PreferenceTable:
+    """The evaluation table, read once per process."""
+    return load_preferences(path)
+
+
 def run_trial(spec: TrialSpec) -> Trial:
     """Run one trial; failures are recorded, never raised."""
     scene = Scene.model_validate_json(spec.scene_json).with_settings(time_limit=spec.time_limit,
@@ -85,7 +92,7 @@ def run_trial(spec: TrialSpec) -> Trial:
         else:
             trial.density, trial.dims = res.density, res.dims
             trial.validated = res.plan.validated
-            rep = consistency(run, res.plan, load_preferences(spec.prefs), theta=spec.theta,
+            rep = consistency(run, res.plan, _prefs(spec.prefs), theta=spec.theta,
                               strict=False)
             trial.C, trial.N_o, trial.unscored = rep.c, rep.n_o, len(rep.unscored)
     except (IpackError, ImportError) as e:
