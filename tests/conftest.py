@@ -18,6 +18,25 @@ EXACT = [s for s in ("cpsat", "scip") if s in available()]
 ALL = [s for s in ("greedy", "cpsat", "scip") if s in available()]
 
 
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch
+                   ) -> None:
+    """Every test gets its own LLM answer cache and no provider keys from the environment."""
+    monkeypatch.setenv("IPACK_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+    for k in ("OPENAI_API_KEY", "ANTHROPIC_API_KEY", "GEMINI_API_KEY", "GOOGLE_API_KEY"):
+        monkeypatch.delenv(k, raising=False)
+
+
+@pytest.fixture
+def llm_server():
+    """A local stand-in speaking the OpenAI and Anthropic HTTP protocols."""
+    from tests.support.llm_server import StandIn
+
+    s = StandIn().start()
+    yield s
+    s.stop()
+
+
 @pytest.fixture
 def demo() -> Scene:
     return demo_scene()

@@ -4,10 +4,9 @@ import pytest
 
 from ipack import Container, Item, ItemFitError, NoContact, NoStackOn, Scene, SceneError, Status
 from ipack import plan as solve
+from ipack.errors import SolverError
 from ipack.model import Constraints
 from ipack.solve import get_backend
-from ipack.errors import SolverError
-
 from tests.conftest import ALL, EXACT, cubes, independent_check
 
 

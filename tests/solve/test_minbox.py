@@ -1,8 +1,7 @@
 import pytest
 
-from ipack import Item, Scene, Container
-from ipack.solve.minbox import BoxShape, lower_bound, minbox, _Family
-
+from ipack import Container, Item, Scene
+from ipack.solve.minbox import BoxShape, _Family, lower_bound, minbox
 from tests.conftest import EXACT, cubes, independent_check
 
 

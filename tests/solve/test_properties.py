@@ -7,7 +7,6 @@ from hypothesis import strategies as st
 from ipack import Container, Item, NoContact, NoStackOn, Scene, Status
 from ipack import plan as solve
 from ipack.model import Constraints
-
 from tests.conftest import ALL, EXACT, independent_check
 
 # 0.1 mm resolution: exercises the conservative rounding onto the 1 mm grid

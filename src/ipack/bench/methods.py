@@ -127,8 +127,9 @@ def py3dbp_packer(items: Sequence[Item], dims: tuple[float, float, float]
     py3dbp's (width, height, depth) axes map to (x, y, z); it fills x, then y, then z, and
     knows no gravity, so its plans may leave items unsupported (the validator says so)."""
     try:
-        from py3dbp import Bin, Packer as _Packer
+        from py3dbp import Bin
         from py3dbp import Item as _Item
+        from py3dbp import Packer as _Packer
     except ImportError:
         raise MissingDependencyError("py3dbp", "bench", "the py3dbp baseline") from None
     p = _Packer()

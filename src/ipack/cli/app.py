@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 from importlib import resources
 from pathlib import Path
@@ -42,8 +43,15 @@ def _settings(scene: Scene, solver: str | None, time_limit: float | None) -> Sce
 
 ConstraintsOpt = typer.Option(
     "knowledge", "--constraints", "-c",
-    help="Constraint generator: none, knowledge (offline, default), or a fallback chain "
-         "'a,b'. The scene's own constraints are always kept.")
+    help="Constraint generator: none, knowledge (offline, default), llm:<provider>/<model> "
+         "(e.g. llm:openai/gpt-5, llm:ollama/qwen3), a fallback chain 'a,b', or a vote "
+         "'vote:a,b,c'. The scene's own constraints are always kept.")
+NoCacheOpt = typer.Option(False, "--no-cache", help="Do not read or write the LLM answer cache.")
+
+
+def _no_cache(flag: bool) -> None:
+    if flag:
+        os.environ["IPACK_LLM_CACHE"] = "0"
 
 
 def _with_generated(scene: Scene, spec: str, quiet: bool = False) -> Scene:
@@ -64,11 +72,13 @@ def plan(
     constraints: str = ConstraintsOpt,
     solver: Optional[str] = SolverOpt,
     time_limit: Optional[float] = LimitOpt,
+    no_cache: bool = NoCacheOpt,
     as_json: bool = JsonOpt,
 ) -> None:
     """Pack SCENE into the cheapest feasible candidate container."""
     from ipack.solve import plan as solve_plan
 
+    _no_cache(no_cache)
     scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
                             as_json)
     result = solve_plan(scene)
@@ -78,18 +88,20 @@ def plan(
 @app.command("constraints")
 def constraints_cmd(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
-    generator: str = typer.Option("knowledge", "--constraints", "-c", help="Generator name."),
+    generator: str = ConstraintsOpt,
+    no_cache: bool = NoCacheOpt,
     as_json: bool = JsonOpt,
 ) -> None:
     """Print the constraints a generator derives for SCENE, each with its reason."""
     from ipack.semantics import get_generator
 
+    _no_cache(no_cache)
     scene = load_scene(scene_path)
     d = get_generator(generator).generate(scene)
     if as_json:
         _emit_json({"constraints": d.constraints.model_dump(mode="json"),
                     "matches": {k: m.__dict__ for k, m in d.matches.items()},
-                    "upright": sorted(d.upright), "warnings": d.warnings})
+                    "upright": sorted(d.upright), "warnings": d.warnings, "stats": d.stats})
         return
     for iid, m in d.matches.items():
         cls = m.class_id or "UNKNOWN"
@@ -174,7 +186,8 @@ def minbox(
 ) -> None:
     """Find the smallest box of a family that holds every item."""
     from ipack.cli.render import print_minbox
-    from ipack.solve.minbox import BoxShape, Protocol, minbox as search
+    from ipack.solve.minbox import BoxShape, Protocol
+    from ipack.solve.minbox import minbox as search
 
     try:
         shp, proto = BoxShape(shape), Protocol(protocol)
@@ -399,6 +412,59 @@ def bench_semantics(
         _emit_json(report)
     else:
         print_semantics(console, report)
+
+
+@bench_app.command("llms")
+def bench_llms(
+    models: str = typer.Option("knowledge", "--models", help="Comma-separated: knowledge, "
+                               "provider/model specs (openai/gpt-5, anthropic/claude-sonnet-4-5, "
+                               "openai-compatible/<m>?base_url=...), vote:... ensembles."),
+    trials: int = typer.Option(10, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    protocol: str = typer.Option("paper"),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
+    no_cache: bool = NoCacheOpt,
+    out: Optional[Path] = typer.Option(None, "--out", help="Write table.md and trials.json."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """The paper's Table II: density, aC, N_o and time per constraint generator / model."""
+    from ipack.bench.llms import llm_table_markdown, run_llm_bench
+
+    _no_cache(no_cache)
+    names = _split_models(models)
+    report = run_llm_bench(names, trials=trials, seed=seed, dataset=dataset,
+                           time_limit=time_limit, protocol=protocol, prefs_path=prefs,
+                           progress=not as_json)
+    md = llm_table_markdown(report)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "table.md").write_text(md, encoding="utf-8")
+        (out / "trials.json").write_text(json.dumps(report, indent=2, default=str),
+                                         encoding="utf-8")
+    if as_json:
+        _emit_json(report)
+        return
+    console.print(f"[bold]bench llms[/]: {trials} trials, set {dataset}, seed {seed}; "
+                  "Time = min-box optimisation without API latency", highlight=False)
+    sys.stdout.write(md)
+    for m, s in report["summary"].items():
+        for e in s["errors"]:
+            err_console.print(f"{m}: {e}", highlight=False, markup=False, soft_wrap=True)
+
+
+def _split_models(models: str) -> list[str]:
+    """Split on commas, except inside a vote:... member list (which runs to the end)."""
+    out: list[str] = []
+    parts = models.split(",")
+    for k, p in enumerate(parts):
+        if p.strip().startswith(("vote:", "vote-union:")):
+            out.append(",".join(parts[k:]))
+            break
+        if p.strip():
+            out.append(p.strip())
+    return out
 
 
 def main() -> None:

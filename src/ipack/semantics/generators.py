@@ -1,5 +1,6 @@
 """Constraint generators behind one interface, chosen by name (``none``, ``knowledge``,
-or a fallback chain such as ``llm:openai/gpt-5,knowledge``)."""
+``llm:<provider>/<model>``, a fallback chain such as ``llm:openai/gpt-5,knowledge``, or an
+ensemble ``vote:llm:a,llm:b,knowledge``)."""
 
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ class Derivation:
     upright: set[str] = field(default_factory=set)
     warnings: list[str] = field(default_factory=list)
     source: str = ""
+    stats: dict = field(default_factory=dict)  # e.g. LLM latency and token counts
 
 
 class ConstraintGenerator(Protocol):
@@ -87,10 +89,17 @@ def _knowledge_embed(spec: str) -> ConstraintGenerator:
     return gen
 
 
+def _llm(spec: str) -> ConstraintGenerator:
+    from ipack.semantics.llm import LLMGenerator
+
+    return LLMGenerator(spec)
+
+
 _FACTORIES: dict[str, Callable[[str], ConstraintGenerator]] = {
     "none": lambda spec: NoConstraints(),
     "knowledge": lambda spec: KnowledgeGenerator(),
     "knowledge-embed": _knowledge_embed,
+    "llm": _llm,
 }
 
 
@@ -100,7 +109,14 @@ def register_generator(prefix: str, factory: Callable[[str], ConstraintGenerator
 
 
 def get_generator(spec: str) -> ConstraintGenerator:
-    """A generator by name; 'a,b' is a fallback chain tried in order."""
+    """A generator by name; 'a,b' is a fallback chain tried in order; 'vote:a,b,c' a
+    majority vote and 'vote-union:a,b,c' the union of several generators."""
+    head0, sep, rest = spec.strip().partition(":")
+    if sep and head0 in ("vote", "vote-union"):
+        from ipack.semantics.vote import VoteGenerator
+
+        members = [get_generator(p.strip()) for p in rest.split(",") if p.strip()]
+        return VoteGenerator(members, "majority" if head0 == "vote" else "union")
     parts = [p.strip() for p in spec.split(",") if p.strip()]
     if len(parts) > 1:
         return FallbackChain([get_generator(p) for p in parts])

@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ipack.model import Item
-from ipack.semantics.kb import UNKNOWN, KnowledgeBase, Properties, default_kb
-from ipack.semantics.kb import Temperature
+from ipack.semantics.kb import UNKNOWN, KnowledgeBase, Properties, Temperature, default_kb
 from ipack.semantics.matching import Match, Matcher, default_matcher, normalize
 
 #: words that make any product frozen ("frozen blueberries" are frozen, not fresh berries)

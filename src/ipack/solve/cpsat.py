@@ -12,7 +12,7 @@ from typing import Any
 
 from ipack.errors import SolverError
 from ipack.model import Status
-from ipack.solve.base import Capabilities, Solution, SolveResult, SolverBackend
+from ipack.solve.base import Capabilities, Solution, SolverBackend, SolveResult
 from ipack.solve.problem import GridBox, Problem
 from ipack.solve.registry import register
 
@@ -207,7 +207,7 @@ class _Builder:
 
     def solution(self, solver: Any) -> Solution:
         layout = {}
-        for i, (bools, ors) in enumerate(self.obool):
+        for i, (bools, _ors) in enumerate(self.obool):
             k = next(kk for kk, b in bools if b is None or solver.BooleanValue(b))
             layout[i] = (k, (float(solver.Value(self.x[i])), float(solver.Value(self.y[i])),
                              float(solver.Value(self.z[i]))))

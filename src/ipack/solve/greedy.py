@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 from ipack.model import Status
-from ipack.solve.base import Capabilities, Layout, Solution, SolveResult, SolverBackend
+from ipack.solve.base import Capabilities, Layout, Solution, SolverBackend, SolveResult
 from ipack.solve.problem import GridBox, Problem
 from ipack.solve.registry import register
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from ipack.model import Status
-from ipack.solve.base import Capabilities, Solution, SolveResult, SolverBackend
+from ipack.solve.base import Capabilities, Solution, SolverBackend, SolveResult
 from ipack.solve.problem import Problem
 from ipack.solve.registry import register
 
