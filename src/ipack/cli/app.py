@@ -414,6 +414,162 @@ def bench_semantics(
         print_semantics(console, report)
 
 
+def _scene_for(plan_obj: Plan, scene_path: Path | None) -> Scene:
+    """The scene given, or one rebuilt from the plan (ids as names, no masses)."""
+    from ipack.model import Container, Item
+
+    if scene_path is not None:
+        return load_scene(scene_path)
+    if plan_obj.container_dims is None or not plan_obj.placements:
+        raise IpackError("the plan has no placements to show (status "
+                         f"{plan_obj.status.value})")
+    items = [Item(id=p.item_id, dims=tuple(sorted(p.dims, reverse=True)))  # type: ignore[arg-type]
+             for p in plan_obj.placements]
+    return Scene(name=plan_obj.scene_name, items=items,
+                 containers=[Container(id=plan_obj.container_id or "box",
+                                       dims=plan_obj.container_dims)])
+
+
+@app.command()
+def view(
+    plan_path: Path = typer.Argument(..., metavar="PLAN", help="Plan JSON."),
+    scene_path: Optional[Path] = typer.Argument(None, metavar="[SCENE]",
+                                                help="Scene (names, masses)."),
+    output: Path = typer.Option(Path("VIEW.html"), "-o", "--output", help="HTML file to write."),
+    png: Optional[Path] = typer.Option(None, "--png", help="Also a static PNG."),
+    steps: Optional[Path] = typer.Option(None, "--steps",
+                                         help="Folder for one PNG per step and steps.md."),
+) -> None:
+    """Write an interactive, self-contained HTML viewer of PLAN (hover, step slider)."""
+    from ipack.viz.viewer import write_steps, write_view
+
+    plan_obj = load_plan(plan_path)
+    scene = _scene_for(plan_obj, scene_path)
+    _check_plan_matches(plan_obj, scene)
+    console.print(f"wrote {write_view(plan_obj, output, scene)}", highlight=False)
+    if png is not None:
+        from ipack.viz import draw_plan
+
+        console.print(f"wrote {draw_plan(scene, plan_obj, png)}", highlight=False)
+    if steps is not None:
+        files = write_steps(plan_obj, scene, steps)
+        console.print(f"wrote {len(files) - 1} step images and {files[-1]}", highlight=False)
+
+
+def _check_plan_matches(plan_obj: Plan, scene: Scene) -> None:
+    ids = {it.id for it in scene.items}
+    missing = [p.item_id for p in plan_obj.placements if p.item_id not in ids]
+    if missing:
+        raise IpackError(f"the plan places items that are not in the scene: {missing[:5]}")
+
+
+@app.command()
+def export(
+    plan_path: Path = typer.Argument(..., metavar="PLAN"),
+    scene_path: Optional[Path] = typer.Argument(None, metavar="[SCENE]"),
+    fmt: str = typer.Option("mjcf", "--format", "-f",
+                            help="mjcf (MuJoCo / pybullet.loadMJCF), moveit (ROS 2 "
+                                 "CollisionObject JSON, quaternion xyzw) or pybullet (JSON)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="File (default stdout)."),
+    frame_id: str = typer.Option("ipack_container", "--frame-id",
+                                 help="moveit: header.frame_id of every object."),
+    origin: str = typer.Option("0,0,0", "--origin",
+                               help="Container frame origin in the target frame, metres x,y,z."),
+    fixed: bool = typer.Option(False, "--fixed", help="mjcf: no free joints (items welded)."),
+) -> None:
+    """Export PLAN's poses for robotics tools (frames and quaternion order documented)."""
+    from ipack.export import to_collision_objects, to_mjcf, to_pybullet_primitives
+
+    try:
+        o = tuple(float(v) for v in origin.split(","))
+    except ValueError:
+        o = ()
+    if len(o) != 3:
+        raise IpackError(f"--origin must be three numbers x,y,z in metres, got '{origin}'")
+    plan_obj = load_plan(plan_path)
+    scene = _scene_for(plan_obj, scene_path)
+    _check_plan_matches(plan_obj, scene)
+    if fmt == "mjcf":
+        text = to_mjcf(plan_obj, scene, origin=o, free=not fixed)  # type: ignore[arg-type]
+    elif fmt == "moveit":
+        text = json.dumps(to_collision_objects(plan_obj, scene, frame_id, o),  # type: ignore[arg-type]
+                          indent=2)
+    elif fmt == "pybullet":
+        text = json.dumps(to_pybullet_primitives(plan_obj, scene, o), indent=2)  # type: ignore[arg-type]
+    else:
+        raise IpackError(f"unknown format '{fmt}'; choose mjcf, moveit or pybullet")
+    if output is None:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    else:
+        output.write_text(text, encoding="utf-8")
+        console.print(f"wrote {output}", highlight=False)
+
+
+@app.command()
+def serve(
+    host: str = typer.Option("127.0.0.1", "--host"),
+    port: int = typer.Option(8080, "--port"),
+    workers: int = typer.Option(0, "--workers", help="Solver threads (0 = min(4, cores))."),
+    max_items: int = typer.Option(60, "--max-items"),
+    max_time_limit: float = typer.Option(30.0, "--max-time-limit",
+                                         help="Seconds per solve (scenes asking more are "
+                                              "clamped)."),
+    api_key_env: Optional[str] = typer.Option(None, "--api-key-env",
+                                              help="Require X-API-Key equal to this "
+                                                   "environment variable's value."),
+) -> None:
+    """Serve the planner over HTTP (FastAPI + uvicorn); OpenAPI at /docs and /openapi.json."""
+    try:
+        import uvicorn
+    except ImportError:
+        from ipack.errors import MissingDependencyError
+
+        raise MissingDependencyError("uvicorn", "service", "ipack serve") from None
+    from ipack.service import ServiceConfig, create_app
+
+    key = None
+    if api_key_env:
+        key = os.environ.get(api_key_env)
+        if not key:
+            raise IpackError(f"--api-key-env {api_key_env}: the variable is not set")
+    kw: dict = {"max_items": max_items, "max_time_limit": max_time_limit, "api_key": key}
+    if workers:
+        kw["workers"] = workers
+    uvicorn.run(create_app(ServiceConfig(**kw)), host=host, port=port, log_level="info")
+
+
+@bench_app.command("service")
+def bench_service(
+    requests_: int = typer.Option(100, "--requests", help="Concurrent plan requests."),
+    items: int = typer.Option(6, "--items", help="Items per scene."),
+    time_limit: float = typer.Option(5.0, "--time-limit"),
+    workers: int = typer.Option(0, "--workers"),
+    seed: int = typer.Option(0, "--seed"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Start the service on loopback and send N plan requests at once; report p95."""
+    from ipack.bench.instances import random_scenes
+    from ipack.service import ServiceConfig
+    from ipack.service.loadtest import load_test
+    from ipack.service.testing import running_server
+
+    scenes = [sc.with_settings(time_limit=time_limit) for sc in
+              random_scenes(items, requests_, seed)]
+    cfg = ServiceConfig(**({"workers": workers} if workers else {}))
+    with running_server(cfg) as base:
+        report = load_test(base, scenes)
+    report["workers"] = cfg.workers
+    if as_json:
+        _emit_json(report)
+        return
+    console.print(
+        f"{report['requests']} concurrent plan requests ({items} items each, {cfg.workers} "
+        f"solver threads): {report['ok']} ok, {report['errors']} errors, "
+        f"{report['validated']} validated; throughput {report['throughput_rps']:.1f} req/s; "
+        f"latency p50 {report['p50_s']:.2f} s, p95 {report['p95_s']:.2f} s, "
+        f"max {report['max_s']:.2f} s", highlight=False)
+
+
 @bench_app.command("llms")
 def bench_llms(
     models: str = typer.Option("knowledge", "--models", help="Comma-separated: knowledge, "

@@ -27,6 +27,7 @@ from enum import Enum
 
 from pydantic import BaseModel, ConfigDict
 
+from ipack.errors import SceneError
 from ipack.model import Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
@@ -180,6 +181,10 @@ def lower_bound(scene: Scene, fam: _Family) -> float:
     return hi
 
 
+#: Largest side (metres) the search tries.
+MAX_SIDE = 64.0
+
+
 def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxShape.PAPER,
            protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
            ref: Vec3 | None = None, time_limit: float | None = None,
@@ -193,6 +198,10 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     """
     t0 = time.perf_counter()
     shape, protocol = BoxShape(shape), Protocol(protocol)
+    for it in scene.items:
+        if max(it.dims) > MAX_SIDE:
+            raise SceneError(f"item '{it.id}': dims {list(it.dims)} m exceed the largest box the "
+                             f"search considers ({MAX_SIDE:g} m per side); check the units")
     if shape is BoxShape.PROPORTIONAL and ref is None:
         ref = scene.containers[0].dims
     free = shape is BoxShape.FREE
@@ -242,8 +251,8 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
         if stop:
             break
         if hi is None:
-            if a > 64:
-                res.message = "no feasible box found up to 64 m"
+            if a > MAX_SIDE:
+                res.message = f"no feasible box found up to {MAX_SIDE:g} m"
                 break
             a *= 2
         elif lo is None:

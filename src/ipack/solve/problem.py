@@ -104,10 +104,31 @@ class Problem:
         return vol <= box.dims[0] * box.dims[1] * box.dims[2]
 
 
+#: Largest extent in grid units (10^9 = 1000 km at 1 mm): keeps every sum in the solvers'
+#: 64-bit integer range.
+MAX_GRID_UNITS = 10**9
+
+
+def _check_range(what: str, dims: tuple[float, ...], g: float) -> None:
+    if max(dims) / g > MAX_GRID_UNITS:
+        raise SceneError(f"{what}: dims {list(dims)} m are too large for the grid of {g} m "
+                         f"(at most {MAX_GRID_UNITS * g:g} m); check the units (metres) or use "
+                         "a coarser settings.grid")
+
+
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
     """Reduce ``scene`` to the grid. Raises ItemFitError if an item fits no container."""
     s = scene.settings
     g = s.grid
+    for it in scene.items:
+        _check_range(f"item '{it.id}'", it.dims, g)
+    for c in (containers if containers is not None else scene.containers):
+        _check_range(f"container '{c.id}'", c.dims, g)
+    for what, v in (("settings.padding", s.padding),
+                    *((f"no_contact '{c.a}'/'{c.b}' gap", c.gap)
+                      for c in scene.constraints.no_contact)):
+        if v / g > MAX_GRID_UNITS:
+            raise SceneError(f"{what} of {v} m is too large (at most {MAX_GRID_UNITS * g:g} m)")
     conts = containers if containers is not None else scene.containers
     total_mass = scene.total_mass
     for c in conts:
