@@ -7,6 +7,7 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import Any
 
 from ipack.errors import MissingDependencyError
 from ipack.service.app import ServiceConfig, create_app
@@ -22,12 +23,19 @@ def free_port() -> int:
 def running_server(config: ServiceConfig | None = None, port: int | None = None
                    ) -> Iterator[str]:
     """Serve ``create_app(config)`` with uvicorn; yields the base URL."""
+    with serve_app(create_app(config), port) as url:
+        yield url
+
+
+@contextmanager
+def serve_app(app: Any, port: int | None = None) -> Iterator[str]:
+    """Serve any ASGI app with uvicorn on loopback in a thread; yields the base URL."""
     try:
         import uvicorn
     except ImportError:
-        raise MissingDependencyError("uvicorn", "service", "ipack serve") from None
+        raise MissingDependencyError("uvicorn", "service", "serving over HTTP") from None
     port = port or free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(config), host="127.0.0.1", port=port,
+    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port,
                                            log_level="warning", backlog=2048))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
