@@ -96,3 +96,15 @@ def test_outputs(tmp_path):
     s = summarize(trials, ["greedy", "row"])
     assert s["greedy"]["ok"] == 1 and "mean_density" in s["row"]
     assert table_markdown(s).count("\n") == 4
+
+
+def test_ray_executor_matches_serial():
+    """A local Ray instance with 2 CPUs gives the same results as the serial executor."""
+    scenes = paper_scenes(2, 3)
+    methods = ["ipack", "greedy"]  # built-ins: Ray workers do not see packers registered here
+    a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
+    b = run_trials(scenes, methods, time_limit=10, executor="ray", workers=2, progress=False)
+    key = [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls) for t in a]
+    assert key == [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls)
+                   for t in b]
+    assert all(t.status == "ok" and t.validated for t in b)

@@ -1,8 +1,9 @@
 """One benchmark harness for ``ipack bench paper | scale | solvers``.
 
 A trial = (instance scene, method): the min-box protocol with the method as feasibility oracle,
-then metrics of the final plan. Trials run serially or in a local process pool (default);
-each CP-SAT solve uses one thread so results do not depend on the executor.
+then metrics of the final plan. Trials run serially, in a local process pool (default) or as Ray tasks (``--executor ray``,
+extra ``ipack[ray]``; ``RAY_ADDRESS`` selects a cluster); each CP-SAT solve uses one thread so
+results do not depend on the executor.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import csv
 import os
 import statistics
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from functools import lru_cache
@@ -21,7 +22,7 @@ from typing import Any
 from rich.progress import Progress
 
 from ipack.bench.methods import get_method
-from ipack.errors import IpackError
+from ipack.errors import IpackError, MissingDependencyError
 from ipack.metrics import PreferenceTable, consistency, load_preferences
 from ipack.model import Scene
 from ipack.solve.minbox import minbox
@@ -124,9 +125,43 @@ def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = 
                 for t in pool.map(run_trial, specs):
                     results.append(t)
                     bar.advance(task)
+        elif executor == "ray":
+            results = _ray_map(specs, workers, lambda: bar.advance(task))
         else:
-            raise IpackError(f"unknown executor '{executor}'; choose serial or process")
+            raise IpackError(f"unknown executor '{executor}'; choose serial, process or ray")
     return results
+
+
+def _ray_map(specs: list[TrialSpec], workers: int | None,
+             done: Callable[[], None] = lambda: None) -> list[Trial]:
+    """Run the trials as Ray tasks (one CPU each) on the cluster at ``RAY_ADDRESS``, or on a
+    local Ray instance started here; results come back in the order of ``specs``."""
+    try:
+        import ray
+    except ImportError:
+        raise MissingDependencyError("ray", "ray", "--executor ray") from None
+    started = False
+    if not ray.is_initialized():
+        address = os.environ.get("RAY_ADDRESS")
+        kw: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address:
+            kw["address"] = address
+        else:
+            kw["num_cpus"] = workers or os.cpu_count() or 1
+        ray.init(**kw)
+        started = True
+    try:
+        task = ray.remote(num_cpus=1)(run_trial)
+        refs = [task.remote(s) for s in specs]
+        pending = list(refs)
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            for _ in ready:
+                done()
+        return list(ray.get(refs))
+    finally:
+        if started:
+            ray.shutdown()
 
 
 def _stats(xs: list[float]) -> tuple[float | None, float | None]:

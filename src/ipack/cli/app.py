@@ -355,7 +355,8 @@ def bench_paper(
     shape: str = typer.Option("paper", help="paper (the authors' box family) or free "
                               "(ipack: every side shrunk on its own afterwards)."),
     time_limit: float = typer.Option(30.0, "--time-limit"),
-    executor: str = typer.Option("process", help="process (local pool) or serial."),
+    executor: str = typer.Option("process", help="process (local pool), serial, or ray "
+                                                 "(ipack[ray]; RAY_ADDRESS picks a cluster)."),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
     out: Path = typer.Option(Path("bench-out/paper"), "--out"),
     as_json: bool = JsonOpt,
@@ -380,7 +381,7 @@ def bench_scale(
     methods: str = typer.Option("ipack,greedy", "--methods"),
     protocol: str = typer.Option("paper"),
     time_limit: float = typer.Option(10.0, "--time-limit"),
-    executor: str = typer.Option("process"),
+    executor: str = typer.Option("process", help="process, serial or ray."),
     prefs: Optional[str] = typer.Option(None, "--prefs"),
     out: Path = typer.Option(Path("bench-out/scale"), "--out"),
     as_json: bool = JsonOpt,
