@@ -1,9 +1,9 @@
 """One benchmark harness for ``ipack bench paper | scale | solvers``.
 
 A trial = (instance scene, method): the min-box protocol with the method as feasibility oracle,
-then metrics of the final plan. Trials run serially, in a local process pool (default) or as Ray tasks (``--executor ray``,
-extra ``ipack[ray]``; ``RAY_ADDRESS`` selects a cluster); each CP-SAT solve uses one thread so
-results do not depend on the executor.
+then metrics of the final plan. Trials run serially, in a local process pool (default) or as
+Ray tasks (``--executor ray``, extra ``ipack[ray]``; ``RAY_ADDRESS`` selects a cluster); each
+CP-SAT solve uses one thread so results do not depend on the executor.
 """
 
 from __future__ import annotations
