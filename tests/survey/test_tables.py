@@ -12,7 +12,10 @@ from ipack.errors import SceneError
 from ipack.metrics import load_preferences
 from ipack.survey import PairCounts, import_boxed, merge_tables, read_counts
 from ipack.survey.boxed import class_of
-from tests.conftest import SHARED, run_cli
+from tests.conftest import run_cli
+
+# the package's copy of shared/data/boxed/preferences_dev.csv (byte-identical)
+BUNDLED = Path(__file__).resolve().parents[2] / "src" / "ipack" / "data" / "boxed_preferences_dev.csv"
 
 
 def test_counts_by_hand(tmp_path):
@@ -87,7 +90,7 @@ def test_boxed_importer_reproduces_the_shared_dev_table(tmp_path):
     """Rebuild the dataset layout from scenes_dev.json (classes in packing order), with clone
     suffixes and re-picks as in the real files, import it, and compare with
     preferences_dev.csv: every n equal, every p equal to its 4 printed decimals."""
-    meta = json.loads((SHARED / "boxed" / "scenes_dev.json").read_text())
+    meta = json.loads((Path(__file__).parent / "data" / "scenes_dev.json").read_text())
     for sc in meta["scenes"]:
         ids = [f"{c.replace('_', ' ', 1).replace('_', ' ')}(Clone)-{k}"
                for k, c in enumerate(sc["classes"])]
@@ -101,7 +104,7 @@ def test_boxed_importer_reproduces_the_shared_dev_table(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "cli.csv").read_text() == out.read_text()
     ref = {(r["class_a"], r["class_b"]): r
-           for r in csv.DictReader((SHARED / "boxed" / "preferences_dev.csv").open())}
+           for r in csv.DictReader(BUNDLED.read_text().splitlines())}
     got = {(r["class_a"], r["class_b"]): r for r in csv.DictReader(out.open())}
     assert set(got) == set(ref) and len(ref) == 552
     for key, row in ref.items():

@@ -575,6 +575,109 @@ def bench_service(
         f"max {report['max_s']:.2f} s", highlight=False)
 
 
+def _perceive_files(rgb: Path, depth: Path, intrinsics: Path, detector: str, vlm: str | None,
+                    containers: Path | None) -> object:
+    from ipack.perception import Camera, perceive, read_depth, read_rgb
+
+    cam = Camera.from_json(intrinsics)
+    conts = None
+    if containers is not None:
+        conts = list(load_scene(containers).containers)
+    return perceive(read_rgb(rgb), read_depth(depth, cam), cam, detector=detector, vlm=vlm,
+                    containers=conts, name=rgb.stem)
+
+
+PerceiveArgs = {
+    "intrinsics": typer.Option(..., "--intrinsics", "-K", help='K.json: {"K": 3x3, '
+                               '"depth_scale": m per unit, "width", "height", '
+                               '"T_world_camera"?: 4x4}.'),
+    "detector": typer.Option("depth", "--detector", help="depth (no weights) or a registered "
+                             "detector."),
+    "vlm": typer.Option(None, "--vlm", help="provider/model that picks and names the items "
+                        "(e.g. openai/gpt-5)."),
+    "containers": typer.Option(None, "--containers", help="Scene file whose containers to use "
+                               "(default: the demo's two boxes)."),
+}
+
+
+@app.command()
+def perceive(
+    rgb: Path = typer.Argument(..., metavar="RGB", help="Colour PNG/JPEG."),
+    depth: Path = typer.Argument(..., metavar="DEPTH", help="16-bit depth PNG."),
+    intrinsics: Path = PerceiveArgs["intrinsics"],
+    detector: str = PerceiveArgs["detector"],
+    vlm: Optional[str] = PerceiveArgs["vlm"],
+    containers: Optional[Path] = PerceiveArgs["containers"],
+    output: Path = typer.Option(Path("SCENE.json"), "-o", "--output"),
+    annotated: Optional[Path] = typer.Option(None, "--annotated",
+                                             help="Annotated PNG (default: next to -o)."),
+) -> None:
+    """Detect, measure and name the items of an RGB-D frame; write a plannable scene."""
+    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers)
+    save_json(res.scene, output)  # type: ignore[attr-defined]
+    ann = annotated or output.with_name(output.stem + "_annotated.png")
+    ann.write_bytes(res.annotated_png)  # type: ignore[attr-defined]
+    for w in res.warnings:  # type: ignore[attr-defined]
+        err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
+    for it in res.scene.items:  # type: ignore[attr-defined]
+        dims = " x ".join(f"{v * 1000:.0f}" for v in it.dims)
+        console.print(f"{it.id}: {it.label!r} {dims} mm, {it.mass:.3f} kg "
+                      f"({it.observed.sources.get('dims_used')}, "
+                      f"mass {it.observed.sources.get('mass_used')})", highlight=False)
+    console.print(f"wrote {output} and {ann}", highlight=False)
+
+
+@app.command()
+def run(
+    rgb: Path = typer.Argument(..., metavar="RGB"),
+    depth: Path = typer.Argument(..., metavar="DEPTH"),
+    intrinsics: Path = PerceiveArgs["intrinsics"],
+    detector: str = PerceiveArgs["detector"],
+    vlm: Optional[str] = PerceiveArgs["vlm"],
+    containers: Optional[Path] = PerceiveArgs["containers"],
+    constraints: str = ConstraintsOpt,
+    out: Path = typer.Option(Path("."), "--out", help="Folder for SCENE.json, PLAN.json, PNGs."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Perceive, reason and plan in one go: RGB-D frame in, validated plan out."""
+    from ipack.solve import plan as solve_plan
+
+    out.mkdir(parents=True, exist_ok=True)
+    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers)
+    save_json(res.scene, out / "SCENE.json")  # type: ignore[attr-defined]
+    (out / "SCENE_annotated.png").write_bytes(res.annotated_png)  # type: ignore[attr-defined]
+    scene = _with_generated(res.scene, constraints, as_json)  # type: ignore[attr-defined]
+    _finish(scene, solve_plan(scene), out / "PLAN.json", out / "PLAN.png", as_json)
+
+
+@bench_app.command("perception")
+def bench_perception(
+    scenes: int = typer.Option(20, "--scenes"),
+    items: int = typer.Option(6, "--items"),
+    noise: str = typer.Option("0,0.001,0.002,0.005,0.01", "--noise",
+                              help="Depth noise levels (std, metres)."),
+    seed: int = typer.Option(0, "--seed"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Recall, precision and dims error of the depth detector against depth noise."""
+    from ipack.bench.perception import run_perception_bench
+
+    levels = tuple(float(v) for v in noise.split(","))
+    rep = run_perception_bench(scenes, items, levels, seed)
+    if as_json:
+        _emit_json(rep)
+        return
+    f = (lambda v, k=1000: "-" if v is None else f"{v * k:.1f}")
+    lines = ["| depth noise [mm] | recall | precision | median dims error [mm] | p95 [mm] | "
+             "max [mm] |", "|---|---|---|---|---|---|"]
+    for r in rep["rows"]:
+        lines.append(f"| {r['noise_m'] * 1000:.1f} | {r['recall']:.3f} | {r['precision']:.3f} | "
+                     f"{f(r['median_dims_error_m'])} | {f(r['p95_dims_error_m'])} | "
+                     f"{f(r['max_dims_error_m'])} |")
+    sys.stdout.write(f"{scenes} scenes x {items} items ({rep['config']['camera']})\n"
+                     + "\n".join(lines) + "\n")
+
+
 @bench_app.command("llms")
 def bench_llms(
     models: str = typer.Option("knowledge", "--models", help="Comma-separated: knowledge, "

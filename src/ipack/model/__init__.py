@@ -2,7 +2,7 @@
 
 from ipack.model.constraints import Constraint, Constraints, NoContact, NoStackOn
 from ipack.model.io import load_plan, load_scene, save_json, scene_from_data
-from ipack.model.item import Container, Item, Shape
+from ipack.model.item import Container, Item, Observation, Shape
 from ipack.model.plan import FRAME_DOC, Objective, Placement, Plan, Status, Timings
 from ipack.model.scene import OrientationPolicy, Scene, Settings
 
@@ -12,6 +12,7 @@ __all__ = [
     "Constraints",
     "Container",
     "Item",
+    "Observation",
     "NoContact",
     "NoStackOn",
     "Objective",

@@ -1,0 +1,47 @@
+"""Detector backends behind one small interface, chosen by name."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+
+from ipack.errors import IpackError
+from ipack.perception.camera import Camera
+from ipack.perception.depth_backend import Detection, Plane, detect
+
+
+class Detector(Protocol):
+    name: str
+
+    def detect(self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera,
+               plane: Plane | None) -> list[Detection]: ...
+
+
+class DepthDetector:
+    """Table plane + connected regions above it; needs no weights."""
+
+    name = "depth"
+
+    def __init__(self, min_height: float = 0.008, min_pixels: int = 150):
+        self.min_height, self.min_pixels = min_height, min_pixels
+
+    def detect(self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera,
+               plane: Plane | None) -> list[Detection]:
+        dets, _ = detect(depth_m, camera, self.min_height, self.min_pixels, plane)
+        return dets
+
+
+_DETECTORS: dict[str, Callable[[], Detector]] = {"depth": DepthDetector}
+
+
+def register_detector(name: str, factory: Callable[[], Detector]) -> None:
+    """Make a detector available by name (e.g. a product-specific model)."""
+    _DETECTORS[name] = factory
+
+
+def get_detector(name: str) -> Detector:
+    if name not in _DETECTORS:
+        raise IpackError(f"unknown detector '{name}'; choose one of {sorted(_DETECTORS)}")
+    return _DETECTORS[name]()
