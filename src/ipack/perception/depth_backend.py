@@ -81,7 +81,7 @@ def table_frame(plane: Plane) -> np.ndarray:
 
 
 def detect(depth_m: np.ndarray, camera: Camera, min_height: float = 0.008,
-           min_pixels: int = 150, plane: Plane | None = None
+           min_pixels: int = 150, plane: Plane | None = None, max_height: float | None = None
            ) -> tuple[list[Detection], Plane]:
     """Instance masks of everything standing more than ``min_height`` (or 4 sigma of the
     table's depth noise, if larger) above the table."""
@@ -96,6 +96,8 @@ def detect(depth_m: np.ndarray, camera: Camera, min_height: float = 0.008,
     sigma = 1.4826 * float(np.median(np.abs(near - np.median(near)))) if len(near) else 0.0
     threshold = max(min_height, 4.0 * sigma)  # above the table's own depth noise
     fg = np.nan_to_num(h, nan=-1.0) > threshold
+    if max_height is not None:  # ignore what hangs above, e.g. an arm or a lifted item
+        fg &= np.nan_to_num(h, nan=np.inf) <= max_height
     fg = ndimage.binary_opening(fg, iterations=1)
     # split regions where depth jumps (touching items at different heights)
     jump = np.zeros_like(fg)

@@ -1,0 +1,98 @@
+"""``ipack bench system``: the paper's full-system evaluation in simulation (hardware mode:
+5 mm padding, stable orientations, unstable-stacking constraints, two candidate boxes).
+Items come from the paper's HOPE set and the BoxED grocery table, restricted to what a Panda
+hand can hold across (at most 75 mm when lying flat)."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from typing import Any
+
+import numpy as np
+
+from ipack.bench.instances import boxed_catalog, hope_catalog
+from ipack.model import Container, Item, Scene
+
+#: The two candidate boxes of the full-system runs (inner dims, metres).
+SYSTEM_BOXES = (Container(id="box-small", dims=(0.30, 0.22, 0.12)),
+                Container(id="box-large", dims=(0.36, 0.27, 0.16)))
+DEFAULT_MASS_DENSITY = 350.0  # kg/m^3 for catalogue items without a mass
+
+
+def graspable_catalog() -> list[tuple[str, str, tuple[float, float, float], float, str | None]]:
+    from ipack.execute.task import MAX_GRASP_WIDTH, sim_geometry
+
+    out = []
+    for c in (*hope_catalog(), *boxed_catalog()):
+        mass = c.mass if c.mass is not None else (c.volume or np.prod(c.dims)) * DEFAULT_MASS_DENSITY
+        probe = Item(id="x", name=c.name, dims=c.dims, mass=mass)
+        geom, dims = sim_geometry(probe)
+        if min(dims[:2]) <= MAX_GRASP_WIDTH - 0.005 and max(dims) <= 0.2:
+            out.append((c.key, c.name, c.dims, float(mass), c.pref_class))
+    return out
+
+
+def system_scene(n: int, rng: np.random.Generator, name: str) -> Scene:
+    """``n`` distinct graspable items (with replacement if the pool is smaller), two boxes."""
+    pool = graspable_catalog()
+    idx = rng.choice(len(pool), size=n, replace=n > len(pool))
+    items = []
+    for k, i in enumerate(idx):
+        key, label, dims, mass, cls = pool[int(i)]
+        items.append(Item(id=f"{key}-{k}", name=label, dims=dims, mass=round(mass, 3),
+                          category=cls))
+    return Scene(name=name, items=items, containers=SYSTEM_BOXES).with_settings(
+        padding=0.005, orientation="stable", time_limit=10.0)
+
+
+def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, seed: int = 0,
+                     containers: int = 2, constraints: str = "knowledge",
+                     debug_attach: bool = False) -> dict[str, Any]:
+    from ipack.errors import IpackError
+    from ipack.execute import run_episode
+    from ipack.semantics import apply_generator
+
+    rows = []
+    for n in sizes:
+        for t in range(trials):
+            rng = np.random.default_rng(seed * 100003 + n * 101 + t)
+            sc = system_scene(n, rng, f"system-{n}-{t}")
+            sc = sc.with_containers(list(SYSTEM_BOXES[:containers]))
+            sc, _ = apply_generator(sc, constraints)
+            t0 = time.perf_counter()
+            try:
+                res, ep = run_episode(sc, seed=seed * 1000 + t, debug_attach=debug_attach)
+                ep.close()
+                row = {"n": n, "trial": t, "status": "ok", **{
+                    k: v for k, v in res.to_json().items() if k != "settled_plan"}}
+            except IpackError as e:
+                row = {"n": n, "trial": t, "status": "error", "error": str(e)}
+            row["episode_wall_s"] = time.perf_counter() - t0
+            rows.append(row)
+    summary = {}
+    for n in sizes:
+        ok = [r for r in rows if r["n"] == n and r["status"] == "ok"]
+        items = [it for r in ok for it in r["items"]]
+        causes: dict[str, int] = {}
+        for it in items:
+            if not it["success"]:
+                causes[it["cause"] or "unknown"] = causes.get(it["cause"] or "unknown", 0) + 1
+        summary[n] = {
+            "episodes": len([r for r in rows if r["n"] == n]), "ok": len(ok),
+            "success_rate": (sum(it["success"] for it in items) / len(items)) if items else None,
+            "C_plan": statistics.mean(r["C_plan"] for r in ok) if ok else None,
+            "C_settled": statistics.mean(r["C_settled"] for r in ok) if ok else None,
+            "density_plan": statistics.mean(r["density_plan"] for r in ok) if ok else None,
+            "density_settled": statistics.mean(r["density_settled"] for r in ok) if ok else None,
+            "damaged": sum(it["damaged"] for it in items),
+            "wall_s_per_episode": statistics.mean(r["episode_wall_s"] for r in rows
+                                                  if r["n"] == n),
+            "failure_causes": causes}
+    all_items = [it for r in rows if r["status"] == "ok" for it in r["items"]]
+    return {"config": {"sizes": list(sizes), "trials": trials, "seed": seed,
+                       "containers": containers, "constraints": constraints,
+                       "debug_attach": debug_attach},
+            "rows": rows, "summary": summary,
+            "overall_success_rate": (sum(it["success"] for it in all_items) / len(all_items))
+            if all_items else None}
