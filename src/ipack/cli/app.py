@@ -678,6 +678,109 @@ def bench_perception(
                      + "\n".join(lines) + "\n")
 
 
+@app.command()
+def sim(
+    scene_path: Path = typer.Argument(..., metavar="SCENE"),
+    plan_path: Optional[Path] = typer.Option(None, "--plan", help="Plan to execute (default: "
+                                             "plan the robot-executable scene first)."),
+    constraints: str = ConstraintsOpt,
+    seed: int = typer.Option(0, "--seed", help="Start poses on the table."),
+    gui: bool = typer.Option(False, "--gui", help="PyBullet's window instead of headless."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Folder for result.json, "
+                                       "final.png (and episode.gif with --gif)."),
+    gif: bool = typer.Option(False, "--gif", help="Record an animated GIF (slower)."),
+    debug_attach: bool = typer.Option(False, "--debug-attach", help="DEBUG ONLY: attach "
+                                      "objects to the hand by a constraint (not a result)."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Pick and place the plan with a simulated Franka Panda (PyBullet, OMPL)."""
+    from ipack.execute.task import Episode, sim_scene
+    from ipack.solve import plan as solve_plan
+
+    scene = sim_scene(_with_generated(load_scene(scene_path), constraints, as_json))
+    if plan_path is not None:
+        the_plan = load_plan(plan_path)
+        from ipack.verify import validate
+
+        rep = validate(scene, the_plan)
+        if not rep.ok:
+            raise IpackError("the plan cannot be executed as given (the robot keeps items as "
+                             "they lie, shortest side up, and turns them only about z): "
+                             + "; ".join(v.message for v in rep.violations[:3]))
+    else:
+        the_plan = solve_plan(scene)
+        if not the_plan.status.has_solution:
+            raise IpackError(f"no plan to execute: {the_plan.message}")
+    ep = Episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach,
+                 gif_every=24 if gif else 0)
+    try:
+        res = ep.run()
+        if out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "result.json").write_text(json.dumps(res.to_json(), indent=2),
+                                             encoding="utf-8")
+            ep.snapshot(str(out / "final.png"))
+            if gif and ep.frames:
+                from PIL import Image
+
+                frames = [Image.fromarray(f) for f in ep.frames]
+                frames[0].save(out / "episode.gif", save_all=True, append_images=frames[1:],
+                               duration=100, loop=0)
+    finally:
+        ep.close()
+    if as_json:
+        _emit_json(res.to_json())
+        return
+    console.print(f"[bold]{scene.name or scene_path.name}[/]: {res.success_rate:.0%} of "
+                  f"{len(res.items)} items packed into '{res.container_id}' "
+                  f"({res.wall_s:.1f} s wall, {res.sim_s:.0f} s simulated); C plan "
+                  f"{res.C_plan} / settled {res.C_settled}; density plan "
+                  f"{res.density_plan:.3f} / settled {res.density_settled:.3f}"
+                  + ("  [DEBUG ATTACH: not a manipulation result]" if debug_attach else ""),
+                  highlight=False)
+    for it in res.items:
+        err = "-" if it.position_error_m is None else f"{it.position_error_m * 1000:.0f} mm"
+        console.print(f"  {'ok  ' if it.success else 'FAIL'} {it.item_id}: error {err}, "
+                      f"load {it.peak_load_n:.1f} N / limit {it.crush_limit_n:.1f} N"
+                      + (f"  ({it.cause})" if it.cause else ""), highlight=False)
+
+
+@bench_app.command("system")
+def bench_system(
+    sizes: str = typer.Option("6,8,10,12", "--sizes"),
+    trials: int = typer.Option(5, "--trials"),
+    containers: int = typer.Option(2, "--containers", help="Candidate boxes (1 or 2)."),
+    seed: int = typer.Option(0, "--seed"),
+    constraints: str = typer.Option("knowledge", "--constraints"),
+    out: Optional[Path] = typer.Option(None, "--out", help="Write results.json here."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """The paper's full-system evaluation in simulation: success rate and C per size."""
+    from ipack.bench.system import run_system_bench
+
+    rep = run_system_bench(tuple(int(v) for v in sizes.split(",")), trials, seed, containers,
+                           constraints)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.json").write_text(json.dumps(rep, indent=2, default=str),
+                                          encoding="utf-8")
+    if as_json:
+        _emit_json(rep)
+        return
+    lines = ["| items | episodes | success rate | C plan | C settled | density plan | "
+             "density settled | damaged | wall s / episode | failure causes |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    f = (lambda v, fmt: "-" if v is None else format(v, fmt))
+    for n, s in rep["summary"].items():
+        causes = "; ".join(f"{k} x{v}" for k, v in s["failure_causes"].items()) or "-"
+        lines.append(f"| {n} | {s['ok']}/{s['episodes']} | {f(s['success_rate'], '.1%')} | "
+                     f"{f(s['C_plan'], '.2f')} | {f(s['C_settled'], '.2f')} | "
+                     f"{f(s['density_plan'], '.3f')} | {f(s['density_settled'], '.3f')} | "
+                     f"{s['damaged']} | {s['wall_s_per_episode']:.1f} | {causes} |")
+    sys.stdout.write("\n".join(lines) + f"\noverall success rate: "
+                     f"{f(rep['overall_success_rate'], '.1%')}\n")
+
+
 @bench_app.command("llms")
 def bench_llms(
     models: str = typer.Option("knowledge", "--models", help="Comma-separated: knowledge, "

@@ -100,7 +100,7 @@ class MotionPlanner:
             pb.resetBasePositionAndOrientation(held, wp, wq, physicsClientId=c)
         rb = self.robot.body
         table = self.bodies.get("table")
-        for name, b in self.bodies.items():
+        for b in self.bodies.values():
             if b in skip or b == held:
                 continue
             pts = pb.getClosestPoints(rb, b, self.margin, physicsClientId=c)
@@ -116,6 +116,18 @@ class MotionPlanner:
                 return False
         return True
 
+    def colliding(self, q: np.ndarray) -> dict[str, str]:
+        """What ``q`` touches: {body key: description}."""
+        pb, c = self.pb, self.cid
+        self.robot.set_joints(q)
+        out = {}
+        for name, b in self.bodies.items():
+            for pt in pb.getClosestPoints(self.robot.body, b, self.margin, physicsClientId=c):
+                if not (name == "table" and pt[3] in (-1, 0)):
+                    out[name] = f"link {pt[3]}, d={pt[8] * 1000:.1f} mm"
+                    break
+        return out
+
     def segment_valid(self, a: np.ndarray, b: np.ndarray, step: float = 0.02,
                       ignore: set[str] = frozenset()) -> bool:  # type: ignore[assignment]
         n = max(2, int(np.ceil(np.max(np.abs(b - a)) / step)) + 1)
@@ -125,7 +137,8 @@ class MotionPlanner:
              ) -> list[np.ndarray] | None:  # type: ignore[assignment]
         """A collision-free path start -> goal (straight if that is free), or None."""
         self.start_invalid = not self.valid(start, ignore)
-        if self.start_invalid or not self.valid(goal, ignore):
+        self.goal_invalid = not self.valid(goal, ignore)
+        if self.start_invalid or self.goal_invalid:
             return None
         if self.segment_valid(start, goal, ignore=ignore):
             return _densify([start, goal])

@@ -27,7 +27,7 @@ from ipack.perception.tracking import left_its_place, mask_iou, match
 
 G = 9.81
 #: Where the candidate containers stand (centre x, y), in order of the scene's list.
-CONTAINER_SPOTS = ((0.36, 0.42), (0.36, -0.42), (0.72, 0.42), (0.72, -0.42))
+CONTAINER_SPOTS = ((0.36, 0.41), (0.36, -0.41), (0.72, 0.41), (0.72, -0.41))
 TABLE_REGION = ((0.22, 0.70), (-0.265, 0.265))  # x and y range where items start
 MAX_GRASP_WIDTH = 0.075
 
@@ -132,6 +132,25 @@ def _yaw_of(quat: np.ndarray, p: Any) -> float:
     return float(p.getEulerFromQuaternion(list(quat))[2])
 
 
+def _rect(x: float, y: float, yaw: float, length: float, width: float) -> np.ndarray:
+    """Corners (4 x 2) of a rectangle centred at (x, y) with its length along ``yaw``."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    u, v = np.array([c, s]) * length / 2, np.array([-s, c]) * width / 2
+    return np.array([[x, y]]) + np.array([u + v, u - v, -u - v, -u + v])
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test for two convex quadrilaterals."""
+    for poly in (a, b):
+        for k in range(4):
+            e = poly[(k + 1) % 4] - poly[k]
+            n = np.array([-e[1], e[0]])
+            pa, pb = a @ n, b @ n
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return False
+    return True
+
+
 def _wrap(a: float, period: float) -> float:
     return (a + period / 2) % period - period / 2
 
@@ -169,20 +188,24 @@ class Episode:
         if self.plan.container_id not in w.containers:
             raise IpackError(f"container '{self.plan.container_id}' has no place on the table "
                              f"(at most {len(CONTAINER_SPOTS)} containers)")
-        placed: list[tuple[float, float, float]] = []
+        placed: list[np.ndarray] = []
         (x0, x1), (y0, y1) = TABLE_REGION
-        for it in sorted(self.scene.items, key=lambda i: -max(i.dims)):
+        for it in sorted(self.scene.items, key=lambda i: -i.dims[0] * i.dims[1]):
             geom = it.shape.value if it.shape is not None else "box"
-            r = math.hypot(it.dims[0], it.dims[1]) / 2
-            for _ in range(4000):
-                x, y = self.rng.uniform(x0 + r, x1 - r), self.rng.uniform(y0 + r, y1 - r)
-                if all(math.hypot(x - a, y - b) > r + rb + 0.015 for a, b, rb in placed):
+            for _ in range(20000):
+                yaw = float(self.rng.uniform(-1.2, 1.2))
+                rect = _rect(float(self.rng.uniform(x0, x1)), float(self.rng.uniform(y0, y1)),
+                             yaw, it.dims[0] + 0.03, it.dims[1] + 0.03)
+                inside = (rect[:, 0].min() >= x0 and rect[:, 0].max() <= x1
+                          and rect[:, 1].min() >= y0 and rect[:, 1].max() <= y1)
+                if inside and not any(_overlap(rect, q) for q in placed):
                     break
             else:
                 raise IpackError(f"no room on the table for item '{it.id}' (the start region "
                                  f"is {x1 - x0:.2f} x {y1 - y0:.2f} m)")
-            placed.append((x, y, r))
-            w.add_item(it, geom, x, y, float(self.rng.uniform(-1.2, 1.2)))
+            placed.append(rect)
+            cx, cy = rect.mean(axis=0)
+            w.add_item(it, geom, float(cx), float(cy), yaw)
         self._start = {iid: self.world.pose(iid)[0] for iid in w.items}
         self.camera = w.camera()
         w.robot.set_joints(w.robot.VIEW)
@@ -275,17 +298,43 @@ class Episode:
         start = self.world.robot.joints()
         path = self.planner.plan(start, goal, ignore)
         if path is None and self.planner.start_invalid:
-            # touching something after a release: back off straight up, then plan again
-            pos, _ = self.world.robot.ee_pose()
-            yaw = self._hand_yaw()
-            if self.straight(pos, pos + [0, 0, 0.05], yaw):
-                self.planner.sync(self.world.shapes())
-                path = self.planner.plan(self.world.robot.joints(), goal, ignore)
+            # touching an item (e.g. after a release): it may not block leaving the contact
+            touching = {k for k in self.planner.colliding(start) if k in self.world.items}
+            if touching:
+                path = self.planner.plan(start, goal, set(ignore) | touching)
         if path is None:
             self.motion_failures += 1
+            pl = self.planner
+            if os.environ.get("IPACK_SIM_DEBUG"):
+                print("[sim] plan failed; start touches", pl.colliding(start))
+            self.last_failure = ("start in collision" if pl.start_invalid else
+                                 "goal in collision" if pl.goal_invalid else "no path found")
             return False
         self.execute(path)
         return True
+
+    def _ik_either(self, pos: np.ndarray, low: np.ndarray, yaw: float
+                   ) -> tuple[np.ndarray | None, float]:
+        """IK at ``pos`` (and at ``low``, the end of the approach) for ``yaw`` or yaw + pi."""
+        r = self.world.robot
+        for y in (yaw, _wrap(yaw + math.pi, 2 * math.pi)):
+            q = r.ik(pos, y)
+            if q is not None and r.ik(low, y) is not None:
+                return q, y
+        return None, yaw
+
+    def recover(self, iid: str) -> None:
+        """After a failure: let go, back off upwards and fold out of the camera's view."""
+        w, r = self.world, self.world.robot
+        for c in list(getattr(self, "_constraints", [])):
+            w.p.removeConstraint(c)
+        self._constraints = []
+        r.grip(r.max_opening)
+        w.step(60, self.monitor)
+        pos, _ = r.ee_pose()
+        self.straight(pos, pos + [0, 0, 0.08], self._hand_yaw())
+        self.planner.hold(None)
+        self.move(r.VIEW, ignore={iid})
 
     def _hand_yaw(self) -> float:
         _, q = self.world.robot.ee_pose()
@@ -303,8 +352,8 @@ class Episode:
             way.append(q)
         from ipack.execute.motion import _densify
 
-        self.execute(_densify(way, 0.005), settle=120)
-        return True
+        self.execute(_densify(way, 0.005), settle=240)
+        return bool(np.linalg.norm(r.ee_pose()[0] - b) < 0.01)  # arrived (not blocked)
 
     # -- the task -----------------------------------------------------------------------
     def pick_and_place(self, pl: Placement) -> None:
@@ -324,16 +373,17 @@ class Episode:
         gz = max(g.position[2], 0.012)
         grasp = np.array([g.position[0], g.position[1], gz])
         above = grasp + [0, 0, 0.15]
-        q_above = r.ik(above, g.yaw)
+        q_above, gyaw = self._ik_either(above, grasp, g.yaw)
         if q_above is None:
             res.cause = "pre-grasp unreachable"
             return
         if not self.move(q_above):
-            res.cause = "no collision-free path to the pre-grasp"
+            res.cause = f"no collision-free path to the pre-grasp ({self.last_failure})"
             return
         r.grip(r.max_opening)
-        if not self.straight(above, grasp, g.yaw):
-            res.cause = "grasp pose unreachable"
+        if not self.straight(above, grasp, gyaw):
+            res.cause = "grasp pose not reached (unreachable or blocked)"
+            self.recover(iid)
             return
         before = mask.copy()
         res.grip_force_n = grip_force(self.scene.item(iid))
@@ -347,25 +397,23 @@ class Episode:
             rp, rq = w.p.multiplyTransforms(inv[0], inv[1], list(bp), list(bq))
             constraint = w.p.createConstraint(r.body, r.ee_link, w.items[iid].body, -1,
                                               w.pb.JOINT_FIXED, [0, 0, 0], rp, [0, 0, 0], rq)
-        if not self.straight(grasp, above, g.yaw):
-            res.cause = "lift unreachable"
-            return
+            self._constraints = [constraint]
+        self.straight(grasp, above, gyaw)  # a heavy item may sag a little: checked below
         # the item left its table position: nothing at table level overlaps its old mask
         low, _, _ = self.observe(max_height=w.items[iid].dims[2] + 0.02)
         z = w.pose(iid)[0][2]
         res.picked = bool(left_its_place(before, low) and z > w.items[iid].dims[2] / 2 + 0.03)
         if not res.picked:
             res.cause = "grasp failed (item left on the table)"
-            r.grip(r.max_opening)
-            w.step(60, self.monitor)
+            self.recover(iid)
             return
         # where to put the hand: the item's planned centre, its long side along the plan
         cb = w.containers[pl.container_id]
         target = cb.origin + np.array(pl.center)
         yaw_item = meas.yaw
         yaw_target = 0.0 if pl.orientation == 0 else math.pi / 2
-        rel = g.yaw - yaw_item
-        hand_yaw = _wrap(yaw_target + rel, math.pi)
+        rel = gyaw - yaw_item
+        hand_yaw = _wrap(yaw_target + rel, 2 * math.pi)
         c, s = math.cos(yaw_item), math.sin(yaw_item)
         off = np.array(g.position[:2]) - np.array(meas.centre)
         local = np.array([c * off[0] + s * off[1], -s * off[0] + c * off[1]])
@@ -375,18 +423,30 @@ class Episode:
         place = np.array([hand_xy[0], hand_xy[1], pl.position[2] + gz + 0.006])
         over = place + [0, 0, max(0.12, cb.container.dims[2] + 0.05)]
         q_over = r.ik(over, hand_yaw)
+        if q_over is None or r.ik(place, hand_yaw) is None:
+            # turning the hand by 180 degrees holds the item the same way
+            hand_yaw = _wrap(hand_yaw + math.pi, 2 * math.pi)
+            local = -local
+            hand_xy = target[:2] + np.array([ct * local[0] - st * local[1],
+                                             st * local[0] + ct * local[1]])
+            place = np.array([hand_xy[0], hand_xy[1], place[2]])
+            over = np.array([hand_xy[0], hand_xy[1], over[2]])
+            q_over = r.ik(over, hand_yaw)
         if q_over is None:
             res.cause = "pre-place unreachable"
+            self.recover(iid)
             return
         self.planner.sync(w.shapes())
         self.planner.hold(iid, r.joints())
         ok = self.move(q_over, ignore={iid})
         self.planner.hold(None)
         if not ok:
-            res.cause = "no collision-free path to the pre-place"
+            res.cause = f"no collision-free path to the pre-place ({self.last_failure})"
+            self.recover(iid)
             return
         if not self.straight(over, place, hand_yaw):
-            res.cause = "place pose unreachable"
+            res.cause = "place pose not reached (unreachable or blocked)"
+            self.recover(iid)
             return
         if os.environ.get("IPACK_SIM_DEBUG"):
             bp, _ = w.pose(iid)
@@ -396,6 +456,7 @@ class Episode:
                   f"{np.round(meas.centre, 4)} true {np.round(self._start[iid], 4)}")
         if constraint is not None:
             w.p.removeConstraint(constraint)
+            self._constraints = []
         r.grip(min(r.max_opening, g.width + 0.01), force=20.0)
         w.step(90, self.monitor)
         self.straight(place, over, hand_yaw)
