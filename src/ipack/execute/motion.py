@@ -14,6 +14,8 @@ import numpy as np
 
 from ipack.errors import MissingDependencyError
 
+_SEEDED = False
+
 
 @dataclass
 class Shape:
@@ -38,8 +40,11 @@ class MotionPlanner:
         except ImportError as e:
             raise MissingDependencyError(e.name or "ompl", "sim", "motion planning") from None
         self.ob, self.og = ob, og
-        ou.setLogLevel(ou.LOG_WARN)
-        ou.RNG.setSeed(seed + 1)
+        ou.setLogLevel(ou.LOG_ERROR)
+        global _SEEDED
+        if not _SEEDED:  # OMPL takes a seed only before its first random number
+            ou.RNG.setSeed(seed + 1)
+            _SEEDED = True
         self.pb = pb
         self.cid = pb.connect(pb.DIRECT)
         from ipack.execute.robot import Panda
@@ -112,7 +117,8 @@ class MotionPlanner:
                 return False
         # self-collision between non-adjacent links (hand vs upper arm, etc.)
         for a, b in ((8, 2), (8, 1), (8, 0), (9, 2), (10, 2), (6, 1)):
-            if pb.getClosestPoints(rb, rb, 0.0, linkIndexA=a, linkIndexB=b, physicsClientId=c):
+            pts = pb.getClosestPoints(rb, rb, 0.0, linkIndexA=a, linkIndexB=b, physicsClientId=c)
+            if any(pt[8] < -0.002 for pt in pts):  # penetration, not mere touching
                 return False
         return True
 
@@ -120,12 +126,19 @@ class MotionPlanner:
         """What ``q`` touches: {body key: description}."""
         pb, c = self.pb, self.cid
         self.robot.set_joints(q)
+        self.valid(q)  # places a held item at the hand
         out = {}
+        held = self.held[0] if self.held is not None else None
         for name, b in self.bodies.items():
+            if b == held:
+                continue
             for pt in pb.getClosestPoints(self.robot.body, b, self.margin, physicsClientId=c):
                 if not (name == "table" and pt[3] in (-1, 0)):
                     out[name] = f"link {pt[3]}, d={pt[8] * 1000:.1f} mm"
                     break
+            if held is not None and name not in out and pb.getClosestPoints(
+                    held, b, self.margin / 2, physicsClientId=c):
+                out[name] = "touches the held item"
         return out
 
     def segment_valid(self, a: np.ndarray, b: np.ndarray, step: float = 0.02,

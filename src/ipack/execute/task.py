@@ -124,8 +124,8 @@ def _crush_limit(item: Item) -> float:
 
 
 def grip_force(item: Item, friction: float = 1.5) -> float:
-    """Per-finger force: four times what holds the weight by friction, 5..30 N."""
-    return float(np.clip(4 * (item.mass or 0.3) * G / (2 * friction), 5.0, 30.0))
+    """Per-finger force: six times what holds the weight by friction, 8..30 N."""
+    return float(np.clip(6 * (item.mass or 0.3) * G / (2 * friction), 8.0, 30.0))
 
 
 def _yaw_of(quat: np.ndarray, p: Any) -> float:
@@ -188,11 +188,22 @@ class Episode:
         if self.plan.container_id not in w.containers:
             raise IpackError(f"container '{self.plan.container_id}' has no place on the table "
                              f"(at most {len(CONTAINER_SPOTS)} containers)")
+        if not self._random_layout():
+            self._shelf_layout()
+        self._start = {iid: self.world.pose(iid)[0] for iid in w.items}
+        self.camera = w.camera()
+        w.robot.set_joints(w.robot.VIEW)
+        w.robot.command(w.robot.VIEW)
+        w.step(120)
+        self.monitor_on = True
+
+    def _random_layout(self) -> bool:
+        w = self.world
         placed: list[np.ndarray] = []
         (x0, x1), (y0, y1) = TABLE_REGION
         for it in sorted(self.scene.items, key=lambda i: -i.dims[0] * i.dims[1]):
             geom = it.shape.value if it.shape is not None else "box"
-            for _ in range(20000):
+            for _ in range(3000):
                 yaw = float(self.rng.uniform(-1.2, 1.2))
                 rect = _rect(float(self.rng.uniform(x0, x1)), float(self.rng.uniform(y0, y1)),
                              yaw, it.dims[0] + 0.03, it.dims[1] + 0.03)
@@ -201,17 +212,33 @@ class Episode:
                 if inside and not any(_overlap(rect, q) for q in placed):
                     break
             else:
-                raise IpackError(f"no room on the table for item '{it.id}' (the start region "
-                                 f"is {x1 - x0:.2f} x {y1 - y0:.2f} m)")
+                return False
             placed.append(rect)
             cx, cy = rect.mean(axis=0)
             w.add_item(it, geom, float(cx), float(cy), yaw)
-        self._start = {iid: self.world.pose(iid)[0] for iid in w.items}
-        self.camera = w.camera()
-        w.robot.set_joints(w.robot.VIEW)
-        w.robot.command(w.robot.VIEW)
-        w.step(120)
-        self.monitor_on = True
+        return True
+
+    def _shelf_layout(self) -> None:
+        """Dense fallback when random poses do not fit: rows across the start region, each
+        item turned by a small random yaw."""
+        w = self.world
+        for iid in list(w.items):
+            w.p.removeBody(w.items.pop(iid).body)
+        (x0, x1), (y0, y1) = TABLE_REGION
+        gap = 0.03
+        x, y, row_depth = x0, y0, 0.0
+        for it in sorted(self.scene.items, key=lambda i: -i.dims[1]):
+            L, W = it.dims[0], it.dims[1]  # the long side runs along y in a row
+            if y + L > y1:
+                x, y, row_depth = x + row_depth + gap, y0, 0.0
+            if x + W > x1:
+                raise IpackError(f"no room on the table for item '{it.id}' (the start region "
+                                 f"is {x1 - x0:.2f} x {y1 - y0:.2f} m)")
+            yaw = math.pi / 2 + float(self.rng.uniform(-0.15, 0.15))
+            geom = it.shape.value if it.shape is not None else "box"
+            w.add_item(it, geom, x + W / 2, y + L / 2, yaw)
+            y += L + gap
+            row_depth = max(row_depth, W)
 
     # -- sensing ------------------------------------------------------------------------
     def observe(self, max_height: float | None = None
@@ -219,6 +246,16 @@ class Episode:
         rgb, depth, seg = self.world.render()
         if not hasattr(self, "plane"):
             self.plane = fit_plane(self.camera.backproject(depth).reshape(-1, 3))
+        # the robot knows where its boxes stand: their footprints are not table items
+        T = self.camera.T_world_camera
+        pts = self.camera.backproject(depth) @ T[:3, :3].T + T[:3, 3]
+        depth = depth.copy()
+        for cb in self.world.containers.values():
+            L, W, _ = cb.container.dims
+            x0, y0 = cb.origin[0] - 0.015, cb.origin[1] - 0.015
+            inside = ((pts[..., 0] >= x0) & (pts[..., 0] <= x0 + L + 0.03)
+                      & (pts[..., 1] >= y0) & (pts[..., 1] <= y0 + W + 0.03))
+            depth[inside] = 0.0
         dets, _ = detect(depth, self.camera, plane=self.plane, min_pixels=40,
                          max_height=max_height)
         # only what lies in the start region of the table (not in the containers)
@@ -372,7 +409,7 @@ class Episode:
             return
         gz = max(g.position[2], 0.012)
         grasp = np.array([g.position[0], g.position[1], gz])
-        above = grasp + [0, 0, 0.15]
+        above = grasp + [0, 0, 0.20]
         q_above, gyaw = self._ik_either(above, grasp, g.yaw)
         if q_above is None:
             res.cause = "pre-grasp unreachable"

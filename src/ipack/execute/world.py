@@ -131,7 +131,7 @@ class SimWorld:
         return out
 
     # -- camera -------------------------------------------------------------------------
-    def camera(self, width: int = 320, height: int = 240, fov_deg: float = 60.0,
+    def camera(self, width: int = 640, height: int = 480, fov_deg: float = 60.0,
                eye: tuple[float, float, float] = (0.45, 0.0, 1.05),
                target: tuple[float, float, float] = (0.45, 0.0, 0.0)) -> Camera:
         """A pinhole camera looking down at the table (OpenCV frame; T_world_camera set)."""

@@ -1,0 +1,87 @@
+"""Execution in PyBullet: OMPL paths are collision-free, a short episode end to end."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from ipack import Container, Item, Scene
+from ipack.execute import run_episode, sim_scene
+from ipack.execute.motion import MotionPlanner, Shape
+from ipack.semantics import apply_generator
+from tests.conftest import run_cli
+
+pytest.importorskip("pybullet")
+pytest.importorskip("ompl")
+
+ITEMS = [Item(id="butter", name="butter", dims=(0.103, 0.053, 0.024), mass=0.25),
+         Item(id="tuna", name="canned tuna", dims=(0.066, 0.066, 0.033), mass=0.15),
+         Item(id="ketchup", name="bottle of ketchup", dims=(0.148, 0.064, 0.043), mass=0.4)]
+BOXES = [Container(id="small", dims=(0.26, 0.2, 0.12)),
+         Container(id="large", dims=(0.34, 0.26, 0.16))]
+
+
+def test_ompl_path_avoids_an_obstacle():
+    mp = MotionPlanner(time_limit=5.0, seed=3)
+    try:
+        r = mp.robot
+        mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
+                 Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
+        a = r.ik(np.array([0.45, -0.25, 0.15]), 0.0)
+        b = r.ik(np.array([0.45, 0.25, 0.15]), 0.0)
+        assert a is not None and b is not None
+        assert not mp.segment_valid(a, b)  # the straight joint-space move hits the wall
+        path = mp.plan(a, b)
+        assert path is not None and len(path) > 2
+        np.testing.assert_allclose(path[0], a)
+        np.testing.assert_allclose(path[-1], b)
+        # every state of the dense path is clear of the wall (checked with margin 0)
+        wall = mp.bodies["wall"]
+        for q in path:
+            r.set_joints(q)
+            assert not mp.pb.getClosestPoints(r.body, wall, 0.0, physicsClientId=mp.cid)
+        # consecutive states are close, so the path cannot jump through the wall
+        assert max(np.max(np.abs(q1 - q0)) for q0, q1 in zip(path, path[1:])) <= 0.0101
+    finally:
+        mp.close()
+
+
+def test_short_headless_episode_end_to_end():
+    scene, _ = apply_generator(Scene(name="three", items=ITEMS, containers=BOXES), "knowledge")
+    res, ep = run_episode(scene, seed=1)
+    ep.close()
+    assert not res.debug_attach and res.note == "friction grasps"
+    assert res.container_id == "small"
+    assert [it.success for it in res.items] == [True, True, True], [
+        (it.item_id, it.cause) for it in res.items]
+    assert res.success_rate == 1.0
+    for it in res.items:
+        assert it.picked and it.placed and it.position_error_m < 0.05
+        assert it.crush_limit_n > 0 and it.grip_force_n >= 5.0
+    assert res.density_settled == pytest.approx(res.density_plan)
+    assert res.C_settled is not None and res.N_o_settled is not None
+    assert res.collision_checks > 0 and res.motion_plans >= 6
+
+
+def test_sim_scene_keeps_items_as_they_lie():
+    s = sim_scene(Scene(items=ITEMS, containers=BOXES))
+    for it in s.items:
+        assert it.allowed_orientations == (0, 1)
+    tuna = next(i for i in s.items if i.id == "tuna")
+    assert tuna.shape.value == "cylinder" and tuna.dims[2] == pytest.approx(0.033)
+    ketchup = next(i for i in s.items if i.id == "ketchup")
+    assert ketchup.shape.value == "box" and ketchup.dims[2] == pytest.approx(0.043)
+    assert s.settings.padding == 0.005
+
+
+def test_sim_cli_json(tmp_path):
+    p = tmp_path / "scene.json"
+    p.write_text(Scene(name="cli", items=ITEMS[:2], containers=BOXES).model_dump_json())
+    r = run_cli("sim", str(p), "--json", "--out", str(tmp_path / "out"))
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert rep["success_rate"] == 1.0 and len(rep["items"]) == 2
+    assert (tmp_path / "out" / "final.png").stat().st_size > 1000
+    assert json.loads((tmp_path / "out" / "result.json").read_text())["success_rate"] == 1.0
