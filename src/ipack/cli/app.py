@@ -576,7 +576,7 @@ def bench_service(
 
 
 def _perceive_files(rgb: Path, depth: Path, intrinsics: Path, detector: str, vlm: str | None,
-                    containers: Path | None) -> object:
+                    containers: Path | None, options: dict | None = None) -> object:
     from ipack.perception import Camera, perceive, read_depth, read_rgb
 
     cam = Camera.from_json(intrinsics)
@@ -584,7 +584,7 @@ def _perceive_files(rgb: Path, depth: Path, intrinsics: Path, detector: str, vlm
     if containers is not None:
         conts = list(load_scene(containers).containers)
     return perceive(read_rgb(rgb), read_depth(depth, cam), cam, detector=detector, vlm=vlm,
-                    containers=conts, name=rgb.stem)
+                    containers=conts, name=rgb.stem, detector_options=options)
 
 
 PerceiveArgs = {
@@ -597,7 +597,19 @@ PerceiveArgs = {
                         "(e.g. openai/gpt-5)."),
     "containers": typer.Option(None, "--containers", help="Scene file whose containers to use "
                                "(default: the demo's two boxes)."),
+    "detector_model": typer.Option(None, "--detector-model", help="grounding-dino: model "
+                                   "folder or hub id."),
+    "segmenter": typer.Option("sam", "--segmenter", help="grounding-dino: sam or sam2."),
+    "segmenter_model": typer.Option(None, "--segmenter-model", help="SAM / SAM 2 model folder "
+                                    "or hub id."),
 }
+
+
+def _detector_options(detector: str, model: str | None, segmenter: str,
+                      seg_model: str | None) -> dict | None:
+    if detector != "grounding-dino":
+        return None
+    return {"detector_model": model, "segmenter": segmenter, "segmenter_model": seg_model}
 
 
 @app.command()
@@ -608,12 +620,17 @@ def perceive(
     detector: str = PerceiveArgs["detector"],
     vlm: Optional[str] = PerceiveArgs["vlm"],
     containers: Optional[Path] = PerceiveArgs["containers"],
+    detector_model: Optional[str] = PerceiveArgs["detector_model"],
+    segmenter: str = PerceiveArgs["segmenter"],
+    segmenter_model: Optional[str] = PerceiveArgs["segmenter_model"],
     output: Path = typer.Option(Path("SCENE.json"), "-o", "--output"),
     annotated: Optional[Path] = typer.Option(None, "--annotated",
                                              help="Annotated PNG (default: next to -o)."),
 ) -> None:
     """Detect, measure and name the items of an RGB-D frame; write a plannable scene."""
-    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers)
+    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers,
+                          _detector_options(detector, detector_model, segmenter,
+                                            segmenter_model))
     save_json(res.scene, output)  # type: ignore[attr-defined]
     ann = annotated or output.with_name(output.stem + "_annotated.png")
     ann.write_bytes(res.annotated_png)  # type: ignore[attr-defined]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -33,15 +33,23 @@ class DepthDetector:
         return dets
 
 
-_DETECTORS: dict[str, Callable[[], Detector]] = {"depth": DepthDetector}
+def _grounding_dino(**kw: Any) -> Detector:
+    from ipack.perception.transformers_backends import GroundedSegmenter
+
+    return GroundedSegmenter(**kw)
 
 
-def register_detector(name: str, factory: Callable[[], Detector]) -> None:
+_DETECTORS: dict[str, Callable[..., Detector]] = {"depth": DepthDetector,
+                                                 "grounding-dino": _grounding_dino}
+
+
+def register_detector(name: str, factory: Callable[..., Detector]) -> None:
     """Make a detector available by name (e.g. a product-specific model)."""
     _DETECTORS[name] = factory
 
 
-def get_detector(name: str) -> Detector:
+def get_detector(name: str, **options: Any) -> Detector:
+    """A detector by name; ``options`` go to its constructor (e.g. model folders)."""
     if name not in _DETECTORS:
         raise IpackError(f"unknown detector '{name}'; choose one of {sorted(_DETECTORS)}")
-    return _DETECTORS[name]()
+    return _DETECTORS[name](**options)

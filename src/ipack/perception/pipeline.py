@@ -66,14 +66,14 @@ def _snap(measured: tuple[float, float, float], standard: tuple[float, float, fl
 def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str = "depth",
              vlm: str | None = None, containers: list[Container] | None = None,
              size_lookup: SizeLookup | None = None, padding: float = 0.005,
-             name: str = "perceived") -> Perception:
+             name: str = "perceived", detector_options: dict | None = None) -> Perception:
     """Detect and measure the items of one frame; returns a plannable Scene."""
     if rgb.shape[:2] != depth_m.shape:
         raise IpackError(f"colour image is {rgb.shape[1]}x{rgb.shape[0]} but depth is "
                          f"{depth_m.shape[1]}x{depth_m.shape[0]}")
     plane = fit_plane(camera.backproject(depth_m).reshape(-1, 3))
     T = camera.T_world_camera if camera.T_world_camera is not None else table_frame(plane)
-    dets = get_detector(detector).detect(rgb, depth_m, camera, plane)
+    dets = get_detector(detector, **(detector_options or {})).detect(rgb, depth_m, camera, plane)
     warnings: list[str] = []
     measured: list[Measured | None] = []
     for k, d in enumerate(dets):
@@ -132,7 +132,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str
                           sources=sources, confidence=min(1.0, conf))
         items.append(Item(id=f"item{k}", name=label if v is not None else "",
                           dims=tuple(round(max(x, 0.005), 4) for x in dims),  # type: ignore[arg-type]
-                          mass=round(mass, 4), observed=obs))
+                          mass=max(round(mass, 4), 0.001), observed=obs))
     if not items:
         raise IpackError("no items found in the frame" + (" (the VLM selected none)"
                                                           if vlm else ""))
