@@ -336,8 +336,16 @@ class Episode:
         path = self.planner.plan(start, goal, ignore)
         if path is None and self.planner.start_invalid:
             # touching an item (e.g. after a release): it may not block leaving the contact
-            touching = {k for k in self.planner.colliding(start) if k in self.world.items}
+            contacts = self.planner.colliding(start)
+            touching = {k for k in contacts if k in self.world.items}
             if touching:
+                path = self.planner.plan(start, goal, set(ignore) | touching)
+            if path is None and set(contacts) - touching:
+                # jammed against a wall: back off straight up (the contact is physical), retry
+                pos, _ = self.world.robot.ee_pose()
+                self.straight(pos, pos + [0, 0, 0.06], self._hand_yaw())
+                self.planner.sync(self.world.shapes())
+                start = self.world.robot.joints()
                 path = self.planner.plan(start, goal, set(ignore) | touching)
         if path is None:
             self.motion_failures += 1
