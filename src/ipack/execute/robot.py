@@ -109,20 +109,22 @@ class Panda:
         """Quaternion (x, y, z, w) of a top-down hand whose fingers close along ``yaw``."""
         return list(self.p.getQuaternionFromEuler([DOWN_ROLL, 0.0, yaw + np.pi / 2]))
 
-    def ik(self, position: np.ndarray, yaw: float, tol: float = 0.004) -> np.ndarray | None:
+    def ik(self, position: np.ndarray, yaw: float, tol: float = 0.004,
+           seed: np.ndarray | None = None) -> np.ndarray | None:
         """Joint angles that put the grasp frame at ``position`` pointing down (None if
-        unreachable within ``tol``)."""
+        unreachable within ``tol``); tried from ``seed``, the current joints and home."""
         p = self.p
         quat = self.down(yaw)
         saved = self.joints()
         best = None
-        for rest in (self.HOME, saved):
+        rests = [r for r in (seed, saved, self.HOME) if r is not None]
+        for rest in rests:
             self.set_joints(rest)
             q = np.array(p.calculateInverseKinematics(
                 self.body, self.ee_link, list(position), quat,
                 lowerLimits=list(self.lower), upperLimits=list(self.upper),
                 jointRanges=list(self.upper - self.lower), restPoses=list(rest),
-                maxNumIterations=200, residualThreshold=1e-5))[:7]
+                maxNumIterations=400, residualThreshold=1e-6))[:7]
             q = np.clip(q, self.lower, self.upper)
             self.set_joints(q)
             ls = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True)

@@ -386,19 +386,20 @@ class Episode:
         return _wrap(float(self.world.p.getEulerFromQuaternion(list(q))[2]) - math.pi / 2,
                      2 * math.pi)
 
-    def straight(self, a: np.ndarray, b: np.ndarray, yaw: float, n: int = 6) -> bool:
+    def straight(self, a: np.ndarray, b: np.ndarray, yaw: float, n: int = 6,
+                 tol: float = 0.01) -> bool:
         """Vertical approach/retreat: IK at points on the line, executed in joint space."""
         r = self.world.robot
         way = [r.joints()]
         for t in np.linspace(0, 1, n + 1)[1:]:
-            q = r.ik(a + (b - a) * t, yaw)
+            q = r.ik(a + (b - a) * t, yaw, seed=way[-1])
             if q is None:
                 return False
             way.append(q)
         from ipack.execute.motion import _densify
 
         self.execute(_densify(way, 0.005), settle=240)
-        return bool(np.linalg.norm(r.ee_pose()[0] - b) < 0.01)  # arrived (not blocked)
+        return bool(np.linalg.norm(r.ee_pose()[0] - b) < tol)  # arrived (not blocked)
 
     # -- the task -----------------------------------------------------------------------
     def pick_and_place(self, pl: Placement) -> None:
@@ -426,8 +427,15 @@ class Episode:
             res.cause = f"no collision-free path to the pre-grasp ({self.last_failure})"
             return
         r.grip(r.max_opening)
-        if not self.straight(above, grasp, gyaw):
+        # fingers resting on an edge within 2.5 cm still close on the item: the mask check
+        # after the lift tells whether the grasp held
+        if not self.straight(above, grasp, gyaw, tol=0.025):
             res.cause = "grasp pose not reached (unreachable or blocked)"
+            if os.environ.get("IPACK_SIM_DEBUG"):
+                touch = {(c[2], c[3]) for c in w.p.getContactPoints(bodyA=r.body)}
+                print(f"[sim] {iid}: grasp not reached: hand {np.round(r.ee_pose()[0], 3)} "
+                      f"target {np.round(grasp, 3)} width {g.width:.3f}; robot touches {touch}; "
+                      f"ik {r.ik(grasp, gyaw) is not None}")
             self.recover(iid)
             return
         before = mask.copy()
