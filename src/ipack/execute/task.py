@@ -416,6 +416,9 @@ class Episode:
         if g.width > MAX_GRASP_WIDTH:
             res.cause = f"too wide for the gripper ({g.width * 1000:.0f} mm)"
             return
+        if g.width < 0.01 or len(pts) < 30:
+            res.cause = "its mask is too small to compute a grasp (occluded or mis-tracked)"
+            return
         gz = max(g.position[2], 0.012)
         grasp = np.array([g.position[0], g.position[1], gz])
         above = grasp + [0, 0, 0.20]
@@ -426,7 +429,8 @@ class Episode:
         if not self.move(q_above):
             res.cause = f"no collision-free path to the pre-grasp ({self.last_failure})"
             return
-        r.grip(r.max_opening)
+        r.grip(min(r.max_opening, g.width + 0.025))  # pre-shaped: clear of the neighbours
+        w.step(30, self.monitor)
         # fingers resting on an edge within 2.5 cm still close on the item: the mask check
         # after the lift tells whether the grasp held
         if not self.straight(above, grasp, gyaw, tol=0.025):
