@@ -122,6 +122,22 @@ def _status_error(spec: LLMSpec, status: int, body: str, headers: Any) -> Except
                          f"{body[:300]}")
 
 
+def classify_sdk_error(spec: LLMSpec, sdk: Any, base: type, host: str, e: Exception
+                       ) -> Exception:
+    """Map an SDK exception (both SDKs share the error names) to retryable or ProviderError."""
+    if isinstance(e, sdk.APIStatusError):
+        return _status_error(spec, e.status_code, e.response.text, e.response.headers)
+    if isinstance(e, sdk.APITimeoutError):
+        return _Retryable("request timed out")
+    if isinstance(e, sdk.APIConnectionError):
+        return _Retryable(f"cannot connect to {spec.base_url or host}")
+    if isinstance(e, ProviderError):
+        return e
+    if isinstance(e, base):
+        return ProviderError(f"llm:{spec.label}: {type(e).__name__}: {e}")
+    return ProviderError(f"llm:{spec.label}: unexpected {type(e).__name__}: {e}")
+
+
 def _png_data_url(png: bytes) -> str:
     return "data:image/png;base64," + base64.b64encode(png).decode()
 
@@ -177,18 +193,8 @@ class OpenAIChat:
         return with_retries(self.spec, deadline, send, self._classify)
 
     def _classify(self, e: Exception) -> Exception:
-        o = self._openai
-        if isinstance(e, o.APIStatusError):
-            return _status_error(self.spec, e.status_code, e.response.text, e.response.headers)
-        if isinstance(e, o.APITimeoutError):
-            return _Retryable("request timed out")
-        if isinstance(e, o.APIConnectionError):
-            return _Retryable(f"cannot connect to {self.spec.base_url or 'api.openai.com'}")
-        if isinstance(e, ProviderError):
-            return e
-        if isinstance(e, o.OpenAIError):
-            return ProviderError(f"llm:{self.spec.label}: {type(e).__name__}: {e}")
-        return ProviderError(f"llm:{self.spec.label}: unexpected {type(e).__name__}: {e}")
+        return classify_sdk_error(self.spec, self._openai, self._openai.OpenAIError,
+                                  "api.openai.com", e)
 
 
 class AnthropicChat:
@@ -243,18 +249,8 @@ class AnthropicChat:
         return with_retries(self.spec, deadline, send, self._classify)
 
     def _classify(self, e: Exception) -> Exception:
-        a = self._anthropic
-        if isinstance(e, a.APIStatusError):
-            return _status_error(self.spec, e.status_code, e.response.text, e.response.headers)
-        if isinstance(e, a.APITimeoutError):
-            return _Retryable("request timed out")
-        if isinstance(e, a.APIConnectionError):
-            return _Retryable(f"cannot connect to {self.spec.base_url or 'api.anthropic.com'}")
-        if isinstance(e, ProviderError):
-            return e
-        if isinstance(e, a.AnthropicError):
-            return ProviderError(f"llm:{self.spec.label}: {type(e).__name__}: {e}")
-        return ProviderError(f"llm:{self.spec.label}: unexpected {type(e).__name__}: {e}")
+        return classify_sdk_error(self.spec, self._anthropic, self._anthropic.AnthropicError,
+                                  "api.anthropic.com", e)
 
 
 def make_provider(spec: LLMSpec) -> ChatProvider:
