@@ -419,6 +419,10 @@ class Episode:
         if g.width < 0.01 or len(pts) < 30:
             res.cause = "its mask is too small to compute a grasp (occluded or mis-tracked)"
             return
+        if meas.dims[1] > 0.87 * meas.dims[0]:
+            # round (or square) footprint: any closing direction holds it; close along x so
+            # that no finger reaches towards the boxes, which stand at +-y
+            g = type(g)(position=g.position, yaw=0.0, width=meas.dims[1])
         gz = max(g.position[2], 0.012)
         grasp = np.array([g.position[0], g.position[1], gz])
         above = grasp + [0, 0, 0.20]
