@@ -93,7 +93,9 @@ class GroundedSegmenter:
             target_sizes=[rgb.shape[:2]])[0]
         boxes = res["boxes"].cpu().numpy().reshape(-1, 4)
         scores = res["scores"].cpu().numpy().reshape(-1)
-        labels = [str(x) for x in res.get("text_labels", res.get("labels", []))]
+        # text_labels in current transformers (reading "labels" there warns: ids soon)
+        raw = res["text_labels"] if "text_labels" in res else res.get("labels", [])
+        labels = [str(x) for x in raw]
         keep = np.argsort(-scores)[: self.max_detections]
         return boxes[keep], scores[keep], [labels[i] if i < len(labels) else "" for i in keep]
 
