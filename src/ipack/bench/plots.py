@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from ipack.bench.harness import Trial
 
@@ -15,6 +16,13 @@ def _plt():  # type: ignore[no-untyped-def]
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save(plt: Any, fig: Any, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
 
 
 def density_vs_ac(trials: Sequence[Trial], methods: Sequence[str], path: Path) -> Path:
@@ -29,10 +37,7 @@ def density_vs_ac(trials: Sequence[Trial], methods: Sequence[str], path: Path) -
     ax.set_ylabel("C (violations per box, lower is better)")
     ax.legend()
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def time_per_method(trials: Sequence[Trial], methods: Sequence[str], path: Path) -> Path:
@@ -45,10 +50,7 @@ def time_per_method(trials: Sequence[Trial], methods: Sequence[str], path: Path)
     ax.set_yscale("log")
     ax.set_ylabel("time per box [s] (log)")
     ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def scaling(trials: Sequence[Trial], methods: Sequence[str], path: Path) -> Path:
@@ -72,7 +74,4 @@ def scaling(trials: Sequence[Trial], methods: Sequence[str], path: Path) -> Path
         ax.grid(alpha=0.3)
     axes[2].set_yscale("log")
     axes[0].legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)

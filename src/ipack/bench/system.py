@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -20,7 +21,9 @@ SYSTEM_BOXES = (Container(id="box-small", dims=(0.30, 0.22, 0.12)),
 DEFAULT_MASS_DENSITY = 350.0  # kg/m^3 for catalogue items without a mass
 
 
-def graspable_catalog() -> list[tuple[str, str, tuple[float, float, float], float, str | None]]:
+@lru_cache(maxsize=1)
+def graspable_catalog() -> tuple[tuple[str, str, tuple[float, float, float], float, str | None],
+                                 ...]:
     from ipack.execute.task import MAX_GRASP_WIDTH, sim_geometry
 
     out = []
@@ -30,7 +33,7 @@ def graspable_catalog() -> list[tuple[str, str, tuple[float, float, float], floa
         geom, dims = sim_geometry(probe)
         if min(dims[:2]) <= MAX_GRASP_WIDTH - 0.005 and max(dims) <= 0.2:
             out.append((c.key, c.name, c.dims, float(mass), c.pref_class))
-    return out
+    return tuple(out)
 
 
 def system_scene(n: int, rng: np.random.Generator, name: str) -> Scene:

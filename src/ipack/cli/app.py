@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import sys
-from importlib import resources
 from pathlib import Path
 from typing import Optional
 
@@ -13,8 +12,8 @@ import typer
 from rich.console import Console
 
 from ipack.errors import IpackError
-from ipack.model import Plan, Scene, load_plan, load_scene, save_json, scene_from_data
-from ipack.model.io import read_data
+from ipack.model import Plan, Scene, load_plan, load_scene, save_json
+from ipack.model.io import demo_scene
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Constraint-aware packing of groceries into boxes.")
@@ -265,13 +264,6 @@ def solvers(as_json: bool = JsonOpt) -> None:
     for r in rows:
         mark = "[green]yes[/]" if r["installed"] else f'[red]no[/] (pip install "ipack[{r["extra"]}]")'
         console.print(f"{r['name']:8s} {mark}  {r['description']}")
-
-
-def demo_scene() -> Scene:
-    """The embedded offline grocery example."""
-    ref = resources.files("ipack.data").joinpath("demo_scene.yaml")
-    with resources.as_file(ref) as path:
-        return scene_from_data(read_data(path), "demo_scene.yaml")
 
 
 @app.command()

@@ -5,6 +5,7 @@ World frame: table top at z = 0, z up, metres; quaternions in PyBullet order (x,
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any, Protocol
 
 import numpy as np
@@ -32,6 +33,7 @@ FINGER_LENGTH = 0.15  # long fingers (m), like the paper's custom 3D-printed fin
 FINGER_THICKNESS = 0.006  # thin enough for the 2 x 5 mm gap between padded items
 
 
+@lru_cache(maxsize=1)
 def long_finger_urdf() -> str:
     """Path of a Panda URDF whose fingers are ``FINGER_LENGTH`` long boxes: with the stock
     5 cm fingers the 20 cm wide hand hits the walls of a box before a low item reaches the

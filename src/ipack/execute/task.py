@@ -8,8 +8,8 @@ the inner floor's min corner, axes parallel to the world's.
 
 from __future__ import annotations
 
+import logging
 import math
-import os
 import time
 from collections import deque
 from dataclasses import asdict, dataclass, field
@@ -18,13 +18,14 @@ from typing import Any
 import numpy as np
 
 from ipack.errors import IpackError
-from ipack.model import Container, Item, Placement, Plan, Scene, Shape, Status
+from ipack.model import Item, Placement, Plan, Scene, Shape, Status
 from ipack.model.orientation import UPRIGHT_ORIENTATIONS
 from ipack.perception.depth_backend import detect, fit_plane
 from ipack.perception.geometry import measure, world_points
 from ipack.perception.grasp import top_down_grasp
-from ipack.perception.tracking import left_its_place, mask_iou, match
+from ipack.perception.tracking import left_its_place, match
 
+log = logging.getLogger("ipack.execute")
 G = 9.81
 #: Where the candidate containers stand (centre x, y), in order of the scene's list.
 CONTAINER_SPOTS = ((0.36, 0.41), (0.36, -0.41), (0.72, 0.41), (0.72, -0.41))
@@ -190,12 +191,10 @@ class Episode:
                              f"(at most {len(CONTAINER_SPOTS)} containers)")
         if not self._random_layout():
             self._shelf_layout()
-        self._start = {iid: self.world.pose(iid)[0] for iid in w.items}
         self.camera = w.camera()
         w.robot.set_joints(w.robot.VIEW)
         w.robot.command(w.robot.VIEW)
         w.step(120)
-        self.monitor_on = True
 
     def _random_layout(self) -> bool:
         w = self.world
@@ -350,8 +349,8 @@ class Episode:
         if path is None:
             self.motion_failures += 1
             pl = self.planner
-            if os.environ.get("IPACK_SIM_DEBUG"):
-                print("[sim] plan failed; start touches", pl.colliding(start))
+            if log.isEnabledFor(logging.DEBUG):
+                log.debug("motion plan failed; start touches %s", pl.colliding(start))
             self.last_failure = ("start in collision" if pl.start_invalid else
                                  "goal in collision" if pl.goal_invalid else "no path found")
             return False
@@ -439,11 +438,9 @@ class Episode:
         # after the lift tells whether the grasp held
         if not self.straight(above, grasp, gyaw, tol=0.025):
             res.cause = "grasp pose not reached (unreachable or blocked)"
-            if os.environ.get("IPACK_SIM_DEBUG"):
-                touch = {(c[2], c[3]) for c in w.p.getContactPoints(bodyA=r.body)}
-                print(f"[sim] {iid}: grasp not reached: hand {np.round(r.ee_pose()[0], 3)} "
-                      f"target {np.round(grasp, 3)} width {g.width:.3f}; robot touches {touch}; "
-                      f"ik {r.ik(grasp, gyaw) is not None}")
+            log.debug("%s: grasp not reached: hand %s, target %s, robot touches %s", iid,
+                      np.round(r.ee_pose()[0], 3), np.round(grasp, 3),
+                      {(c[2], c[3]) for c in w.p.getContactPoints(bodyA=r.body)})
             self.recover(iid)
             return
         before = mask.copy()
@@ -509,12 +506,9 @@ class Episode:
             res.cause = "place pose not reached (unreachable or blocked)"
             self.recover(iid)
             return
-        if os.environ.get("IPACK_SIM_DEBUG"):
-            bp, _ = w.pose(iid)
-            print(f"[sim] {iid}: before release, item at {np.round(bp - cb.origin, 4)} "
-                  f"planned centre {np.round(pl.center, 4)}; hand {np.round(r.ee_pose()[0], 4)}"
-                  f" wanted {np.round(place, 4)}; grasp {np.round(g.position, 4)} centre "
-                  f"{np.round(meas.centre, 4)} true {np.round(self._start[iid], 4)}")
+        log.debug("%s: before release, item at %s, planned centre %s; hand %s, wanted %s",
+                  iid, np.round(w.pose(iid)[0] - cb.origin, 4), np.round(pl.center, 4),
+                  np.round(r.ee_pose()[0], 4), np.round(place, 4))
         if constraint is not None:
             w.p.removeConstraint(constraint)
             self._constraints = []
@@ -633,5 +627,4 @@ def run_episode(scene: Scene, plan: Plan | None = None, seed: int = 0, **kw: Any
     return ep.run(), ep
 
 
-__all__ = ["Container", "EpisodeResult", "ItemResult", "run_episode", "sim_scene",
-           "mask_iou"]
+__all__ = ["EpisodeResult", "ItemResult", "run_episode", "sim_scene"]

@@ -4,6 +4,7 @@ RGB-D camera above the table (CPU renderer). Scene and robot are kept apart from
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,6 +56,7 @@ class SimWorld:
         self.robot = Panda(self.p, base=(-0.05, 0.0, 0.0))
         self.items: dict[str, ItemBody] = {}
         self.containers: dict[str, ContainerBody] = {}
+        self.walls: dict[str, list] = {}  # container id -> [(centre, half extents)]
         self.time = 0.0
 
     def close(self) -> None:
@@ -65,7 +67,8 @@ class SimWorld:
         """An item resting on the table at (x, y) with its long side along ``yaw``."""
         pb, p = self.pb, self.p
         L, W, H = item.dims
-        colour = [0.3 + 0.6 * ((hash(item.id) >> s) % 97) / 97 for s in (0, 7, 14)] + [1]
+        h = zlib.crc32(item.id.encode())  # stable across processes, unlike hash()
+        colour = [0.3 + 0.6 * ((h >> s) % 97) / 97 for s in (0, 7, 14)] + [1]
         if geom == "cylinder":
             col = p.createCollisionShape(pb.GEOM_CYLINDER, radius=L / 2, height=H)
             vis = p.createVisualShape(pb.GEOM_CYLINDER, radius=L / 2, length=H, rgbaColor=colour)
@@ -104,7 +107,7 @@ class SimWorld:
             bodies.append(b)
         cb = ContainerBody(c, np.array([ox, oy, 0.0]), bodies)
         self.containers[c.id] = cb
-        self._walls = {**getattr(self, "_walls", {}), c.id: parts[1:]}
+        self.walls[c.id] = parts[1:]
         return cb
 
     def step(self, n: int = 1, monitor: Any = None) -> None:
@@ -121,7 +124,7 @@ class SimWorld:
     def shapes(self) -> list[Shape]:
         """Every obstacle and item as a collision shape for the planner's copy."""
         out = [Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1))]
-        for cid, parts in getattr(self, "_walls", {}).items():
+        for cid, parts in self.walls.items():
             for k, (pos, half) in enumerate(parts):
                 out.append(Shape(f"{cid}:wall{k}", "box", tuple(2 * h for h in half), pos,
                                  (0, 0, 0, 1)))

@@ -106,6 +106,15 @@ def load_plan(path: str | Path) -> Plan:
     return parse_model(Plan, read_data(path), str(path))
 
 
+def demo_scene() -> Scene:
+    """The embedded offline grocery example (``ipack/data/demo_scene.yaml``)."""
+    from importlib import resources
+
+    ref = resources.files("ipack.data").joinpath("demo_scene.yaml")
+    with resources.as_file(ref) as path:
+        return scene_from_data(read_data(path), "demo_scene.yaml")
+
+
 def save_json(model: BaseModel, path: str | Path) -> None:
     """Write a model as indented JSON."""
     Path(path).write_text(model.model_dump_json(indent=2) + "\n", encoding="utf-8")

@@ -137,7 +137,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str
         raise IpackError("no items found in the frame" + (" (the VLM selected none)"
                                                           if vlm else ""))
     if containers is None:
-        from ipack.cli.app import demo_scene
+        from ipack.model.io import demo_scene
 
         containers = list(demo_scene().containers)
     scene = Scene(name=name, items=items, containers=containers).with_settings(

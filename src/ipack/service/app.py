@@ -113,7 +113,7 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     cfg = config or ServiceConfig()
     pool = ThreadPoolExecutor(max_workers=cfg.workers, thread_name_prefix="ipack-solve")
     slots = asyncio.Semaphore(cfg.workers + cfg.queue)
-    state = {"in_flight": 0}
+    state: dict[str, Any] = {"in_flight": 0}
     errors: dict[int | str, dict[str, Any]] = {
         c: {"model": ErrorBody} for c in (401, 413, 422, 502, 503, 504)}
 
@@ -238,8 +238,10 @@ def create_app(config: ServiceConfig | None = None) -> Any:
 
         def work() -> ScoreResponse:
             rep = validate(req.scene, req.plan)
+            if "prefs" not in state:  # the table is read once per server
+                state["prefs"] = load_preferences()
             try:
-                c = consistency(req.scene, req.plan, load_preferences(), theta=req.theta,
+                c = consistency(req.scene, req.plan, state["prefs"], theta=req.theta,
                                 strict=False)
             except (KeyError, ValueError) as e:
                 raise SceneError(f"plan does not match the scene: {e}") from None

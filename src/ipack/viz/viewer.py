@@ -67,7 +67,8 @@ def _hover(item: Item | None, p: Any, plan: Plan) -> str:
     if item is not None and item.mass is not None:
         lines.append(f"mass: {item.mass:.3f} kg")
     notes = constraint_notes(plan, p.item_id)
-    lines += ["constraints:"] + [html.escape(n) for n in notes] if notes else []
+    if notes:
+        lines += ["constraints:", *(html.escape(n) for n in notes)]
     return "<br>".join(lines)
 
 
