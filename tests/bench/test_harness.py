@@ -62,11 +62,16 @@ def test_py3dbp_baseline_is_validated_not_trusted():
 
     trials = run_trials(paper_scenes(1, 0), ["py3dbp"], time_limit=5, executor="serial",
                         progress=False)
-    assert trials[0].status == "ok" and trials[0].density > 0
-    # the validator's verdict is recorded, whatever py3dbp claims
-    sc = paper_scenes(1, 0)[0].with_containers([Container(id="b", dims=(0.3, 0.3, 0.3))])
-    plan = external_plan(sc, "py3dbp", py3dbp_packer)
-    assert plan.status.has_solution and plan.validated == validate(sc, plan).ok
+    assert trials[0].status == "ok" and trials[0].density > 0 and trials[0].validated
+    # the validator decides, whatever py3dbp claims: a floating layout is no packing
+    sc0 = paper_scenes(1, 0)[0]
+    roomy = sc0.with_containers([Container(id="b", dims=(0.3, 0.3, 0.3))])
+    plan = external_plan(roomy, "py3dbp", py3dbp_packer)
+    assert plan.status.has_solution and plan.validated and validate(roomy, plan).ok
+    tight = sc0.with_containers([Container(id="b", dims=(0.2, 0.2, 0.2))])
+    plan = external_plan(tight, "py3dbp", py3dbp_packer)
+    assert plan.status.value == "unknown" and not plan.placements
+    assert "failed validation" in plan.message and "floats" in plan.message
 
 
 def test_unknown_method_is_a_clear_error():

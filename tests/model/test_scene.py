@@ -39,6 +39,13 @@ def test_unknown_constraint_id_rejected():
         _scene(constraints=Constraints(no_stack_on=(NoStackOn(bottom="a", top="zzz"),)))
 
 
+def test_unknown_preference_id_rejected():
+    from ipack import PreferBelow
+
+    with pytest.raises(ValidationError, match="unknown item id 'zzz'"):
+        _scene(constraints=Constraints(prefer_below=(PreferBelow(lower="zzz", upper="a"),)))
+
+
 def test_self_pair_rejected():
     with pytest.raises(ValidationError, match="with itself"):
         _scene(constraints=Constraints(no_contact=(NoContact(a="a", b="a"),)))

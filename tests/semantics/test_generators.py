@@ -141,3 +141,18 @@ def test_frozen_modifier_makes_any_product_frozen():
     d = KnowledgeGenerator().generate(scene(berries, BREAD))
     assert d.matches["fb"].class_id == "blueberries"
     assert [c.rule for c in d.constraints.no_contact] == ["condensation"]
+
+
+def test_sturdy_items_are_preferred_below_softly():
+    cereal = Item(id="cereal", name="box of cornflakes", dims=(0.19, 0.07, 0.28), mass=0.5)
+    d = KnowledgeGenerator().generate(scene(cereal, APPLE, CAN))
+    soft = {(c.lower, c.upper): c for c in d.constraints.prefer_below}
+    assert ("cereal", "apple") in soft and ("apple", "cereal") not in soft
+    assert ("can", "apple") in soft and soft[("can", "apple")].rule == "sturdy_below"
+    assert soft[("cereal", "apple")].weight >= soft[("cereal", "can")].weight \
+        if ("cereal", "can") in soft else True
+    assert "sturdier" in soft[("can", "apple")].reason
+    # soft preferences are not constraints: they never join the hard set
+    assert all(c.kind != "prefer_below" for c in d.constraints.all())
+    assert not KnowledgeGenerator(preferences=False).generate(
+        scene(cereal, APPLE)).constraints.prefer_below

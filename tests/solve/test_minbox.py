@@ -70,3 +70,46 @@ def test_free_shape_never_worse_than_the_family():
     assert free.plan is not None and free.plan.validated
     # four 10 cm cubes fit a 20 x 20 x 10 cm box: the free search gets close to it
     assert free.density >= 0.9
+
+
+def test_ipack_free_search_minimises_each_side_by_optimisation():
+    sc = cubes(4, 0.1, (1, 1, 1))
+    res = minbox(sc, shape="free", protocol="ipack")
+    assert res.plan is not None and res.plan.validated
+    # 4 cubes of 10 cm: the best box holds exactly 0.004 m^3 (e.g. 20 x 20 x 10 cm)
+    assert res.density == pytest.approx(1.0, abs=0.03)
+    assert sorted(res.dims)[0] == pytest.approx(0.1, abs=1e-9)
+    boxed = sc.with_containers([Container(id="minbox", dims=res.dims)])
+    assert independent_check(boxed, res.plan) == []
+    # the final plan is re-solved with the scene's objective: everything on the floor
+    assert all(p.position[2] == 0 for p in res.plan.placements) or res.dims[2] > 0.1
+
+
+def test_min_extent_is_proven_optimal():
+    from ipack.solve.cpsat import CpSatBackend
+    from ipack.solve.problem import build_problem
+
+    sc = cubes(3, 0.1, (0.3, 0.1, 0.5))  # three cubes in a 30 x 10 cm footprint
+    prob = build_problem(sc)
+    status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], 2, 10)
+    assert status.value == "optimal" and ext == 100  # 10 cm on the 1 mm grid
+    status, _, ext = CpSatBackend().min_extent(prob, prob.boxes[0], 0, 10)
+    assert status.value == "optimal" and ext == 100  # stacked three high
+    flat = build_problem(cubes(3, 0.1, (0.3, 0.1, 0.1)))
+    status, sol, ext = CpSatBackend().min_extent(flat, flat.boxes[0], 0, 10)
+    assert status.value == "optimal" and ext == 300 and sol is not None
+
+
+def test_grid_rounding_makes_a_box_infeasible_not_an_error():
+    # 0.0728 m fits 0.0728 m as floats, but dims round up and boxes down on the grid: the
+    # search must read that as "does not fit" and go on
+    from ipack.solve.minbox import _fits_alone, _plan_box
+
+    sc = Scene(items=[Item(id="a", dims=(0.0728, 0.0728, 0.0728))],
+               containers=[Container(id="c", dims=(1, 1, 1))])
+    box = (0.0729, 0.0729, 0.0729)  # 72.9 mm: 72 grid steps, the item needs 73
+    assert _fits_alone(sc, box)
+    p = _plan_box(sc, box, "cpsat", 5)
+    assert p.status.value == "infeasible" and "fits no container" in p.message
+    res = minbox(sc, shape="free", protocol="ipack")
+    assert res.plan is not None and res.plan.validated and res.dims[0] >= 0.073 - 1e-9

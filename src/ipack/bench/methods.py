@@ -95,7 +95,8 @@ BUILTIN = {
 
 
 def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
-    """Run an external packer on the scene's single container and score its placements."""
+    """Run an external packer on the scene's single container and validate its placements;
+    a plan that fails the validator comes back as ``unknown`` (no packing) with the reasons."""
     box = scene.containers[0]
     t0 = time.perf_counter()
     rows = packer(scene.items, box.dims)
@@ -116,7 +117,13 @@ def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
     plan = Plan(status=Status.FEASIBLE, solver=name, container_id=box.id, container_dims=box.dims,
                 placements=tuple(placements), constraints=scene.constraints)
     plan.timings.solve_s = plan.timings.total_s = took
-    plan.validated = validate(scene, plan).ok
+    rep = validate(scene, plan)
+    if not rep.ok:
+        # an invalid packing (floating, overlapping, outside) does not show that the box is
+        # big enough: the search treats the box as not packed, like any other method's failure
+        return Plan(status=Status.UNKNOWN, solver=name, constraints=scene.constraints,
+                    message=f"packer's plan failed validation: {rep.summary()}")
+    plan.validated = True
     return plan
 
 

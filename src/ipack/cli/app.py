@@ -115,6 +115,12 @@ def constraints_cmd(
     console.print(f"[bold]{len(d.constraints)} constraints[/] from '{generator}':")
     for c in d.constraints.all():
         console.print(f"  - {c.describe()} (rule {c.rule})", highlight=False, markup=False)
+    if d.constraints.prefer_below:
+        console.print(f"[bold]{len(d.constraints.prefer_below)} soft preferences[/] (never "
+                      "enforced; decide the order where the box leaves a choice):")
+        for s in d.constraints.prefer_below:
+            console.print(f"  - {s.describe()} (weight {s.weight})", highlight=False,
+                          markup=False)
 
 
 @app.command()

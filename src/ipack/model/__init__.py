@@ -1,6 +1,6 @@
 """The typed data model every pipeline stage speaks (pydantic v2, SI units)."""
 
-from ipack.model.constraints import Constraint, Constraints, NoContact, NoStackOn
+from ipack.model.constraints import Constraint, Constraints, NoContact, NoStackOn, PreferBelow
 from ipack.model.io import load_plan, load_scene, save_json, scene_from_data
 from ipack.model.item import Container, Item, Observation, Shape
 from ipack.model.plan import FRAME_DOC, Objective, Placement, Plan, Status, Timings
@@ -14,6 +14,7 @@ __all__ = [
     "Item",
     "Observation",
     "NoContact",
+    "PreferBelow",
     "NoStackOn",
     "Objective",
     "OrientationPolicy",

@@ -52,6 +52,28 @@ class NoContact(BaseModel):
         )
 
 
+class PreferBelow(BaseModel):
+    """Soft: ``lower`` should rather sit below ``upper`` than above it where their footprints
+    overlap. Never enforced and never a validation error; the ``cpsat`` backend minimises the
+    weighted number of reversed pairs before keeping items low."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    kind: Literal["prefer_below"] = "prefer_below"
+    lower: str = Field(min_length=1)
+    upper: str = Field(min_length=1)
+    weight: int = Field(1, ge=1, le=1000)
+    reason: str = ""
+    source: Source = "user"
+    rule: str | None = None
+
+    def describe(self) -> str:
+        """One-line human description."""
+        why = f" ({self.reason})" if self.reason else ""
+        return (f"prefer_below: '{self.lower}' rather below '{self.upper}'{why} "
+                f"[{self.source}, soft]")
+
+
 Constraint = NoStackOn | NoContact
 
 
@@ -62,9 +84,11 @@ class Constraints(BaseModel):
 
     no_stack_on: tuple[NoStackOn, ...] = ()
     no_contact: tuple[NoContact, ...] = ()
+    prefer_below: tuple[PreferBelow, ...] = Field(
+        (), description="Soft stacking preferences (not constraints: never enforced).")
 
     def all(self) -> list[Constraint]:
-        """Every constraint, no_stack_on first."""
+        """Every hard constraint, no_stack_on first (soft preferences are not included)."""
         return [*self.no_stack_on, *self.no_contact]
 
     def __len__(self) -> int:
@@ -74,7 +98,9 @@ class Constraints(BaseModel):
         """Union of two constraint sets (order kept, exact duplicates removed)."""
         stack = list(dict.fromkeys([*self.no_stack_on, *other.no_stack_on]))
         contact = list(dict.fromkeys([*self.no_contact, *other.no_contact]))
-        return Constraints(no_stack_on=tuple(stack), no_contact=tuple(contact))
+        soft = list(dict.fromkeys([*self.prefer_below, *other.prefer_below]))
+        return Constraints(no_stack_on=tuple(stack), no_contact=tuple(contact),
+                           prefer_below=tuple(soft))
 
     def subset(self, keep: list[Constraint]) -> Constraints:
         """The constraints in ``keep`` (by identity of value)."""
@@ -82,4 +108,5 @@ class Constraints(BaseModel):
         return Constraints(
             no_stack_on=tuple(c for c in self.no_stack_on if c in ks),
             no_contact=tuple(c for c in self.no_contact if c in ks),
+            prefer_below=self.prefer_below,
         )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from enum import Enum
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -45,6 +46,11 @@ class Settings(BaseModel):
     grid: Length = Field(DEFAULT_GRID, description="Integer grid of the cpsat backend, metres.")
     threads: int = Field(0, ge=0, description="Solver threads; 0 = all cores (at most 8).")
     seed: int = Field(0, ge=0, description="Random seed handed to the solver.")
+    objective: Literal["sum_z", "none"] = Field(
+        "sum_z",
+        description="sum_z: keep items low (minimise the summed bottom heights); none: stop at "
+        "the first feasible packing (fast feasibility checks, e.g. inside the box search).",
+    )
 
 
 class Scene(BaseModel):
@@ -75,6 +81,8 @@ class Scene(BaseModel):
             _check_pair(c.describe(), c.bottom, c.top, seen, "bottom", "top")
         for c in self.constraints.no_contact:
             _check_pair(c.describe(), c.a, c.b, seen, "a", "b")
+        for c in self.constraints.prefer_below:
+            _check_pair(c.describe(), c.lower, c.upper, seen, "lower", "upper")
         return self
 
     def item(self, item_id: str) -> Item:

@@ -13,7 +13,7 @@ from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
 from ipack.semantics.matching import Match, Matcher, default_matcher
 from ipack.semantics.profile import Profile, profile
-from ipack.semantics.rules import derive
+from ipack.semantics.rules import derive, derive_preferences
 
 log = logging.getLogger("ipack.semantics")
 
@@ -51,14 +51,17 @@ class KnowledgeGenerator:
     """Offline generator: open-vocabulary matching into the knowledge base, then rules.
 
     ``hardware=None`` turns hardware mode (unstable-stacking rules) on when the scene has
-    padding, as the paper's hardware setting does.
+    padding, as the paper's hardware setting does. With ``preferences`` it also emits soft
+    ``prefer_below`` pairs (sturdy, level items first; see ``rules.derive_preferences``).
     """
 
     name = "knowledge"
 
-    def __init__(self, matcher: Matcher | None = None, hardware: bool | None = None):
+    def __init__(self, matcher: Matcher | None = None, hardware: bool | None = None,
+                 preferences: bool = True):
         self.matcher = matcher or default_matcher()
         self.hardware = hardware
+        self.preferences = preferences
 
     def profiles(self, items: tuple[Item, ...]) -> list[Profile]:
         return [profile(it, self.matcher) for it in items]
@@ -67,8 +70,9 @@ class KnowledgeGenerator:
         profs = self.profiles(scene.items)
         hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
         stacks, contacts = derive(profs, hardware=hardware)
-        d = Derivation(Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts)),
-                       source=self.name)
+        soft = derive_preferences(profs) if self.preferences else []
+        d = Derivation(Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts),
+                                   prefer_below=tuple(soft)), source=self.name)
         for p in profs:
             d.matches[p.item.id] = p.match
             if p.match.class_id is None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ipack.model import NoContact, NoStackOn
+from ipack.model import NoContact, NoStackOn, PreferBelow
 from ipack.semantics.kb import Contamination, Rigidity, Temperature
 from ipack.semantics.profile import Profile
 from ipack.typed import DEFAULT_CONTACT_GAP
@@ -79,6 +79,39 @@ def raw_meat_near_ready(a: Profile, b: Profile) -> str | None:
             and b.props.contamination is not Contamination.RAW_MEAT):
         return f"raw {a.label} could contaminate ready-to-eat {b.label}"
     return None
+
+
+def base_quality(p: Profile) -> float:
+    """How good a base an item makes, from its properties (higher = belongs lower): a good
+    stacking base (+1), flat faces (a box +1; a cylinder that stays upright +0.5 -- one that
+    may be laid on its side offers a round top), rigidity (rigid +1, firm +0.5), breakable
+    (-1). Rigid boxes score 3, firm boxes 2.5, cans 2, eggs 1.5, bottles and fruit 0-1."""
+    score = 1.0 if p.props.stack_base == "good" else 0.0
+    if p.props.shape.value == "box":
+        score += 1.0
+    elif p.props.shape.value == "cylinder" and p.props.upright:
+        score += 0.5
+    score += {Rigidity.RIGID: 1.0, Rigidity.FIRM: 0.5}.get(p.props.rigidity, 0.0)
+    return score - (1.0 if p.props.breakable else 0.0)
+
+
+#: base_quality difference from which the better base is preferred below the other
+PREFER_MARGIN = 0.5
+
+
+def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
+    """Soft 'sturdy, level items first' preferences: where one item makes a clearly better
+    base than another (by at least PREFER_MARGIN), prefer it below. Weight = the difference."""
+    out = []
+    for lo in profiles:
+        for up in profiles:
+            d = base_quality(lo) - base_quality(up)
+            if lo is not up and d >= PREFER_MARGIN:
+                out.append(PreferBelow(
+                    lower=lo.item.id, upper=up.item.id, weight=max(1, round(2 * d)),
+                    reason=f"{lo.label} makes a sturdier, more level base than {up.label}",
+                    source=SOURCE, rule="sturdy_below"))
+    return out
 
 
 STACK_RULES: tuple[StackRule, ...] = (heavy_on_fragile, hard_on_soft, poor_base)

@@ -31,7 +31,8 @@ class _Builder:
     an infeasible model yields a core of constraints (conflict analysis).
     """
 
-    def __init__(self, cp: Any, prob: Problem, box: GridBox, assume: bool = False):
+    def __init__(self, cp: Any, prob: Problem, box: GridBox, assume: bool = False,
+                 objective: str | None = None):
         self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
         m = self.m = cp.CpModel()
         L, W, H = box.dims
@@ -98,7 +99,14 @@ class _Builder:
         if prob.support:
             self._support(stack_idx, contact)
         self._symmetry()
-        m.Minimize(sum(self.z))
+        if (objective or prob.scene.settings.objective) == "sum_z":
+            # lexicographic: fewest reversed soft preferences, then items low
+            reversed_ = [w * self.rel[(min(lo, up), max(lo, up))][5 if lo < up else 4]
+                         for lo, up, w in prob.prefer]
+            if reversed_:
+                m.Minimize((prob.n * box.dims[2] + 1) * sum(reversed_) + sum(self.z))
+            else:
+                m.Minimize(sum(self.z))
 
     def _guard(self, key: ConstraintKey) -> Any:
         """The assumption literal guarding a constraint (None: enforce unconditionally)."""
@@ -170,6 +178,20 @@ class _Builder:
         for members in groups.values():
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])
+
+    def extent(self, axis: int) -> Any:
+        """A variable bounded below by every item's far side along ``axis`` (plus the wall
+        clearance for x and y), for minimising one side of the box."""
+        m, p = self.m, (self.prob.pad if axis < 2 else 0)
+        pos = (self.x, self.y, self.z)[axis]
+        e = m.NewIntVar(0, self.box.dims[axis], f"extent{axis}")
+        for i in range(self.prob.n):
+            m.Add(pos[i] + self.d[i][axis] + p <= e)
+        # the volume bound: the items' smallest volumes fill the other two sides' slab
+        other = [self.box.dims[a] for a in range(3) if a != axis]
+        vol = sum(min(d[0] * d[1] * d[2] for _, d in it.orients) for it in self.prob.items)
+        m.Add(e * (other[0] * other[1]) >= vol)
+        return e
 
     def add_hint(self, sol: Solution) -> None:
         m = self.m
@@ -253,6 +275,31 @@ class CpSatBackend(SolverBackend):
             raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
         status = self._status_map(cp)[code]
         return status, (b.solution(solver) if status.has_solution else None)
+
+    def min_extent(self, prob: Problem, box: GridBox, axis: int, seconds: float,
+                   hint: Solution | None = None) -> tuple[Status, Solution | None, int | None]:
+        """Shortest side ``axis`` of ``box`` (the other two fixed) that holds every item:
+        (status, a packing within it, the side in grid units). ``optimal`` proves that no
+        shorter side works."""
+        from ortools.sat.python import cp_model as cp
+
+        if not prob.plausible(box):
+            return Status.INFEASIBLE, None, None
+        b = _Builder(cp, prob, box, objective="none")
+        if b.trivially_infeasible:
+            return Status.INFEASIBLE, None, None
+        e = b.extent(axis)
+        b.m.Minimize(e)
+        if hint is not None and hint.box_id == box.id:
+            b.add_hint(hint)
+        solver = self._solver(cp, prob, seconds)
+        code = solver.Solve(b.m)
+        if code == cp.MODEL_INVALID:
+            raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
+        status = self._status_map(cp)[code]
+        if not status.has_solution:
+            return status, None, None
+        return status, b.solution(solver), int(solver.Value(e))
 
     def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
         deadline = time.perf_counter() + time_limit

@@ -5,16 +5,19 @@ Box families (``shape``), all parametrised by one side ``a`` in metres:
   largest item dimension + 5 mm + 2 x padding (the paper's evaluation code);
 - ``cube``: ``(a, a, a)``;
 - ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions;
-- ``free``: the ``paper`` family first, then coordinate descent: each side in turn is bisected
-  on its own (the others fixed) down to ``tol``, which finds flatter or narrower boxes the
-  one-parameter families cannot express.
+- ``free``: the ``paper`` family first, then coordinate descent on each side with the other
+  two fixed, which finds flatter or narrower boxes the one-parameter families cannot express.
+  With CP-SAT and the ipack protocol each side is minimised by one optimisation solve (repeated
+  in rounds until no side shrinks); otherwise each side is bisected down to ``tol``.
 
 Protocols:
 - ``paper``: halve after a feasible solve, double after an infeasible one; once bracketed,
   bisect until every side's bracket is at most ``tol``; also stop as soon as the density of two
   consecutive feasible boxes differs by less than 0.01 (the authors' evaluation);
 - ``ipack`` (default): start the bracket at the proven lower bound (no solve needed) and bisect
-  to full convergence.
+  to full convergence; every check stops at the first packing (``objective="none"``, seeded
+  with the last feasible layout) and the final box is solved once more with the scene's own
+  objective (items kept low).
 Unknown outcomes (time limit without a solution) count as infeasible for the search and are
 reported as such.
 """
@@ -27,11 +30,14 @@ from enum import Enum
 
 from pydantic import BaseModel, ConfigDict
 
-from ipack.errors import SceneError
+from ipack.errors import ItemFitError, SceneError
 from ipack.model import Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
-from ipack.solve.base import Solution
+from ipack.solve.api import solution_to_plan
+from ipack.solve.base import Solution, SolveResult
+from ipack.solve.problem import build_problem
+from ipack.verify import check as check_plan
 from ipack.typed import Vec3
 
 PAPER_START = 0.5
@@ -121,7 +127,8 @@ def _side_floor(scene: Scene, axis: int) -> float:
 
 
 def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None,
-                  tol: float, max_calls: int, check: Callable[[Scene], Plan] | None) -> None:
+                  tol: float, max_calls: int, check: Callable[[Scene], Plan] | None,
+                  feasibility: bool) -> None:
     """Coordinate descent on the box found: bisect each side alone, tallest side first."""
     assert res.dims is not None
     for axis in sorted(range(3), key=lambda a: -res.dims[a]):  # type: ignore[index]
@@ -138,9 +145,7 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float 
                 lo = mid
                 continue
             tc = time.perf_counter()
-            boxed = scene.with_containers([Container(id="minbox", dims=dims)])
-            p = check(boxed) if check is not None else plan_scene(boxed, name, time_limit,
-                                                                    explain=False)
+            p = _plan_box(scene, dims, name, time_limit, check=check, feasibility=feasibility)
             res.calls.append(MinBoxCall(dims=dims, status=p.status,
                                         seconds=time.perf_counter() - tc, solved=True))
             if p.status.has_solution:
@@ -149,6 +154,23 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float 
                 res.density = scene.item_volume / _volume(dims)
             else:
                 lo = mid
+
+
+def _plan_box(scene: Scene, dims: Vec3, name: str, time_limit: float | None,
+              hint: Solution | None = None, check: Callable[[Scene], Plan] | None = None,
+              feasibility: bool = True) -> Plan:
+    """One feasibility check in a box of ``dims``. An item that fits no box on the solver's
+    grid (float and grid rounding can disagree by a hair) is an infeasible box, not an error.
+    With ``feasibility`` the solver stops at the first packing (no objective)."""
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+    if check is not None:
+        return check(boxed)
+    if feasibility:
+        boxed = boxed.with_settings(objective="none")
+    try:
+        return plan_scene(boxed, name, time_limit, hint=hint, explain=False)
+    except ItemFitError as e:
+        return Plan(status=Status.INFEASIBLE, solver=name, message=str(e))
 
 
 def _as_hint(scene: Scene, p: Plan) -> Solution:
@@ -162,6 +184,82 @@ def _as_hint(scene: Scene, p: Plan) -> Solution:
 
 def _volume(d: Vec3) -> float:
     return d[0] * d[1] * d[2]
+
+
+def _descend(scene: Scene, res: MinBoxResult, time_limit: float | None, max_calls: int,
+             starts: int = 4) -> None:
+    """Coordinate descent by optimisation (CP-SAT only): minimise each side in turn with the
+    other two fixed, one solve per side instead of a bisection, until no side shrinks. It runs
+    from the box found and from ``starts - 1`` reshaped starts (the box widened in x and y, then
+    in y and z, so the first solve finds a flatter or a slimmer box); the smallest box wins."""
+    assert res.dims is not None and res.plan is not None
+    start_dims, start_plan = res.dims, res.plan
+    hint = _as_hint(scene, start_plan)
+    widen = [None, (0, 1), (1, 2), (0, 2)][:max(1, starts)]
+    for axes in widen:
+        d = list(start_dims)
+        first = None
+        if axes is not None:
+            for a in axes:
+                d[a] *= 1.5
+            first = 3 - sum(axes)  # the side left alone is minimised first
+        found = _descend_from(scene, res, (d[0], d[1], d[2]), hint, first, time_limit, max_calls)
+        if found is not None and _volume(found[0]) < _volume(res.dims) - 1e-12:
+            res.dims, res.plan = found[0], found[1]
+            res.density = scene.item_volume / _volume(found[0])
+
+
+def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, first: int | None,
+                  time_limit: float | None, max_calls: int) -> tuple[Vec3, Plan] | None:
+    """One descent from ``dims`` (the hint must fit it); returns the final box and its plan."""
+    from ipack.solve.cpsat import CpSatBackend
+
+    backend = CpSatBackend()
+    limit = time_limit if time_limit is not None else scene.settings.time_limit
+    best: tuple[Vec3, Plan] | None = None
+    stale = 0  # consecutive solves that shrank nothing: 3 means every side is minimal
+    axis = first if first is not None else max(range(3), key=lambda a: dims[a])
+    while stale < 3 and len(res.calls) < max_calls:
+        boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+        tc = time.perf_counter()
+        try:
+            prob = build_problem(boxed)
+        except ItemFitError:
+            return best
+        status, sol, ext = backend.min_extent(prob, prob.boxes[0], axis, limit, hint)
+        if sol is None or ext is None:
+            res.calls.append(MinBoxCall(dims=dims, status=status,
+                                        seconds=time.perf_counter() - tc, solved=True))
+            stale += 1
+        else:
+            d = list(dims)
+            side = ext * prob.grid
+            if side < d[axis] - prob.grid / 2:
+                d[axis] = side
+                stale = 1
+            else:
+                stale += 1
+            dims = (d[0], d[1], d[2])
+            shrunk = scene.with_containers([Container(id="minbox", dims=dims)])
+            p = check_plan(shrunk, solution_to_plan(shrunk, build_problem(shrunk),
+                                                     SolveResult(status, sol), "cpsat"))
+            res.calls.append(MinBoxCall(dims=dims, status=status,
+                                        seconds=time.perf_counter() - tc, solved=True))
+            best, hint = (dims, p), sol
+        axis = (axis + 1) % 3
+    return best
+
+
+def _polish(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None) -> None:
+    """Re-plan the final box with the scene's own objective (items kept low), seeded with the
+    layout found; the search's feasibility plan stays if this finds nothing better."""
+    assert res.dims is not None and res.plan is not None
+    if scene.settings.objective == "none":
+        return
+    hint = _as_hint(scene, res.plan)
+    p = _plan_box(scene, res.dims, name, time_limit, hint, feasibility=False)
+    if p.status.has_solution:
+        res.plan = p
 
 
 def lower_bound(scene: Scene, fam: _Family) -> float:
@@ -205,6 +303,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     if shape is BoxShape.PROPORTIONAL and ref is None:
         ref = scene.containers[0].dims
     free = shape is BoxShape.FREE
+    fast = protocol is Protocol.IPACK  # feasibility-only checks, then one polishing solve
     fam = _Family(scene, BoxShape.PAPER if free else shape, ref)
     name = solver or scene.settings.solver
     lb = lower_bound(scene, fam)
@@ -225,13 +324,8 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
         if not _fits_alone(scene, d):
             status, p, solved = Status.INFEASIBLE, None, False
         else:
-            box = Container(id="minbox", dims=d)
-            boxed = scene.with_containers([box])
-            if check is not None:
-                p = check(boxed)
-            else:
-                use = hint if protocol is Protocol.IPACK and hints else None
-                p = plan_scene(boxed, name, time_limit, hint=use, explain=False)
+            use = hint if protocol is Protocol.IPACK and hints else None
+            p = _plan_box(scene, d, name, time_limit, use, check, feasibility=fast)
             status, solved = p.status, True
             if status.has_solution and check is None:
                 hint = _as_hint(scene, p)
@@ -265,7 +359,12 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     else:
         res.message = f"stopped after {max_calls} calls"
     if free and res.dims is not None:
-        _shrink_sides(scene, res, name, time_limit, tol, max_calls, check)
+        if protocol is Protocol.IPACK and check is None and name == "cpsat":
+            _descend(scene, res, time_limit, max_calls)
+        else:
+            _shrink_sides(scene, res, name, time_limit, tol, max_calls, check, fast)
+    if fast and check is None and res.plan is not None and res.dims is not None:
+        _polish(scene, res, name, time_limit)
     res.solver_calls = sum(c.solved for c in res.calls)
     res.total_s = time.perf_counter() - t0
     solve_times = [c.seconds for c in res.calls if c.solved]

@@ -73,6 +73,7 @@ class Problem:
     no_stack: tuple[tuple[int, int], ...]  # (bottom, top)
     no_contact: tuple[tuple[int, int, int], ...]  # (a, b, gap)
     margin: int = 0  # support margin: the centre lies this far inside the supporter
+    prefer: tuple[tuple[int, int, int], ...] = ()  # soft (lower, upper, weight)
 
     @property
     def n(self) -> int:
@@ -170,8 +171,15 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
             for c in scene.constraints.no_contact
         )
     )
+    hard = set(no_stack)
+    prefer: dict[tuple[int, int], int] = {}
+    for c in scene.constraints.prefer_below:
+        lo, up = idx[c.lower], idx[c.upper]
+        if (lo, up) not in prefer and (lo, up) not in hard and (up, lo) not in hard:
+            prefer[(lo, up)] = c.weight  # a hard rule on the pair makes the preference moot
     prob = Problem(scene, g, tuple(items), boxes, pad, s.support, no_stack, no_contact,
-                   to_grid_up(s.support_margin, g))
+                   to_grid_up(s.support_margin, g),
+                   tuple((lo, up, w) for (lo, up), w in prefer.items()))
     _check_fit(prob, conts)
     return prob
 

@@ -123,7 +123,11 @@ class ScipBackend(SolverBackend):
                     lits.append(s)
                 m.addCons(quicksum(lits) >= 1)
         weight = n * Hm + 1
-        m.setObjective(weight * quicksum(b.rank * u[b.id] for b in boxes) + quicksum(z), "minimize")
+        low = prob.scene.settings.objective == "sum_z"
+        m.setObjective(weight * quicksum(b.rank * u[b.id] for b in boxes)
+                       + (quicksum(z) if low else 0), "minimize")
+        if not low and len({b.rank for b in boxes}) == 1:
+            m.setParam("limits/solutions", 1)  # feasibility only: the first packing will do
         if hint is not None and hint.box_id in u:
             sol = m.createPartialSol()
             for b in boxes:
