@@ -113,3 +113,22 @@ def test_grid_rounding_makes_a_box_infeasible_not_an_error():
     assert p.status.value == "infeasible" and "fits no container" in p.message
     res = minbox(sc, shape="free", protocol="ipack")
     assert res.plan is not None and res.plan.validated and res.dims[0] >= 0.073 - 1e-9
+
+
+def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
+    from ipack.bench.instances import paper_scenes
+    from ipack.semantics import apply_generator
+    from ipack.solve.minbox import reversed_preferences
+
+    sc, _ = apply_generator(paper_scenes(1, 0)[0].with_settings(time_limit=10, threads=1),
+                            "knowledge")
+    assert sc.constraints.prefer_below
+    tight = minbox(sc, shape="free", protocol="ipack")
+    kept = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
+    assert tight.plan.validated and kept.plan.validated
+    if reversed_preferences(sc, tight.plan) == 0:
+        assert kept.dims == tight.dims  # nothing to honour: the smallest box stays
+    else:
+        assert reversed_preferences(sc, kept.plan) == 0
+        assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.1 + 1e-9
+        assert kept.density >= tight.density / 1.1 - 1e-9

@@ -63,6 +63,7 @@ class TrialSpec:
     prefs: str | None = None
     theta: float = 0.4
     shape: str = "paper"
+    prefer_growth: float = 0.0
 
 
 @lru_cache(maxsize=4)
@@ -83,7 +84,8 @@ def run_trial(spec: TrialSpec) -> Trial:
         trial.constraints = len(run.constraints)
         res = minbox(run, solver=method.backend if method.packer is None else None,
                      protocol=spec.protocol, shape=spec.shape,
-                     check=method.check if method.packer is not None else None)
+                     check=method.check if method.packer is not None else None,
+                     prefer_growth=spec.prefer_growth)
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)
@@ -106,10 +108,10 @@ def run_trial(spec: TrialSpec) -> Trial:
 def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = "paper",
                time_limit: float = 30.0, executor: str = "process", workers: int | None = None,
                prefs: str | None = None, theta: float = 0.4, progress: bool = True,
-               shape: str = "paper") -> list[Trial]:
+               shape: str = "paper", prefer_growth: float = 0.0) -> list[Trial]:
     """Every method on every scene; results in (scene, method) order whatever the executor."""
-    specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape)
-             for sc in scenes for m in methods]
+    specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape,
+                       prefer_growth) for sc in scenes for m in methods]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
     results: list[Trial] = []

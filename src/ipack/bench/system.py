@@ -46,7 +46,7 @@ def system_scene(n: int, rng: np.random.Generator, name: str) -> Scene:
         items.append(Item(id=f"{key}-{k}", name=label, dims=dims, mass=round(mass, 3),
                           category=cls))
     return Scene(name=name, items=items, containers=SYSTEM_BOXES).with_settings(
-        padding=0.005, orientation="stable", time_limit=10.0)
+        padding=0.005, orientation="stable", time_limit=10.0, deterministic=True)
 
 
 def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, seed: int = 0,

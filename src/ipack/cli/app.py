@@ -178,6 +178,12 @@ def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
         raise typer.Exit(1)
 
 
+PreferGrowthOpt = typer.Option(
+    0.0, "--prefer-growth", min=0.0, max=1.0,
+    help="ipack protocol, cpsat: if the smallest box's plan reverses soft stacking preferences, "
+    "accept a box up to this much longer on one side (0.1 = 10 %) in which none is reversed.")
+
+
 @app.command()
 def minbox(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
@@ -185,10 +191,12 @@ def minbox(
                                           help="Write the plan of the smallest box here."),
     constraints: str = ConstraintsOpt,
     shape: str = typer.Option("paper", help="paper (0.5 m cube, first side floored), cube, "
-                              "or proportional (keeps the first container's proportions)."),
+                              "proportional (keeps the first container's proportions) or free "
+                              "(then every side minimised on its own)."),
     protocol: str = typer.Option("ipack", help="ipack (full convergence from the lower "
                                  "bound) or paper (the authors' early-stopping search)."),
     tol: float = typer.Option(0.002, help="Stop when every side's bracket is <= tol (m)."),
+    prefer_growth: float = PreferGrowthOpt,
     solver: Optional[str] = SolverOpt,
     time_limit: Optional[float] = LimitOpt,
     as_json: bool = JsonOpt,
@@ -205,7 +213,7 @@ def minbox(
             from None
     scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
                             as_json)
-    res = search(scene, shape=shp, protocol=proto, tol=tol)
+    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth)
     if output and res.plan is not None:
         save_json(res.plan, output)
     if as_json:
@@ -328,12 +336,13 @@ PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 
 def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit: float,
                executor: str, prefs: Optional[str], out: Path, title: str, as_json: bool,
-               scaling: bool = False) -> None:
+               scaling: bool = False, prefer_growth: float = 0.0) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
 
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
-                        executor=executor, prefs=prefs, progress=not as_json, shape=shape)
+                        executor=executor, prefs=prefs, progress=not as_json, shape=shape,
+                        prefer_growth=prefer_growth)
     md, files = write_outputs(trials, names, out, title, scaling=scaling)
     if as_json:
         _emit_json({"summary": summarize(trials, names), "files": [str(f) for f in files],
@@ -353,6 +362,10 @@ def bench_paper(
     shape: str = typer.Option("paper", help="paper (the authors' box family) or free "
                               "(ipack: every side shrunk on its own afterwards)."),
     time_limit: float = typer.Option(30.0, "--time-limit"),
+    prefer_growth: float = typer.Option(
+        0.1, "--prefer-growth", min=0.0, max=1.0,
+        help="ipack protocol, cpsat methods: box growth (relative, one side) accepted to honour "
+        "the soft stacking preferences; 0 = always the smallest box."),
     executor: str = typer.Option("process", help="process (local pool), serial, or ray "
                                                  "(ipack[ray]; RAY_ADDRESS picks a cluster)."),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
@@ -367,8 +380,10 @@ def bench_paper(
     scenes = paper_scenes(trials, seed) if dataset == "hope" else grocery_set(trials, seed)
     title = (f"{dataset} set, {trials} trials, seed {seed}, protocol {protocol}, shape {shape}, "
              f"{time_limit:g} s per call")
+    if protocol == "ipack" and prefer_growth > 0:
+        title += f", preference growth <= {prefer_growth:g}"
     _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
-               as_json)
+               as_json, prefer_growth=prefer_growth)
 
 
 @bench_app.command("scale")

@@ -7,6 +7,7 @@ the physics. A held item moves rigidly with the hand in the copy and is checked 
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,9 +30,14 @@ class Shape:
 
 
 class MotionPlanner:
-    """RRT-Connect in the arm's joint space; ``plan`` returns a dense list of configurations."""
+    """RRT-Connect in the arm's joint space; ``plan`` returns a dense list of configurations.
 
-    def __init__(self, margin: float = 0.005, time_limit: float = 2.0, seed: int = 0):
+    Planning and path simplification stop on a budget of collision checks (``max_checks``,
+    ``simplify_checks``), not on the clock, so the same world and seed give the same path on
+    any machine; ``time_limit`` is only a safety net (seconds per solve)."""
+
+    def __init__(self, margin: float = 0.005, time_limit: float = 20.0, seed: int = 0,
+                 max_checks: int = 20000, simplify_checks: int = 3000):
         try:
             import pybullet as pb
             from ompl import base as ob
@@ -51,6 +57,7 @@ class MotionPlanner:
 
         self.robot = Panda(_Client(pb, self.cid))
         self.margin, self.time_limit = margin, time_limit
+        self.max_checks, self.simplify_checks = max_checks, simplify_checks
         self.bodies: dict[str, int] = {}
         self.held: tuple[int, np.ndarray, np.ndarray] | None = None  # body, rel pos, rel quat
         self.checks = 0
@@ -171,13 +178,20 @@ class MotionPlanner:
             st[i], gl[i] = float(start[i]), float(goal[i])
         ss.setStartAndGoalStates(st, gl)
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
-        if not ss.solve(self.time_limit) or not ss.haveExactSolutionPath():
+        if not ss.solve(self._budget(self.max_checks)) or not ss.haveExactSolutionPath():
             return None
-        ss.simplifySolution(0.5)
+        ss.simplifySolution(self._budget(self.simplify_checks))
         path = ss.getSolutionPath()
         way = [np.array([path.getState(k)[i] for i in range(7)])
                for k in range(path.getStateCount())]
         return _densify(way)
+
+
+    def _budget(self, checks: int) -> Any:
+        """Stop after ``checks`` more collision checks (or, as a safety net, time_limit s)."""
+        start, deadline = self.checks, time.perf_counter() + self.time_limit
+        return self.ob.PlannerTerminationCondition(
+            lambda: self.checks - start >= checks or time.perf_counter() > deadline)
 
 
 def _densify(way: list[np.ndarray], step: float = 0.01) -> list[np.ndarray]:

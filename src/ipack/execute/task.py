@@ -161,7 +161,7 @@ class Episode:
 
     def __init__(self, scene: Scene, plan: Plan, seed: int = 0, gui: bool = False,
                  debug_attach: bool = False, grasp_z_offset: float = -0.012,
-                 planner_time: float = 2.0, gif_every: int = 0):
+                 planner_time: float = 20.0, gif_every: int = 0):
         from ipack.execute.motion import MotionPlanner
         from ipack.execute.world import SimWorld
 

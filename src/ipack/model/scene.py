@@ -46,6 +46,12 @@ class Settings(BaseModel):
     grid: Length = Field(DEFAULT_GRID, description="Integer grid of the cpsat backend, metres.")
     threads: int = Field(0, ge=0, description="Solver threads; 0 = all cores (at most 8).")
     seed: int = Field(0, ge=0, description="Random seed handed to the solver.")
+    deterministic: bool = Field(
+        False,
+        description="Reproducible solves: cpsat runs one worker and stops on a work budget "
+        "(deterministic time = time_limit) instead of the clock, so the same scene gives the "
+        "same plan on any machine; the clock (3 x time_limit) is only a safety net.",
+    )
     objective: Literal["sum_z", "none"] = Field(
         "sum_z",
         description="sum_z: keep items low (minimise the summed bottom heights); none: stop at "

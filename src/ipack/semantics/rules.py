@@ -99,18 +99,31 @@ def base_quality(p: Profile) -> float:
 PREFER_MARGIN = 0.5
 
 
+#: footprint ratio from which the larger of two equally sturdy items is preferred below
+LARGE_RATIO = 1.5
+
+
 def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
-    """Soft 'sturdy, level items first' preferences: where one item makes a clearly better
-    base than another (by at least PREFER_MARGIN), prefer it below. Weight = the difference."""
+    """Soft 'sturdy, level, large items first' preferences: where one item makes a clearly
+    better base than another (base_quality higher by at least PREFER_MARGIN), prefer it below
+    (weight 2 x the difference); between equally good bases, prefer the one with a clearly
+    larger footprint (LARGE_RATIO) below, as a wide item overhangs a small one (weight 1)."""
     out = []
     for lo in profiles:
         for up in profiles:
+            if lo is up:
+                continue
             d = base_quality(lo) - base_quality(up)
-            if lo is not up and d >= PREFER_MARGIN:
+            if d >= PREFER_MARGIN:
                 out.append(PreferBelow(
                     lower=lo.item.id, upper=up.item.id, weight=max(1, round(2 * d)),
                     reason=f"{lo.label} makes a sturdier, more level base than {up.label}",
                     source=SOURCE, rule="sturdy_below"))
+            elif d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
+                out.append(PreferBelow(
+                    lower=lo.item.id, upper=up.item.id, weight=1,
+                    reason=f"the larger {lo.label} is a wider base; {up.label} would not "
+                           "overhang it", source=SOURCE, rule="large_below"))
     return out
 
 

@@ -91,7 +91,8 @@ def plan(scene: Scene, solver: str | None = None, time_limit: float | None = Non
         hint, _ = greedy_solution(prob)
     heuristic_s = time.perf_counter() - th
     ts = time.perf_counter()
-    res = backend.solve(prob, max(0.01, limit - heuristic_s), hint)
+    budget = limit if scene.settings.deterministic else max(0.01, limit - heuristic_s)
+    res = backend.solve(prob, budget, hint)
     solve_s = time.perf_counter() - ts
     if res.solution is not None:
         out = solution_to_plan(scene, prob, res, name)

@@ -179,6 +179,11 @@ class _Builder:
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])
 
+    def forbid_reversed(self) -> None:
+        """Make every soft preference hard (no reversed pair at all)."""
+        for lo, up, _ in self.prob.prefer:
+            self.m.Add(self.rel[(min(lo, up), max(lo, up))][5 if lo < up else 4] == 0)
+
     def extent(self, axis: int) -> Any:
         """A variable bounded below by every item's far side along ``axis`` (plus the wall
         clearance for x and y), for minimising one side of the box."""
@@ -254,6 +259,10 @@ class CpSatBackend(SolverBackend):
         solver = cp.CpSolver()
         solver.parameters.max_time_in_seconds = max(0.01, seconds)
         solver.parameters.num_workers = workers or _threads(prob.scene.settings.threads)
+        if prob.scene.settings.deterministic:
+            solver.parameters.num_workers = 1
+            solver.parameters.max_deterministic_time = max(0.01, seconds)
+            solver.parameters.max_time_in_seconds = 3 * max(0.01, seconds)
         solver.parameters.random_seed = prob.scene.settings.seed
         return solver
 
@@ -277,10 +286,11 @@ class CpSatBackend(SolverBackend):
         return status, (b.solution(solver) if status.has_solution else None)
 
     def min_extent(self, prob: Problem, box: GridBox, axis: int, seconds: float,
-                   hint: Solution | None = None) -> tuple[Status, Solution | None, int | None]:
+                   hint: Solution | None = None, keep_preferences: bool = False
+                   ) -> tuple[Status, Solution | None, int | None]:
         """Shortest side ``axis`` of ``box`` (the other two fixed) that holds every item:
         (status, a packing within it, the side in grid units). ``optimal`` proves that no
-        shorter side works."""
+        shorter side works. ``keep_preferences`` treats the soft preferences as hard."""
         from ortools.sat.python import cp_model as cp
 
         if not prob.plausible(box):
@@ -289,6 +299,8 @@ class CpSatBackend(SolverBackend):
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None, None
         e = b.extent(axis)
+        if keep_preferences:
+            b.forbid_reversed()
         b.m.Minimize(e)
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
@@ -312,6 +324,8 @@ class CpSatBackend(SolverBackend):
             group_proven = True
             for box in (b for b in prob.boxes if b.rank == rank):
                 left = deadline - time.perf_counter()
+                if prob.scene.settings.deterministic:
+                    left = time_limit  # a work budget per box, whatever the clock says
                 if left <= 0:
                     per_box.setdefault(box.id, Status.UNKNOWN)
                     group_proven = False

@@ -250,6 +250,58 @@ def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, f
     return best
 
 
+def reversed_preferences(scene: Scene, plan: Plan) -> int:
+    """Weighted number of soft preferences the plan reverses (upper item below lower item
+    with overlapping footprints)."""
+    from ipack.metrics.consistency import overlap_pairs
+
+    stacked = set(overlap_pairs(plan))
+    return sum(c.weight for c in scene.constraints.prefer_below
+               if (c.upper, c.lower) in stacked)
+
+
+def _honour_preferences(scene: Scene, res: MinBoxResult, time_limit: float | None,
+                        growth: float) -> None:
+    """If the plan reverses soft preferences, look for the smallest box at most ``growth``
+    (relative) longer on one side in which none is reversed; keep it if found."""
+    from ipack.solve.cpsat import CpSatBackend
+
+    assert res.dims is not None and res.plan is not None
+    if growth <= 0 or reversed_preferences(scene, res.plan) == 0:
+        return
+    limit = time_limit if time_limit is not None else scene.settings.time_limit
+    best: tuple[Vec3, Plan] | None = None
+    for axis in range(3):
+        d = list(res.dims)
+        d[axis] *= 1 + growth
+        boxed = scene.with_containers([Container(id="minbox", dims=(d[0], d[1], d[2]))])
+        tc = time.perf_counter()
+        try:
+            prob = build_problem(boxed)
+        except ItemFitError:
+            continue
+        status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], axis, limit,
+                                                     keep_preferences=True)
+        if sol is None or ext is None:
+            res.calls.append(MinBoxCall(dims=(d[0], d[1], d[2]), status=status,
+                                        seconds=time.perf_counter() - tc, solved=True))
+            continue
+        d[axis] = max(ext * prob.grid, res.dims[axis])
+        dims: Vec3 = (d[0], d[1], d[2])
+        shrunk = scene.with_containers([Container(id="minbox", dims=dims)])
+        p = check_plan(shrunk, solution_to_plan(shrunk, build_problem(shrunk),
+                                                 SolveResult(status, sol), "cpsat"))
+        res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
+                                    solved=True))
+        if best is None or _volume(dims) < _volume(best[0]):
+            best = (dims, p)
+    if best is not None:
+        res.dims, res.plan = best
+        res.density = scene.item_volume / _volume(best[0])
+        res.message = (res.message + "; " if res.message else "") + \
+            "box grown to honour the soft stacking preferences"
+
+
 def _polish(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
     layout found; the search's feasibility plan stays if this finds nothing better."""
@@ -287,12 +339,14 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
            protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
            ref: Vec3 | None = None, time_limit: float | None = None,
            max_calls: int = 80, check: Callable[[Scene], Plan] | None = None,
-           hints: bool = True) -> MinBoxResult:
+           hints: bool = True, prefer_growth: float = 0.0) -> MinBoxResult:
     """Search the smallest box of a family that holds every item (see module docstring).
 
     ``check`` replaces the planner as the feasibility oracle (e.g. an external packer); it
     gets the scene with one candidate container and returns a Plan. With ``hints`` the ipack
-    protocol seeds each solve with the last feasible layout.
+    protocol seeds each solve with the last feasible layout. ``prefer_growth`` > 0 (ipack
+    protocol, cpsat): when the smallest box's plan reverses soft ``prefer_below``
+    preferences, accept a box up to that much longer on one side in which none is reversed.
     """
     t0 = time.perf_counter()
     shape, protocol = BoxShape(shape), Protocol(protocol)
@@ -365,6 +419,11 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             _shrink_sides(scene, res, name, time_limit, tol, max_calls, check, fast)
     if fast and check is None and res.plan is not None and res.dims is not None:
         _polish(scene, res, name, time_limit)
+        if name == "cpsat" and scene.constraints.prefer_below and prefer_growth > 0:
+            before = res.dims
+            _honour_preferences(scene, res, time_limit, prefer_growth)
+            if res.dims != before:
+                _polish(scene, res, name, time_limit)
     res.solver_calls = sum(c.solved for c in res.calls)
     res.total_s = time.perf_counter() - t0
     solve_times = [c.seconds for c in res.calls if c.solved]
