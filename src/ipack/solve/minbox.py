@@ -37,8 +37,8 @@ from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
 from ipack.solve.problem import build_problem
-from ipack.verify import check as check_plan
 from ipack.typed import Vec3
+from ipack.verify import check as check_plan
 
 PAPER_START = 0.5
 PAPER_MARGIN = 0.005
