@@ -85,3 +85,43 @@ def test_sim_cli_json(tmp_path):
     assert rep["success_rate"] == 1.0 and len(rep["items"]) == 2
     assert (tmp_path / "out" / "final.png").stat().st_size > 1000
     assert json.loads((tmp_path / "out" / "result.json").read_text())["success_rate"] == 1.0
+
+
+_PLAN_SCRIPT = """
+import hashlib, numpy as np
+from ipack.execute.motion import MotionPlanner, Shape
+mp = MotionPlanner(seed=3)
+mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
+         Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
+a = mp.robot.ik(np.array([0.45, -0.25, 0.15]), 0.0)
+b = mp.robot.ik(np.array([0.45, 0.25, 0.15]), 0.0)
+path = mp.plan(a, b)
+print("PATH", len(path), mp.checks, hashlib.sha256(np.round(np.array(path), 9).tobytes()).hexdigest())
+"""
+
+
+def test_motion_plans_are_reproducible_across_processes():
+    import subprocess
+    import sys
+
+    outs = []
+    for _ in range(2):
+        run = subprocess.run([sys.executable, "-c", _PLAN_SCRIPT], capture_output=True,
+                             text=True, timeout=120)
+        assert run.returncode == 0, run.stderr[-2000:]
+        outs.append(next(line for line in run.stdout.splitlines() if line.startswith("PATH")))
+    assert outs[0] == outs[1]  # budgets count collision checks, not seconds
+
+
+def test_motion_planning_stops_on_its_check_budget():
+    mp = MotionPlanner(seed=3, max_checks=20)
+    try:
+        mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
+                 Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
+        a = mp.robot.ik(np.array([0.45, -0.25, 0.15]), 0.0)
+        b = mp.robot.ik(np.array([0.45, 0.25, 0.15]), 0.0)
+        before = mp.checks
+        assert mp.plan(a, b) is None  # 20 checks cannot get round the wall
+        assert mp.checks - before < 200
+    finally:
+        mp.close()

@@ -91,6 +91,7 @@ class ItemResult:
     grip_force_n: float | None = None  # commanded per finger
     crush_limit_n: float | None = None  # load on top it survives (knowledge base)
     damaged: bool = False  # peak_load_n > crush_limit_n
+    attempts: int = 0  # picks tried (a failed grasp is retried once by default)
 
 
 @dataclass
@@ -161,7 +162,7 @@ class Episode:
 
     def __init__(self, scene: Scene, plan: Plan, seed: int = 0, gui: bool = False,
                  debug_attach: bool = False, grasp_z_offset: float = -0.012,
-                 planner_time: float = 20.0, gif_every: int = 0):
+                 planner_time: float = 20.0, gif_every: int = 0, retries: int = 1):
         from ipack.execute.motion import MotionPlanner
         from ipack.execute.world import SimWorld
 
@@ -172,6 +173,7 @@ class Episode:
         self.world = SimWorld(gui=gui)
         self.planner = MotionPlanner(time_limit=planner_time, seed=seed)
         self.debug_attach = debug_attach
+        self.retries = retries
         self.z_offset = grasp_z_offset
         self.results = {it.id: ItemResult(it.id, crush_limit_n=_crush_limit(it))
                         for it in scene.items}
@@ -198,6 +200,7 @@ class Episode:
 
     def _random_layout(self) -> bool:
         w = self.world
+        self.spawn: dict[str, tuple[float, float]] = {}
         placed: list[np.ndarray] = []
         (x0, x1), (y0, y1) = TABLE_REGION
         for it in sorted(self.scene.items, key=lambda i: -i.dims[0] * i.dims[1]):
@@ -215,12 +218,14 @@ class Episode:
             placed.append(rect)
             cx, cy = rect.mean(axis=0)
             w.add_item(it, geom, float(cx), float(cy), yaw)
+            self.spawn[it.id] = (float(cx), float(cy))
         return True
 
     def _shelf_layout(self) -> None:
         """Dense fallback when random poses do not fit: rows across the start region, each
         item turned by a small random yaw."""
         w = self.world
+        self.spawn = {}
         for iid in list(w.items):
             w.p.removeBody(w.items.pop(iid).body)
         (x0, x1), (y0, y1) = TABLE_REGION
@@ -236,6 +241,7 @@ class Episode:
             yaw = math.pi / 2 + float(self.rng.uniform(-0.15, 0.15))
             geom = it.shape.value if it.shape is not None else "box"
             w.add_item(it, geom, x + W / 2, y + L / 2, yaw)
+            self.spawn[it.id] = (x + W / 2, y + L / 2)
             y += L + gap
             row_depth = max(row_depth, W)
 
@@ -380,6 +386,53 @@ class Episode:
         self.planner.hold(None)
         self.move(r.VIEW, ignore={iid})
 
+    def in_hand(self) -> list[str]:
+        """Items the fingers still touch while the hand is away from them (wedged)."""
+        w = self.world
+        fingers = set(w.robot.finger_links())
+        out = []
+        for iid, ib in w.items.items():
+            if any(c[2] == w.robot.body and c[4] in fingers
+                   for c in w.p.getContactPoints(bodyA=ib.body)):
+                out.append(iid)
+        return out
+
+    def clear_hand(self) -> list[str]:
+        """Put back an item left wedged between the fingers (e.g. a neighbour caught with the
+        grasped item): carry it over the empty spot it came from, lower it onto the table,
+        open fully and retreat. Returns the items put back."""
+        w, r = self.world, self.world.robot
+        stuck = self.in_hand()
+        for iid in stuck:
+            if not self.in_hand():
+                break
+            hp, _ = r.ee_pose()
+            ip, _ = w.pose(iid)
+            x, y = self.spawn[iid]
+            yaw = self._hand_yaw()
+            # hand height that puts the item's bottom 5 mm above the table
+            low = np.array([x, y, w.items[iid].dims[2] / 2 + 0.005 + (hp[2] - ip[2])])
+            high = low + [0, 0, 0.18]
+            q = r.ik(high, yaw)
+            if q is None:
+                continue
+            self.planner.sync(w.shapes())
+            self.planner.hold(iid, r.joints())
+            ok = self.move(q, ignore={iid})
+            self.planner.hold(None)
+            if ok:
+                self.straight(high, low, yaw, tol=0.03)
+            r.grip(r.max_opening)
+            w.step(90, self.monitor)
+            pos, _ = r.ee_pose()
+            self.straight(pos, pos + [0, 0, 0.12], yaw)
+            w.step(30, self.monitor)
+            log.debug("%s was wedged in the hand: put back at (%.3f, %.3f), now in hand: %s",
+                      iid, x, y, self.in_hand())
+        if stuck:
+            self.move(r.VIEW)
+        return stuck
+
     def _hand_yaw(self) -> float:
         _, q = self.world.robot.ee_pose()
         return _wrap(float(self.world.p.getEulerFromQuaternion(list(q))[2]) - math.pi / 2,
@@ -462,6 +515,10 @@ class Episode:
         z = w.pose(iid)[0][2]
         res.picked = bool(left_its_place(before, low) and z > w.items[iid].dims[2] / 2 + 0.03)
         if not res.picked:
+            log.debug("%s: grasp failed: item at %s (z %.3f), hand %s, grasp %s yaw %.2f width "
+                      "%.3f, finger contacts %s", iid, np.round(w.pose(iid)[0], 3), z,
+                      np.round(r.ee_pose()[0], 3), np.round(grasp, 3), gyaw, g.width,
+                      {(w.body_name(c[2]), c[3]) for c in w.p.getContactPoints(bodyA=r.body)})
             res.cause = "grasp failed (item left on the table)"
             self.recover(iid)
             return
@@ -570,7 +627,16 @@ class Episode:
         self.identify()
         order = sorted(self.plan.placements, key=lambda q: (round(q.position[2], 4), q.order))
         for pl in order:
-            self.pick_and_place(pl)
+            res = self.results[pl.item_id]
+            for attempt in range(1 + self.retries):
+                res.attempts = attempt + 1
+                self.pick_and_place(pl)
+                self.clear_hand()
+                if res.picked or attempt == self.retries:
+                    break
+                log.debug("%s: attempt %d failed (%s); trying again", pl.item_id,
+                          attempt + 1, res.cause)
+                res.cause = ""
         self.world.step(240, self.monitor)
         self.measure_final()
         settled = self.settled_plan()

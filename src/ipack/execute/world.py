@@ -117,6 +117,16 @@ class SimWorld:
             if monitor is not None:
                 monitor(self)
 
+    def body_name(self, body: int) -> str:
+        """The item id or container id (or 'table', or the number) of a PyBullet body."""
+        for iid, ib in self.items.items():
+            if ib.body == body:
+                return iid
+        for cid, cb in self.containers.items():
+            if body in cb.bodies:
+                return cid
+        return "table" if body == getattr(self, "table", None) else str(body)
+
     def pose(self, item_id: str) -> tuple[np.ndarray, np.ndarray]:
         pos, quat = self.p.getBasePositionAndOrientation(self.items[item_id].body)
         return np.array(pos), np.array(quat)
