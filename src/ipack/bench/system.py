@@ -93,9 +93,16 @@ def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, s
                                                   if r["n"] == n),
             "failure_causes": causes}
     all_items = [it for r in rows if r["status"] == "ok" for it in r["items"]]
+    unplanned = sum(r["n"] for r in rows if r["status"] != "ok")
     return {"config": {"sizes": list(sizes), "trials": trials, "seed": seed,
                        "containers": containers, "constraints": constraints,
                        "debug_attach": debug_attach},
             "rows": rows, "summary": summary,
+            # manipulation success over the executed episodes (the paper's measure) ...
             "overall_success_rate": (sum(it["success"] for it in all_items) / len(all_items))
-            if all_items else None}
+            if all_items else None,
+            # ... and over every item drawn, counting items of unplanned episodes as failed
+            "items_total": len(all_items) + unplanned, "items_unplanned": unplanned,
+            "success_rate_all_items": (sum(it["success"] for it in all_items)
+                                       / (len(all_items) + unplanned))
+            if all_items or unplanned else None}

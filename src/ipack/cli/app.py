@@ -807,8 +807,11 @@ def bench_system(
                      f"{f(s['C_plan'], '.2f')} | {f(s['C_settled'], '.2f')} | "
                      f"{f(s['density_plan'], '.3f')} | {f(s['density_settled'], '.3f')} | "
                      f"{s['damaged']} | {s['wall_s_per_episode']:.1f} | {causes} |")
-    sys.stdout.write("\n".join(lines) + f"\noverall success rate: "
-                     f"{f(rep['overall_success_rate'], '.1%')}\n")
+    sys.stdout.write("\n".join(lines) + f"\noverall success rate (executed episodes): "
+                     f"{f(rep['overall_success_rate'], '.1%')}; over all "
+                     f"{rep['items_total']} items drawn, the {rep['items_unplanned']} of "
+                     f"episodes without a plan counted as failed: "
+                     f"{f(rep['success_rate_all_items'], '.1%')}\n")
 
 
 @bench_app.command("llms")
