@@ -125,3 +125,36 @@ def test_motion_planning_stops_on_its_check_budget():
         assert mp.checks - before < 200
     finally:
         mp.close()
+
+
+def test_an_item_wedged_in_the_hand_is_put_back_on_the_table():
+    from ipack import plan as solve_plan
+    from ipack.execute.task import Episode
+
+    scene = sim_scene(Scene(name="three", items=ITEMS, containers=BOXES))
+    ep = Episode(scene, solve_plan(scene), seed=1)
+    try:
+        ep.setup()
+        w, r = ep.world, ep.world.robot
+        q = r.ik(np.array([0.45, 0.0, 0.25]), 0.0)
+        r.set_joints(q)
+        r.command(q)
+        r.grip(r.max_opening)
+        w.step(60)
+        hp, hq = r.ee_pose()
+        # the butter held by its 53 mm width between the fingers, as if caught with a
+        # neighbour (its long side across the closing direction)
+        yaw = ep._hand_yaw() + np.pi / 2
+        quat = w.p.getQuaternionFromEuler([0, 0, yaw])
+        w.p.resetBasePositionAndOrientation(w.items["butter"].body, list(hp), quat)
+        r.grip(0.0, force=20.0)
+        w.step(120)
+        assert ep.in_hand() == ["butter"]
+        assert ep.clear_hand() == ["butter"]
+        w.step(120)
+        assert ep.in_hand() == []
+        pos, _ = w.pose("butter")
+        assert pos[2] < 0.03  # lying on the table again
+        assert np.linalg.norm(pos[:2] - np.array(ep.spawn["butter"])) < 0.05
+    finally:
+        ep.close()
