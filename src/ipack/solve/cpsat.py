@@ -273,11 +273,14 @@ class CpSatBackend(SolverBackend):
 
         if not prob.plausible(box):
             return Status.INFEASIBLE, None
+        t0 = time.perf_counter()
         b = _Builder(cp, prob, box)
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
+        if not prob.scene.settings.deterministic:  # building the model is part of the limit
+            seconds -= time.perf_counter() - t0
         solver = self._solver(cp, prob, seconds)
         code = solver.Solve(b.m)
         if code == cp.MODEL_INVALID:
