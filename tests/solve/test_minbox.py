@@ -132,3 +132,18 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
         assert reversed_preferences(sc, kept.plan) == 0
         assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.1 + 1e-9
         assert kept.density >= tight.density / 1.1 - 1e-9
+
+
+def test_search_budget_bounds_the_whole_search():
+    import time
+
+    from ipack.bench.instances import random_scenes
+
+    sc = random_scenes(20, 1, 0)[0].with_settings(time_limit=10, threads=1)
+    t0 = time.perf_counter()
+    res = minbox(sc, protocol="ipack", budget=3.0)
+    took = time.perf_counter() - t0
+    assert res.plan is not None and res.plan.validated
+    assert took < 3.0 + 1.5  # the last call may overrun by its model building and validation
+    assert all(c.seconds <= 3.0 + 1.0 for c in res.calls)
+    assert "search budget of 3 s spent" in res.message  # the full search takes ~30 s here

@@ -64,6 +64,7 @@ class TrialSpec:
     theta: float = 0.4
     shape: str = "paper"
     prefer_growth: float = 0.0
+    budget: float | None = None  # seconds for the whole box search
 
 
 @lru_cache(maxsize=4)
@@ -85,7 +86,7 @@ def run_trial(spec: TrialSpec) -> Trial:
         res = minbox(run, solver=method.backend if method.packer is None else None,
                      protocol=spec.protocol, shape=spec.shape,
                      check=method.check if method.packer is not None else None,
-                     prefer_growth=spec.prefer_growth)
+                     prefer_growth=spec.prefer_growth, budget=spec.budget)
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)
@@ -108,10 +109,11 @@ def run_trial(spec: TrialSpec) -> Trial:
 def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = "paper",
                time_limit: float = 30.0, executor: str = "process", workers: int | None = None,
                prefs: str | None = None, theta: float = 0.4, progress: bool = True,
-               shape: str = "paper", prefer_growth: float = 0.0) -> list[Trial]:
+               shape: str = "paper", prefer_growth: float = 0.0,
+               budget: float | None = None) -> list[Trial]:
     """Every method on every scene; results in (scene, method) order whatever the executor."""
     specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape,
-                       prefer_growth) for sc in scenes for m in methods]
+                       prefer_growth, budget) for sc in scenes for m in methods]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
     results: list[Trial] = []

@@ -178,6 +178,10 @@ def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
         raise typer.Exit(1)
 
 
+BudgetOpt = typer.Option(
+    None, "--budget", min=0.1,
+    help="Seconds for the whole box search (each solve gets at most what is left; the smallest "
+    "box found by then is returned). Default: no bound beyond --time-limit per solve.")
 PreferGrowthOpt = typer.Option(
     0.0, "--prefer-growth", min=0.0, max=1.0,
     help="ipack protocol, cpsat: if the smallest box's plan reverses soft stacking preferences, "
@@ -197,6 +201,7 @@ def minbox(
                                  "bound) or paper (the authors' early-stopping search)."),
     tol: float = typer.Option(0.002, help="Stop when every side's bracket is <= tol (m)."),
     prefer_growth: float = PreferGrowthOpt,
+    budget: Optional[float] = BudgetOpt,
     solver: Optional[str] = SolverOpt,
     time_limit: Optional[float] = LimitOpt,
     as_json: bool = JsonOpt,
@@ -213,7 +218,8 @@ def minbox(
             from None
     scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
                             as_json)
-    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth)
+    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth,
+                 budget=budget)
     if output and res.plan is not None:
         save_json(res.plan, output)
     if as_json:
@@ -336,13 +342,14 @@ PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 
 def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit: float,
                executor: str, prefs: Optional[str], out: Path, title: str, as_json: bool,
-               scaling: bool = False, prefer_growth: float = 0.0) -> None:
+               scaling: bool = False, prefer_growth: float = 0.0,
+               budget: Optional[float] = None) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
 
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
                         executor=executor, prefs=prefs, progress=not as_json, shape=shape,
-                        prefer_growth=prefer_growth)
+                        prefer_growth=prefer_growth, budget=budget)
     md, files = write_outputs(trials, names, out, title, scaling=scaling)
     if as_json:
         _emit_json({"summary": summarize(trials, names), "files": [str(f) for f in files],
@@ -366,6 +373,7 @@ def bench_paper(
         0.1, "--prefer-growth", min=0.0, max=1.0,
         help="ipack protocol, cpsat methods: box growth (relative, one side) accepted to honour "
         "the soft stacking preferences; 0 = always the smallest box."),
+    budget: Optional[float] = BudgetOpt,
     executor: str = typer.Option("process", help="process (local pool), serial, or ray "
                                                  "(ipack[ray]; RAY_ADDRESS picks a cluster)."),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
@@ -382,8 +390,10 @@ def bench_paper(
              f"{time_limit:g} s per call")
     if protocol == "ipack" and prefer_growth > 0:
         title += f", preference growth <= {prefer_growth:g}"
+    if budget:
+        title += f", {budget:g} s per search"
     _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
-               as_json, prefer_growth=prefer_growth)
+               as_json, prefer_growth=prefer_growth, budget=budget)
 
 
 @bench_app.command("scale")
@@ -394,6 +404,7 @@ def bench_scale(
     methods: str = typer.Option("ipack,greedy", "--methods"),
     protocol: str = typer.Option("paper"),
     time_limit: float = typer.Option(10.0, "--time-limit"),
+    budget: Optional[float] = BudgetOpt,
     executor: str = typer.Option("process", help="process, serial or ray."),
     prefs: Optional[str] = typer.Option(None, "--prefs"),
     out: Path = typer.Option(Path("bench-out/scale"), "--out"),
@@ -405,8 +416,10 @@ def bench_scale(
     scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in
               random_scenes(n, trials, seed)]
     title = f"scaling, n = {sizes}, {trials} trials each, {time_limit:g} s per call"
+    if budget:
+        title += f", {budget:g} s per search"
     _bench_run(scenes, methods, protocol, "paper", time_limit, executor, prefs, out, title,
-               as_json, scaling=True)
+               as_json, scaling=True, budget=budget)
 
 
 @bench_app.command("semantics")

@@ -126,7 +126,24 @@ def _side_floor(scene: Scene, axis: int) -> float:
                for it in scene.items) + pad
 
 
-def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None,
+class _Budget:
+    """Seconds per solver call, capped by what is left of an optional whole-search budget."""
+
+    def __init__(self, scene: Scene, time_limit: float | None, total: float | None):
+        self.base = time_limit if time_limit is not None else scene.settings.time_limit
+        self.deadline = time.perf_counter() + total if total else None
+
+    def limit(self) -> float:
+        if self.deadline is None:
+            return self.base
+        return max(0.01, min(self.base, self.deadline - time.perf_counter()))
+
+    @property
+    def spent(self) -> bool:
+        return self.deadline is not None and time.perf_counter() >= self.deadline - 0.01
+
+
+def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, budget: _Budget,
                   tol: float, max_calls: int, check: Callable[[Scene], Plan] | None,
                   feasibility: bool) -> None:
     """Coordinate descent on the box found: bisect each side alone, tallest side first."""
@@ -136,7 +153,7 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float 
         lo = _side_floor(scene, axis)
         vol_other = res.dims[(axis + 1) % 3] * res.dims[(axis + 2) % 3]
         lo = max(lo, sum(it.box_volume for it in scene.items) / vol_other)
-        while hi - lo > tol and len(res.calls) < max_calls:
+        while hi - lo > tol and len(res.calls) < max_calls and not budget.spent:
             mid = (lo + hi) / 2
             d = list(res.dims)
             d[axis] = mid
@@ -145,7 +162,8 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, time_limit: float 
                 lo = mid
                 continue
             tc = time.perf_counter()
-            p = _plan_box(scene, dims, name, time_limit, check=check, feasibility=feasibility)
+            p = _plan_box(scene, dims, name, budget.limit(), check=check,
+                          feasibility=feasibility)
             res.calls.append(MinBoxCall(dims=dims, status=p.status,
                                         seconds=time.perf_counter() - tc, solved=True))
             if p.status.has_solution:
@@ -186,7 +204,7 @@ def _volume(d: Vec3) -> float:
     return d[0] * d[1] * d[2]
 
 
-def _descend(scene: Scene, res: MinBoxResult, time_limit: float | None, max_calls: int,
+def _descend(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
              starts: int = 4) -> None:
     """Coordinate descent by optimisation (CP-SAT only): minimise each side in turn with the
     other two fixed, one solve per side instead of a bisection, until no side shrinks. It runs
@@ -203,30 +221,31 @@ def _descend(scene: Scene, res: MinBoxResult, time_limit: float | None, max_call
             for a in axes:
                 d[a] *= 1.5
             first = 3 - sum(axes)  # the side left alone is minimised first
-        found = _descend_from(scene, res, (d[0], d[1], d[2]), hint, first, time_limit, max_calls)
+        if budget.spent:
+            break
+        found = _descend_from(scene, res, (d[0], d[1], d[2]), hint, first, budget, max_calls)
         if found is not None and _volume(found[0]) < _volume(res.dims) - 1e-12:
             res.dims, res.plan = found[0], found[1]
             res.density = scene.item_volume / _volume(found[0])
 
 
 def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, first: int | None,
-                  time_limit: float | None, max_calls: int) -> tuple[Vec3, Plan] | None:
+                  budget: _Budget, max_calls: int) -> tuple[Vec3, Plan] | None:
     """One descent from ``dims`` (the hint must fit it); returns the final box and its plan."""
     from ipack.solve.cpsat import CpSatBackend
 
     backend = CpSatBackend()
-    limit = time_limit if time_limit is not None else scene.settings.time_limit
     best: tuple[Vec3, Plan] | None = None
     stale = 0  # consecutive solves that shrank nothing: 3 means every side is minimal
     axis = first if first is not None else max(range(3), key=lambda a: dims[a])
-    while stale < 3 and len(res.calls) < max_calls:
+    while stale < 3 and len(res.calls) < max_calls and not budget.spent:
         boxed = scene.with_containers([Container(id="minbox", dims=dims)])
         tc = time.perf_counter()
         try:
             prob = build_problem(boxed)
         except ItemFitError:
             return best
-        status, sol, ext = backend.min_extent(prob, prob.boxes[0], axis, limit, hint)
+        status, sol, ext = backend.min_extent(prob, prob.boxes[0], axis, budget.limit(), hint)
         if sol is None or ext is None:
             res.calls.append(MinBoxCall(dims=dims, status=status,
                                         seconds=time.perf_counter() - tc, solved=True))
@@ -260,7 +279,7 @@ def reversed_preferences(scene: Scene, plan: Plan) -> int:
                if (c.upper, c.lower) in stacked)
 
 
-def _honour_preferences(scene: Scene, res: MinBoxResult, time_limit: float | None,
+def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
                         growth: float) -> None:
     """If the plan reverses soft preferences, look for the smallest box at most ``growth``
     (relative) longer on one side in which none is reversed; keep it if found."""
@@ -269,9 +288,10 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, time_limit: float | Non
     assert res.dims is not None and res.plan is not None
     if growth <= 0 or reversed_preferences(scene, res.plan) == 0:
         return
-    limit = time_limit if time_limit is not None else scene.settings.time_limit
     best: tuple[Vec3, Plan] | None = None
     for axis in range(3):
+        if budget.spent:
+            break
         d = list(res.dims)
         d[axis] *= 1 + growth
         boxed = scene.with_containers([Container(id="minbox", dims=(d[0], d[1], d[2]))])
@@ -280,7 +300,7 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, time_limit: float | Non
             prob = build_problem(boxed)
         except ItemFitError:
             continue
-        status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], axis, limit,
+        status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], axis, budget.limit(),
                                                      keep_preferences=True)
         if sol is None or ext is None:
             res.calls.append(MinBoxCall(dims=(d[0], d[1], d[2]), status=status,
@@ -302,14 +322,14 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, time_limit: float | Non
             "box grown to honour the soft stacking preferences"
 
 
-def _polish(scene: Scene, res: MinBoxResult, name: str, time_limit: float | None) -> None:
+def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
     layout found; the search's feasibility plan stays if this finds nothing better."""
     assert res.dims is not None and res.plan is not None
-    if scene.settings.objective == "none":
+    if scene.settings.objective == "none" or budget.spent:
         return
     hint = _as_hint(scene, res.plan)
-    p = _plan_box(scene, res.dims, name, time_limit, hint, feasibility=False)
+    p = _plan_box(scene, res.dims, name, budget.limit(), hint, feasibility=False)
     if p.status.has_solution:
         res.plan = p
 
@@ -339,7 +359,8 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
            protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
            ref: Vec3 | None = None, time_limit: float | None = None,
            max_calls: int = 80, check: Callable[[Scene], Plan] | None = None,
-           hints: bool = True, prefer_growth: float = 0.0) -> MinBoxResult:
+           hints: bool = True, prefer_growth: float = 0.0,
+           budget: float | None = None) -> MinBoxResult:
     """Search the smallest box of a family that holds every item (see module docstring).
 
     ``check`` replaces the planner as the feasibility oracle (e.g. an external packer); it
@@ -347,8 +368,11 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     protocol seeds each solve with the last feasible layout. ``prefer_growth`` > 0 (ipack
     protocol, cpsat): when the smallest box's plan reverses soft ``prefer_below``
     preferences, accept a box up to that much longer on one side in which none is reversed.
+    ``budget`` (seconds) bounds the whole search: each call gets at most what is left, and the
+    smallest box found when it is spent is returned (``message`` says so).
     """
     t0 = time.perf_counter()
+    clock = _Budget(scene, time_limit, budget)
     shape, protocol = BoxShape(shape), Protocol(protocol)
     for it in scene.items:
         if max(it.dims) > MAX_SIDE:
@@ -373,13 +397,16 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     prev_density: float | None = None
     hint: Solution | None = None
     while len(res.calls) < max_calls:
+        if clock.spent:
+            res.message = f"search budget of {budget:g} s spent"
+            break
         d = fam.dims(a)
         tc = time.perf_counter()
         if not _fits_alone(scene, d):
             status, p, solved = Status.INFEASIBLE, None, False
         else:
             use = hint if protocol is Protocol.IPACK and hints else None
-            p = _plan_box(scene, d, name, time_limit, use, check, feasibility=fast)
+            p = _plan_box(scene, d, name, clock.limit(), use, check, feasibility=fast)
             status, solved = p.status, True
             if status.has_solution and check is None:
                 hint = _as_hint(scene, p)
@@ -414,16 +441,19 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
         res.message = f"stopped after {max_calls} calls"
     if free and res.dims is not None:
         if protocol is Protocol.IPACK and check is None and name == "cpsat":
-            _descend(scene, res, time_limit, max_calls)
+            _descend(scene, res, clock, max_calls)
         else:
-            _shrink_sides(scene, res, name, time_limit, tol, max_calls, check, fast)
+            _shrink_sides(scene, res, name, clock, tol, max_calls, check, fast)
     if fast and check is None and res.plan is not None and res.dims is not None:
-        _polish(scene, res, name, time_limit)
+        _polish(scene, res, name, clock)
         if name == "cpsat" and scene.constraints.prefer_below and prefer_growth > 0:
             before = res.dims
-            _honour_preferences(scene, res, time_limit, prefer_growth)
+            _honour_preferences(scene, res, clock, prefer_growth)
             if res.dims != before:
-                _polish(scene, res, name, time_limit)
+                _polish(scene, res, name, clock)
+    if clock.spent and budget and "budget" not in res.message:
+        res.message = (res.message + "; " if res.message else "") + \
+            f"search budget of {budget:g} s spent"
     res.solver_calls = sum(c.solved for c in res.calls)
     res.total_s = time.perf_counter() - t0
     solve_times = [c.seconds for c in res.calls if c.solved]
