@@ -149,8 +149,8 @@ def test_sturdy_items_are_preferred_below_softly():
     soft = {(c.lower, c.upper): c for c in d.constraints.prefer_below}
     assert ("cereal", "apple") in soft and ("apple", "cereal") not in soft
     assert ("can", "apple") in soft and soft[("can", "apple")].rule == "sturdy_below"
-    assert soft[("cereal", "apple")].weight >= soft[("cereal", "can")].weight \
-        if ("cereal", "can") in soft else True
+    # the weight grows with the gap in base quality: box over fruit > box over can
+    assert soft[("cereal", "apple")].weight > soft[("cereal", "can")].weight
     assert "sturdier" in soft[("can", "apple")].reason
     # soft preferences are not constraints: they never join the hard set
     assert all(c.kind != "prefer_below" for c in d.constraints.all())

@@ -126,12 +126,10 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     tight = minbox(sc, shape="free", protocol="ipack")
     kept = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
     assert tight.plan.validated and kept.plan.validated
-    if reversed_preferences(sc, tight.plan) == 0:
-        assert kept.dims == tight.dims  # nothing to honour: the smallest box stays
-    else:
-        assert reversed_preferences(sc, kept.plan) == 0
-        assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.1 + 1e-9
-        assert kept.density >= tight.density / 1.1 - 1e-9
+    assert reversed_preferences(sc, tight.plan) > 0  # this trial's smallest box reverses some
+    assert reversed_preferences(sc, kept.plan) == 0
+    assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.1 + 1e-9
+    assert kept.density >= tight.density / 1.1 - 1e-9
 
 
 def test_search_budget_bounds_the_whole_search():

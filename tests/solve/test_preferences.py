@@ -31,9 +31,7 @@ def test_preference_never_beats_a_hard_constraint():
 
 def test_reversed_preference_is_not_a_violation():
     sc = _stacked([PreferBelow(lower="a", upper="b")])
-    p = plan(sc.with_constraints(Constraints()), "cpsat")
-    if overlap_pairs(p) == [("b", "a")]:  # reversed w.r.t. the preference
-        assert validate(sc, p.model_copy(update={"constraints": sc.constraints})).ok
+    # a plan made under the opposite preference stacks b below a: still valid for sc
     rev = plan(_stacked([PreferBelow(lower="b", upper="a")]), "cpsat")
     assert overlap_pairs(rev) == [("b", "a")]
     assert validate(sc, rev.model_copy(update={"constraints": sc.constraints})).ok

@@ -186,7 +186,6 @@ class MotionPlanner:
                for k in range(path.getStateCount())]
         return _densify(way)
 
-
     def _budget(self, checks: int) -> Any:
         """Stop after ``checks`` more collision checks (or, as a safety net, time_limit s)."""
         start, deadline = self.checks, time.perf_counter() + self.time_limit

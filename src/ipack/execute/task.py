@@ -386,6 +386,15 @@ class Episode:
         self.planner.hold(None)
         self.move(r.VIEW, ignore={iid})
 
+    def move_holding(self, iid: str, goal: np.ndarray) -> bool:
+        """``move`` with item ``iid`` held: it moves with the hand in the planning copy."""
+        self.planner.sync(self.world.shapes())
+        self.planner.hold(iid, self.world.robot.joints())
+        try:
+            return self.move(goal, ignore={iid})
+        finally:
+            self.planner.hold(None)
+
     def in_hand(self) -> list[str]:
         """Items the fingers still touch while the hand is away from them (wedged)."""
         w = self.world
@@ -416,11 +425,7 @@ class Episode:
             q = r.ik(high, yaw)
             if q is None:
                 continue
-            self.planner.sync(w.shapes())
-            self.planner.hold(iid, r.joints())
-            ok = self.move(q, ignore={iid})
-            self.planner.hold(None)
-            if ok:
+            if self.move_holding(iid, q):
                 self.straight(high, low, yaw, tol=0.03)
             r.grip(r.max_opening)
             w.step(90, self.monitor)
@@ -515,10 +520,12 @@ class Episode:
         z = w.pose(iid)[0][2]
         res.picked = bool(left_its_place(before, low) and z > w.items[iid].dims[2] / 2 + 0.03)
         if not res.picked:
-            log.debug("%s: grasp failed: item at %s (z %.3f), hand %s, grasp %s yaw %.2f width "
-                      "%.3f, finger contacts %s", iid, np.round(w.pose(iid)[0], 3), z,
-                      np.round(r.ee_pose()[0], 3), np.round(grasp, 3), gyaw, g.width,
-                      {(w.body_name(c[2]), c[3]) for c in w.p.getContactPoints(bodyA=r.body)})
+            if log.isEnabledFor(logging.DEBUG):
+                log.debug("%s: grasp failed: item at %s (z %.3f), hand %s, grasp %s yaw %.2f "
+                          "width %.3f, robot touches %s", iid, np.round(w.pose(iid)[0], 3), z,
+                          np.round(r.ee_pose()[0], 3), np.round(grasp, 3), gyaw, g.width,
+                          {(w.body_name(c[2]), c[3])
+                           for c in w.p.getContactPoints(bodyA=r.body)})
             res.cause = "grasp failed (item left on the table)"
             self.recover(iid)
             return
@@ -551,11 +558,7 @@ class Episode:
             res.cause = "pre-place unreachable"
             self.recover(iid)
             return
-        self.planner.sync(w.shapes())
-        self.planner.hold(iid, r.joints())
-        ok = self.move(q_over, ignore={iid})
-        self.planner.hold(None)
-        if not ok:
+        if not self.move_holding(iid, q_over):
             res.cause = f"no collision-free path to the pre-place ({self.last_failure})"
             self.recover(iid)
             return

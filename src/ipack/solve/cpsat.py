@@ -101,8 +101,7 @@ class _Builder:
         self._symmetry()
         if (objective or prob.scene.settings.objective) == "sum_z":
             # lexicographic: fewest reversed soft preferences, then items low
-            reversed_ = [w * self.rel[(min(lo, up), max(lo, up))][5 if lo < up else 4]
-                         for lo, up, w in prob.prefer]
+            reversed_ = [w * self._reversed(lo, up) for lo, up, w in prob.prefer]
             if reversed_:
                 m.Minimize((prob.n * box.dims[2] + 1) * sum(reversed_) + sum(self.z))
             else:
@@ -179,10 +178,14 @@ class _Builder:
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])
 
+    def _reversed(self, lo: int, up: int) -> Any:
+        """The literal "``up`` below ``lo``" (a soft preference reversed)."""
+        return self.rel[(min(lo, up), max(lo, up))][5 if lo < up else 4]
+
     def forbid_reversed(self) -> None:
         """Make every soft preference hard (no reversed pair at all)."""
         for lo, up, _ in self.prob.prefer:
-            self.m.Add(self.rel[(min(lo, up), max(lo, up))][5 if lo < up else 4] == 0)
+            self.m.Add(self._reversed(lo, up) == 0)
 
     def extent(self, axis: int) -> Any:
         """A variable bounded below by every item's far side along ``axis`` (plus the wall
@@ -279,14 +282,20 @@ class CpSatBackend(SolverBackend):
             return Status.INFEASIBLE, None
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
-        if not prob.scene.settings.deterministic:  # building the model is part of the limit
-            seconds -= time.perf_counter() - t0
+        status, solver = self._run(cp, prob, b, seconds, t0)
+        return status, (b.solution(solver) if status.has_solution else None)
+
+    def _run(self, cp: Any, prob: Problem, b: _Builder, seconds: float,
+             built_from: float) -> tuple[Status, Any]:
+        """Solve a built model; building it (since ``built_from``) counts against ``seconds``
+        unless solves are deterministic."""
+        if not prob.scene.settings.deterministic:
+            seconds -= time.perf_counter() - built_from
         solver = self._solver(cp, prob, seconds)
         code = solver.Solve(b.m)
         if code == cp.MODEL_INVALID:
             raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
-        status = self._status_map(cp)[code]
-        return status, (b.solution(solver) if status.has_solution else None)
+        return self._status_map(cp)[code], solver
 
     def min_extent(self, prob: Problem, box: GridBox, axis: int, seconds: float,
                    hint: Solution | None = None, keep_preferences: bool = False
@@ -298,6 +307,7 @@ class CpSatBackend(SolverBackend):
 
         if not prob.plausible(box):
             return Status.INFEASIBLE, None, None
+        t0 = time.perf_counter()
         b = _Builder(cp, prob, box, objective="none")
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None, None
@@ -307,11 +317,7 @@ class CpSatBackend(SolverBackend):
         b.m.Minimize(e)
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
-        solver = self._solver(cp, prob, seconds)
-        code = solver.Solve(b.m)
-        if code == cp.MODEL_INVALID:
-            raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
-        status = self._status_map(cp)[code]
+        status, solver = self._run(cp, prob, b, seconds, t0)
         if not status.has_solution:
             return status, None, None
         return status, b.solution(solver), int(solver.Value(e))

@@ -36,7 +36,7 @@ from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
-from ipack.solve.problem import build_problem
+from ipack.solve.problem import Problem, build_problem
 from ipack.typed import Vec3
 from ipack.verify import check as check_plan
 
@@ -204,6 +204,21 @@ def _volume(d: Vec3) -> float:
     return d[0] * d[1] * d[2]
 
 
+def _grid_problem(scene: Scene, dims: Vec3) -> Problem | None:
+    """The grid problem of ``scene`` in one box of ``dims`` (None: an item fits no box)."""
+    try:
+        return build_problem(scene.with_containers([Container(id="minbox", dims=dims)]))
+    except ItemFitError:
+        return None
+
+
+def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
+                    sol: Solution) -> Plan:
+    """A solver layout (on ``prob``'s grid) as a validated plan in a box of ``dims``."""
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+    return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), "cpsat"))
+
+
 def _descend(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
              starts: int = 4) -> None:
     """Coordinate descent by optimisation (CP-SAT only): minimise each side in turn with the
@@ -215,14 +230,14 @@ def _descend(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
     hint = _as_hint(scene, start_plan)
     widen = [None, (0, 1), (1, 2), (0, 2)][:max(1, starts)]
     for axes in widen:
+        if budget.spent:
+            break
         d = list(start_dims)
         first = None
         if axes is not None:
             for a in axes:
                 d[a] *= 1.5
             first = 3 - sum(axes)  # the side left alone is minimised first
-        if budget.spent:
-            break
         found = _descend_from(scene, res, (d[0], d[1], d[2]), hint, first, budget, max_calls)
         if found is not None and _volume(found[0]) < _volume(res.dims) - 1e-12:
             res.dims, res.plan = found[0], found[1]
@@ -239,11 +254,9 @@ def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, f
     stale = 0  # consecutive solves that shrank nothing: 3 means every side is minimal
     axis = first if first is not None else max(range(3), key=lambda a: dims[a])
     while stale < 3 and len(res.calls) < max_calls and not budget.spent:
-        boxed = scene.with_containers([Container(id="minbox", dims=dims)])
         tc = time.perf_counter()
-        try:
-            prob = build_problem(boxed)
-        except ItemFitError:
+        prob = _grid_problem(scene, dims)
+        if prob is None:
             return best
         status, sol, ext = backend.min_extent(prob, prob.boxes[0], axis, budget.limit(), hint)
         if sol is None or ext is None:
@@ -259,9 +272,7 @@ def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, f
             else:
                 stale += 1
             dims = (d[0], d[1], d[2])
-            shrunk = scene.with_containers([Container(id="minbox", dims=dims)])
-            p = check_plan(shrunk, solution_to_plan(shrunk, build_problem(shrunk),
-                                                     SolveResult(status, sol), "cpsat"))
+            p = _validated_plan(scene, dims, prob, status, sol)
             res.calls.append(MinBoxCall(dims=dims, status=status,
                                         seconds=time.perf_counter() - tc, solved=True))
             best, hint = (dims, p), sol
@@ -294,11 +305,9 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
             break
         d = list(res.dims)
         d[axis] *= 1 + growth
-        boxed = scene.with_containers([Container(id="minbox", dims=(d[0], d[1], d[2]))])
         tc = time.perf_counter()
-        try:
-            prob = build_problem(boxed)
-        except ItemFitError:
+        prob = _grid_problem(scene, (d[0], d[1], d[2]))
+        if prob is None:
             continue
         status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], axis, budget.limit(),
                                                      keep_preferences=True)
@@ -308,9 +317,7 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
             continue
         d[axis] = max(ext * prob.grid, res.dims[axis])
         dims: Vec3 = (d[0], d[1], d[2])
-        shrunk = scene.with_containers([Container(id="minbox", dims=dims)])
-        p = check_plan(shrunk, solution_to_plan(shrunk, build_problem(shrunk),
-                                                 SolveResult(status, sol), "cpsat"))
+        p = _validated_plan(scene, dims, prob, status, sol)
         res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
                                     solved=True))
         if best is None or _volume(dims) < _volume(best[0]):
@@ -398,7 +405,6 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     hint: Solution | None = None
     while len(res.calls) < max_calls:
         if clock.spent:
-            res.message = f"search budget of {budget:g} s spent"
             break
         d = fam.dims(a)
         tc = time.perf_counter()
@@ -451,7 +457,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             _honour_preferences(scene, res, clock, prefer_growth)
             if res.dims != before:
                 _polish(scene, res, name, clock)
-    if clock.spent and budget and "budget" not in res.message:
+    if clock.spent:
         res.message = (res.message + "; " if res.message else "") + \
             f"search budget of {budget:g} s spent"
     res.solver_calls = sum(c.solved for c in res.calls)
