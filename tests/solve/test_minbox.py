@@ -100,6 +100,24 @@ def test_min_extent_is_proven_optimal():
     assert status.value == "optimal" and ext == 300 and sol is not None
 
 
+def test_min_volume_is_proven_optimal_and_reshapes_the_box():
+    from ipack.solve.cpsat import CpSatBackend
+    from ipack.solve.problem import build_problem
+
+    # two 10 cm cubes and a 20 x 10 x 10 cm bar: 4 litres, e.g. a 20 x 20 x 10 cm box; in a
+    # 25 cm cube of caps no side is fixed, so only a volume objective finds it
+    items = [Item(id="a", dims=(0.1, 0.1, 0.1)), Item(id="b", dims=(0.1, 0.1, 0.1)),
+             Item(id="bar", dims=(0.2, 0.1, 0.1))]
+    sc = Scene(items=items, containers=[Container(id="c", dims=(0.25, 0.25, 0.25))])
+    prob = build_problem(sc)
+    status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], 20)
+    assert status.value == "optimal" and sol is not None
+    assert sides[0] * sides[1] * sides[2] == 4_000_000  # mm^3 on the 1 mm grid
+    assert sorted(sides) == [100, 200, 200]
+    status, sol, _ = CpSatBackend().min_volume(prob, prob.boxes[0], 20, max_volume=3_999_999)
+    assert status.value == "infeasible" and sol is None
+
+
 def test_grid_rounding_makes_a_box_infeasible_not_an_error():
     # 0.0728 m fits 0.0728 m as floats, but dims round up and boxes down on the grid: the
     # search must read that as "does not fit" and go on
@@ -120,16 +138,18 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     from ipack.semantics import apply_generator
     from ipack.solve.minbox import reversed_preferences
 
-    sc, _ = apply_generator(paper_scenes(1, 0)[0].with_settings(time_limit=10, threads=1),
-                            "knowledge")
+    # deterministic solves: both searches reach the same box before the preference step
+    sc, _ = apply_generator(paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1,
+                                                                deterministic=True), "knowledge")
     assert sc.constraints.prefer_below
     tight = minbox(sc, shape="free", protocol="ipack")
     kept = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
     assert tight.plan.validated and kept.plan.validated
     assert reversed_preferences(sc, tight.plan) > 0  # this trial's smallest box reverses some
     assert reversed_preferences(sc, kept.plan) == 0
-    assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.1 + 1e-9
-    assert kept.density >= tight.density / 1.1 - 1e-9
+    assert kept.density >= tight.density / 1.1 - 1e-9  # at most 10 % more volume
+    assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.3 + 1e-9
+    assert "honour the soft stacking preferences" in kept.message
 
 
 def test_search_budget_bounds_the_whole_search():

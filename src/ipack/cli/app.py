@@ -185,7 +185,7 @@ BudgetOpt = typer.Option(
 PreferGrowthOpt = typer.Option(
     0.0, "--prefer-growth", min=0.0, max=1.0,
     help="ipack protocol, cpsat: if the smallest box's plan reverses soft stacking preferences, "
-    "accept a box up to this much longer on one side (0.1 = 10 %) in which none is reversed.")
+    "accept a box of up to this much more volume (0.1 = 10 %) in which none is reversed.")
 
 
 @app.command()
@@ -371,7 +371,7 @@ def bench_paper(
     time_limit: float = typer.Option(30.0, "--time-limit"),
     prefer_growth: float = typer.Option(
         0.1, "--prefer-growth", min=0.0, max=1.0,
-        help="ipack protocol, cpsat methods: box growth (relative, one side) accepted to honour "
+        help="ipack protocol, cpsat methods: box volume growth (relative) accepted to honour "
         "the soft stacking preferences; 0 = always the smallest box."),
     budget: Optional[float] = BudgetOpt,
     executor: str = typer.Option("process", help="process (local pool), serial, or ray "

@@ -322,6 +322,44 @@ class CpSatBackend(SolverBackend):
             return status, None, None
         return status, b.solution(solver), int(solver.Value(e))
 
+    def min_volume(self, prob: Problem, box: GridBox, seconds: float,
+                   hint: Solution | None = None, max_volume: int | None = None,
+                   keep_preferences: bool = False
+                   ) -> tuple[Status, Solution | None, tuple[int, int, int] | None]:
+        """Smallest-volume box inside ``box`` (every side may shrink on its own) that holds
+        every item: (status, a packing, the box's sides in grid units). The volume is the
+        product of the three extents (CP-SAT multiplication constraints); ``optimal`` proves
+        that no box within ``box`` has a smaller volume. ``max_volume`` (grid units^3) asks
+        for at most that volume; ``keep_preferences`` treats the soft preferences as hard."""
+        from ortools.sat.python import cp_model as cp
+
+        if not prob.plausible(box):
+            return Status.INFEASIBLE, None, None
+        t0 = time.perf_counter()
+        b = _Builder(cp, prob, box, objective="none")
+        if b.trivially_infeasible:
+            return Status.INFEASIBLE, None, None
+        m = b.m
+        ext = [b.extent(a) for a in range(3)]
+        L, W, H = box.dims
+        area = m.NewIntVar(0, L * W, "area")
+        m.AddMultiplicationEquality(area, [ext[0], ext[1]])
+        vol = m.NewIntVar(0, L * W * H, "volume")
+        m.AddMultiplicationEquality(vol, [area, ext[2]])
+        m.Add(vol >= sum(it.volume for it in prob.items))
+        if max_volume is not None:
+            m.Add(vol <= max_volume)
+        if keep_preferences:
+            b.forbid_reversed()
+        m.Minimize(vol)
+        if hint is not None and hint.box_id == box.id:
+            b.add_hint(hint)
+        status, solver = self._run(cp, prob, b, seconds, t0)
+        if not status.has_solution:
+            return status, None, None
+        sides = (int(solver.Value(ext[0])), int(solver.Value(ext[1])), int(solver.Value(ext[2])))
+        return status, b.solution(solver), sides
+
     def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
         deadline = time.perf_counter() + time_limit
         per_box: dict[str, Status] = {}

@@ -5,10 +5,11 @@ Box families (``shape``), all parametrised by one side ``a`` in metres:
   largest item dimension + 5 mm + 2 x padding (the paper's evaluation code);
 - ``cube``: ``(a, a, a)``;
 - ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions;
-- ``free``: the ``paper`` family first, then coordinate descent on each side with the other
-  two fixed, which finds flatter or narrower boxes the one-parameter families cannot express.
-  With CP-SAT and the ipack protocol each side is minimised by one optimisation solve (repeated
-  in rounds until no side shrinks); otherwise each side is bisected down to ``tol``.
+- ``free``: the ``paper`` family first, then every side on its own, which finds flatter or
+  narrower boxes the one-parameter families cannot express. With CP-SAT and the ipack protocol
+  one solve minimises the box volume directly (the product of the three sides, each within
+  ``VOLUME_CAP`` times the box found; repeated around the new box while the optimum reaches a
+  cap); otherwise coordinate descent bisects each side down to ``tol``.
 
 Protocols:
 - ``paper``: halve after a feasible solve, double after an infeasible one; once bracketed,
@@ -36,7 +37,7 @@ from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
-from ipack.solve.problem import Problem, build_problem
+from ipack.solve.problem import Problem, build_problem, to_grid_down
 from ipack.typed import Vec3
 from ipack.verify import check as check_plan
 
@@ -219,65 +220,50 @@ def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
     return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), "cpsat"))
 
 
-def _descend(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
-             starts: int = 4) -> None:
-    """Coordinate descent by optimisation (CP-SAT only): minimise each side in turn with the
-    other two fixed, one solve per side instead of a bisection, until no side shrinks. It runs
-    from the box found and from ``starts - 1`` reshaped starts (the box widened in x and y, then
-    in y and z, so the first solve finds a flatter or a slimmer box); the smallest box wins."""
-    assert res.dims is not None and res.plan is not None
-    start_dims, start_plan = res.dims, res.plan
-    hint = _as_hint(scene, start_plan)
-    widen = [None, (0, 1), (1, 2), (0, 2)][:max(1, starts)]
-    for axes in widen:
-        if budget.spent:
-            break
-        d = list(start_dims)
-        first = None
-        if axes is not None:
-            for a in axes:
-                d[a] *= 1.5
-            first = 3 - sum(axes)  # the side left alone is minimised first
-        found = _descend_from(scene, res, (d[0], d[1], d[2]), hint, first, budget, max_calls)
-        if found is not None and _volume(found[0]) < _volume(res.dims) - 1e-12:
-            res.dims, res.plan = found[0], found[1]
-            res.density = scene.item_volume / _volume(found[0])
+#: In one min-volume round every side of the box found may grow by this factor (the volume
+#: may not): a wide enough neighbourhood to turn a cube-like box into a flat or slim one, small
+#: enough for CP-SAT to prove the round's optimum within seconds on 9 items.
+VOLUME_CAP = 1.3
 
 
-def _descend_from(scene: Scene, res: MinBoxResult, dims: Vec3, hint: Solution, first: int | None,
-                  budget: _Budget, max_calls: int) -> tuple[Vec3, Plan] | None:
-    """One descent from ``dims`` (the hint must fit it); returns the final box and its plan."""
+def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
+                   rounds: int = 4) -> None:
+    """Minimise the box volume directly (CP-SAT only): every side free within ``VOLUME_CAP``
+    times the box found, seeded with its layout. A round whose optimum reaches a cap starts
+    another round around the new box; a proven optimum inside the caps, a round that shrinks
+    nothing, or a solve that ends without proof stops the search."""
     from ipack.solve.cpsat import CpSatBackend
 
+    assert res.dims is not None and res.plan is not None
     backend = CpSatBackend()
-    best: tuple[Vec3, Plan] | None = None
-    stale = 0  # consecutive solves that shrank nothing: 3 means every side is minimal
-    axis = first if first is not None else max(range(3), key=lambda a: dims[a])
-    while stale < 3 and len(res.calls) < max_calls and not budget.spent:
+    g = scene.settings.grid
+    for _ in range(rounds):
+        if budget.spent or len(res.calls) >= max_calls:
+            return
+        caps = (res.dims[0] * VOLUME_CAP, res.dims[1] * VOLUME_CAP, res.dims[2] * VOLUME_CAP)
         tc = time.perf_counter()
-        prob = _grid_problem(scene, dims)
+        prob = _grid_problem(scene, caps)
         if prob is None:
-            return best
-        status, sol, ext = backend.min_extent(prob, prob.boxes[0], axis, budget.limit(), hint)
-        if sol is None or ext is None:
-            res.calls.append(MinBoxCall(dims=dims, status=status,
+            return
+        current = [to_grid_down(v, g) for v in res.dims]
+        status, sol, sides = backend.min_volume(prob, prob.boxes[0], budget.limit(),
+                                                _as_hint(scene, res.plan),
+                                                max_volume=current[0] * current[1] * current[2])
+        if sol is None or sides is None:
+            res.calls.append(MinBoxCall(dims=caps, status=status,
                                         seconds=time.perf_counter() - tc, solved=True))
-            stale += 1
-        else:
-            d = list(dims)
-            side = ext * prob.grid
-            if side < d[axis] - prob.grid / 2:
-                d[axis] = side
-                stale = 1
-            else:
-                stale += 1
-            dims = (d[0], d[1], d[2])
-            p = _validated_plan(scene, dims, prob, status, sol)
-            res.calls.append(MinBoxCall(dims=dims, status=status,
-                                        seconds=time.perf_counter() - tc, solved=True))
-            best, hint = (dims, p), sol
-        axis = (axis + 1) % 3
-    return best
+            return
+        dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
+        p = _validated_plan(scene, dims, prob, status, sol)
+        res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
+                                    solved=True))
+        if _volume(dims) >= _volume(res.dims) - 1e-12:
+            return
+        res.dims, res.plan = dims, p
+        res.density = scene.item_volume / _volume(dims)
+        at_cap = any(sides[a] >= prob.boxes[0].dims[a] for a in range(3))
+        if status is not Status.OPTIMAL or not at_cap:
+            return
 
 
 def reversed_preferences(scene: Scene, plan: Plan) -> int:
@@ -291,42 +277,41 @@ def reversed_preferences(scene: Scene, plan: Plan) -> int:
 
 
 def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
-                        growth: float) -> None:
-    """If the plan reverses soft preferences, look for the smallest box at most ``growth``
-    (relative) longer on one side in which none is reversed; keep it if found."""
+                        growth: float, free: bool) -> None:
+    """If the plan reverses soft preferences, look for the smallest box of at most
+    ``1 + growth`` times the volume in which none is reversed (one CP-SAT min-volume solve with
+    the preferences hard; each side may grow by ``1 + growth``, or by ``VOLUME_CAP`` for the
+    free shape); keep it if found."""
     from ipack.solve.cpsat import CpSatBackend
 
     assert res.dims is not None and res.plan is not None
-    if growth <= 0 or reversed_preferences(scene, res.plan) == 0:
+    if growth <= 0 or budget.spent or reversed_preferences(scene, res.plan) == 0:
         return
-    best: tuple[Vec3, Plan] | None = None
-    for axis in range(3):
-        if budget.spent:
-            break
-        d = list(res.dims)
-        d[axis] *= 1 + growth
-        tc = time.perf_counter()
-        prob = _grid_problem(scene, (d[0], d[1], d[2]))
-        if prob is None:
-            continue
-        status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], axis, budget.limit(),
-                                                     keep_preferences=True)
-        if sol is None or ext is None:
-            res.calls.append(MinBoxCall(dims=(d[0], d[1], d[2]), status=status,
-                                        seconds=time.perf_counter() - tc, solved=True))
-            continue
-        d[axis] = max(ext * prob.grid, res.dims[axis])
-        dims: Vec3 = (d[0], d[1], d[2])
-        p = _validated_plan(scene, dims, prob, status, sol)
-        res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
+    g = scene.settings.grid
+    side = max(1 + growth, VOLUME_CAP) if free else 1 + growth
+    caps = (res.dims[0] * side, res.dims[1] * side, res.dims[2] * side)
+    tc = time.perf_counter()
+    prob = _grid_problem(scene, caps)
+    if prob is None:
+        return
+    current = [to_grid_down(v, g) for v in res.dims]
+    allowed = int(current[0] * current[1] * current[2] * (1 + growth))
+    status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], budget.limit(),
+                                                   _as_hint(scene, res.plan), allowed,
+                                                   keep_preferences=True)
+    if sol is None or sides is None:
+        res.calls.append(MinBoxCall(dims=caps, status=status, seconds=time.perf_counter() - tc,
                                     solved=True))
-        if best is None or _volume(dims) < _volume(best[0]):
-            best = (dims, p)
-    if best is not None:
-        res.dims, res.plan = best
-        res.density = scene.item_volume / _volume(best[0])
-        res.message = (res.message + "; " if res.message else "") + \
-            "box grown to honour the soft stacking preferences"
+        return
+    dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
+    p = _validated_plan(scene, dims, prob, status, sol)
+    res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
+                                solved=True))
+    more = _volume(dims) / _volume(res.dims) - 1
+    res.dims, res.plan = dims, p
+    res.density = scene.item_volume / _volume(dims)
+    res.message = (res.message + "; " if res.message else "") + \
+        f"box changed to honour the soft stacking preferences (volume {more:+.1%})"
 
 
 def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget) -> None:
@@ -374,7 +359,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     gets the scene with one candidate container and returns a Plan. With ``hints`` the ipack
     protocol seeds each solve with the last feasible layout. ``prefer_growth`` > 0 (ipack
     protocol, cpsat): when the smallest box's plan reverses soft ``prefer_below``
-    preferences, accept a box up to that much longer on one side in which none is reversed.
+    preferences, accept a box of up to that much more volume in which none is reversed.
     ``budget`` (seconds) bounds the whole search: each call gets at most what is left, and the
     smallest box found when it is spent is returned (``message`` says so).
     """
@@ -447,14 +432,14 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
         res.message = f"stopped after {max_calls} calls"
     if free and res.dims is not None:
         if protocol is Protocol.IPACK and check is None and name == "cpsat":
-            _descend(scene, res, clock, max_calls)
+            _shrink_volume(scene, res, clock, max_calls)
         else:
             _shrink_sides(scene, res, name, clock, tol, max_calls, check, fast)
     if fast and check is None and res.plan is not None and res.dims is not None:
         _polish(scene, res, name, clock)
         if name == "cpsat" and scene.constraints.prefer_below and prefer_growth > 0:
             before = res.dims
-            _honour_preferences(scene, res, clock, prefer_growth)
+            _honour_preferences(scene, res, clock, prefer_growth, free)
             if res.dims != before:
                 _polish(scene, res, name, clock)
     if clock.spent:
