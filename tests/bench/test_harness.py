@@ -100,7 +100,12 @@ def test_outputs(tmp_path):
         assert f.exists() and f.stat().st_size > 0
     s = summarize(trials, ["greedy", "row"])
     assert s["greedy"]["ok"] == 1 and "mean_density" in s["row"]
-    assert table_markdown(s).count("\n") == 4
+    table = table_markdown(s)
+    assert table.count("\n") == 6  # header, rule, two rows, blank, density bound
+    bound = sum(it.volume for it in paper_scenes(1, 0)[0].items) / sum(
+        it.dims[0] * it.dims[1] * it.dims[2] for it in paper_scenes(1, 0)[0].items)
+    assert f"Density bound {bound:.3f}" in table
+    assert all(t.density_bound == pytest.approx(bound) and t.density <= bound for t in trials)
 
 
 def test_ray_executor_matches_serial():

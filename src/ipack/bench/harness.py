@@ -49,6 +49,9 @@ class Trial:
     validated: bool | None = None
     constraints: int = 0
     dims: tuple[float, float, float] | None = None
+    #: the items' volumes over their bounding boxes' volumes: no box that holds the bounding
+    #: boxes without overlap reaches a higher density (a property of the instance)
+    density_bound: float | None = None
     error: str = ""
 
 
@@ -73,12 +76,19 @@ def _prefs(path: str | None) -> PreferenceTable:
     return load_preferences(path)
 
 
+def density_bound(scene: Scene) -> float:
+    """Sum of item volumes over the sum of their bounding-box volumes: the density of a
+    gap-free packing of the bounding boxes, which no plan can exceed."""
+    return scene.item_volume / sum(it.box_volume for it in scene.items)
+
+
 def run_trial(spec: TrialSpec) -> Trial:
     """Run one trial; failures are recorded, never raised."""
     scene = Scene.model_validate_json(spec.scene_json).with_settings(time_limit=spec.time_limit,
                                                                        threads=1)
     t0 = time.perf_counter()
-    trial = Trial(instance=scene.name, method=spec.method, n_items=len(scene.items), status="ok")
+    trial = Trial(instance=scene.name, method=spec.method, n_items=len(scene.items), status="ok",
+                  density_bound=density_bound(scene))
     try:
         method = get_method(spec.method)
         run = method.prepare(scene)
@@ -185,6 +195,7 @@ def summarize(trials: Sequence[Trial], methods: Sequence[str]) -> dict[str, dict
         for key in ("density", "C", "N_o", "time_per_box_s", "per_call_s", "calls"):
             s[f"mean_{key}"], s[f"median_{key}"] = _stats([getattr(t, key) for t in ok])
         s["aC"] = s["mean_C"]
+        s["mean_density_bound"], _ = _stats([t.density_bound for t in rows])
         s["unscored"] = sum(t.unscored or 0 for t in ok)
         out[m] = s
     return out
@@ -205,6 +216,11 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
             f"| {_fmt(s['aC'], '.2f')} | {_fmt(s['mean_N_o'], '.1f')} "
             f"| {_fmt(s['mean_time_per_box_s'], '.3f')} ({_fmt(s['median_time_per_box_s'], '.3f')})"
             f" | {s['validated']}/{s['ok']} | {s['failed']} |")
+    bounds = {round(s["mean_density_bound"], 3) for s in summary.values()
+              if s.get("mean_density_bound") is not None}
+    if len(bounds) == 1:
+        lines += ["", f"Density bound {bounds.pop():.3f}: the items' volumes over their bounding "
+                  "boxes' volumes (mean over trials); no packing exceeds it."]
     return "\n".join(lines) + "\n"
 
 
