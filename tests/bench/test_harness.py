@@ -101,7 +101,7 @@ def test_outputs(tmp_path):
     s = summarize(trials, ["greedy", "row"])
     assert s["greedy"]["ok"] == 1 and "mean_density" in s["row"]
     table = table_markdown(s)
-    assert table.count("\n") == 6  # header, rule, two rows, blank, density bound
+    assert table.count("\n") == 6  # header, rule, two rows, blank, density bound (no ipack)
     bound = sum(it.volume for it in paper_scenes(1, 0)[0].items) / sum(
         it.dims[0] * it.dims[1] * it.dims[2] for it in paper_scenes(1, 0)[0].items)
     assert f"Density bound {bound:.3f}" in table
@@ -118,3 +118,17 @@ def test_ray_executor_matches_serial():
     assert key == [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls)
                    for t in b]
     assert all(t.status == "ok" and t.validated for t in b)
+
+
+def test_table_prints_ratios_to_ipack_from_the_same_run():
+    from ipack.bench.harness import Trial
+
+    def t(method, inst, dens, secs):
+        return Trial(instance=inst, method=method, n_items=9, status="ok", density=dens, C=0,
+                     N_o=0, time_per_box_s=secs, validated=True, density_bound=0.7)
+
+    trials = [t("ipack", "a", 0.6, 2.0), t("ipack", "b", 0.5, 4.0),
+              t("slow", "a", 0.55, 30.0), t("slow", "b", 0.55, 60.0)]
+    table = table_markdown(summarize(trials, ["ipack", "slow"]))
+    assert "slow: density x1.00, time x15.00" in table  # 0.55 / 0.55, 45 s / 3 s
+    assert "Density bound 0.700" in table

@@ -216,6 +216,17 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
             f"| {_fmt(s['aC'], '.2f')} | {_fmt(s['mean_N_o'], '.1f')} "
             f"| {_fmt(s['mean_time_per_box_s'], '.3f')} ({_fmt(s['median_time_per_box_s'], '.3f')})"
             f" | {s['validated']}/{s['ok']} | {s['failed']} |")
+    ref = summary.get("ipack")
+    if ref and ref.get("mean_density") and ref.get("mean_time_per_box_s"):
+        parts = []
+        for m, s in summary.items():
+            if m == "ipack" or not s.get("mean_density") or not s.get("mean_time_per_box_s"):
+                continue
+            parts.append(f"{m}: density x{ref['mean_density'] / s['mean_density']:.2f}, "
+                         f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.2f}")
+        if parts:
+            lines += ["", "ipack against each method (ipack's mean density over the method's; the "
+                      "method's mean time over ipack's): " + "; ".join(parts) + "."]
     bounds = {round(s["mean_density_bound"], 3) for s in summary.values()
               if s.get("mean_density_bound") is not None}
     if len(bounds) == 1:
