@@ -130,5 +130,5 @@ def test_table_prints_ratios_to_ipack_from_the_same_run():
     trials = [t("ipack", "a", 0.6, 2.0), t("ipack", "b", 0.5, 4.0),
               t("slow", "a", 0.55, 30.0), t("slow", "b", 0.55, 60.0)]
     table = table_markdown(summarize(trials, ["ipack", "slow"]))
-    assert "slow: density x1.00, time x15.00" in table  # 0.55 / 0.55, 45 s / 3 s
+    assert "slow: density x1.00, time x15" in table  # 0.55 / 0.55, 45 s / 3 s
     assert "Density bound 0.700" in table

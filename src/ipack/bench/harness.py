@@ -223,7 +223,7 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
             if m == "ipack" or not s.get("mean_density") or not s.get("mean_time_per_box_s"):
                 continue
             parts.append(f"{m}: density x{ref['mean_density'] / s['mean_density']:.2f}, "
-                         f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.2f}")
+                         f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.3g}")
         if parts:
             lines += ["", "ipack against each method (ipack's mean density over the method's; the "
                       "method's mean time over ipack's): " + "; ".join(parts) + "."]
