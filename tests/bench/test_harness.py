@@ -132,3 +132,25 @@ def test_table_prints_ratios_to_ipack_from_the_same_run():
     table = table_markdown(summarize(trials, ["ipack", "slow"]))
     assert "slow: density x1.00, time x15" in table  # 0.55 / 0.55, 45 s / 3 s
     assert "Density bound 0.700" in table
+
+
+def test_deterministic_free_search_is_identical_across_executors():
+    """Work budgets instead of the clock: a search whose solves stop on their limit gives the
+    same boxes in another process."""
+    from ipack.semantics import apply_generator
+    from ipack.solve.minbox import minbox
+
+    scene = paper_scenes(1, 0)[0]
+    sc, _ = apply_generator(scene.with_settings(time_limit=0.5, threads=1, deterministic=True),
+                            "knowledge")
+    r1 = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
+    r2 = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
+    assert any(c.status.value == "feasible" for c in r1.calls)  # a limit, not a proof, ended one
+    assert [(c.dims, c.status) for c in r1.calls] == [(c.dims, c.status) for c in r2.calls]
+    kw = dict(protocol="ipack", shape="free", time_limit=0.5, prefer_growth=0.1,
+              deterministic=True, progress=False)
+    a = run_trials([scene], ["ipack"], executor="serial", **kw)
+    b = run_trials([scene], ["ipack"], executor="process", workers=1, **kw)
+    assert a[0].status == "ok" and a[0].validated and a[0].dims == r1.dims
+    assert [(t.density, t.C, t.dims, t.calls) for t in a] == \
+        [(t.density, t.C, t.dims, t.calls) for t in b]

@@ -68,6 +68,8 @@ class TrialSpec:
     shape: str = "paper"
     prefer_growth: float = 0.0
     budget: float | None = None  # seconds for the whole box search
+    #: CP-SAT solves stop on a deterministic work budget (``Settings.deterministic``)
+    deterministic: bool = False
 
 
 @lru_cache(maxsize=4)
@@ -84,8 +86,8 @@ def density_bound(scene: Scene) -> float:
 
 def run_trial(spec: TrialSpec) -> Trial:
     """Run one trial; failures are recorded, never raised."""
-    scene = Scene.model_validate_json(spec.scene_json).with_settings(time_limit=spec.time_limit,
-                                                                       threads=1)
+    scene = Scene.model_validate_json(spec.scene_json).with_settings(
+        time_limit=spec.time_limit, threads=1, deterministic=spec.deterministic)
     t0 = time.perf_counter()
     trial = Trial(instance=scene.name, method=spec.method, n_items=len(scene.items), status="ok",
                   density_bound=density_bound(scene))
@@ -120,10 +122,12 @@ def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = 
                time_limit: float = 30.0, executor: str = "process", workers: int | None = None,
                prefs: str | None = None, theta: float = 0.4, progress: bool = True,
                shape: str = "paper", prefer_growth: float = 0.0,
-               budget: float | None = None) -> list[Trial]:
-    """Every method on every scene; results in (scene, method) order whatever the executor."""
+               budget: float | None = None, deterministic: bool = False) -> list[Trial]:
+    """Every method on every scene; results in (scene, method) order whatever the executor.
+    With ``deterministic`` every CP-SAT solve stops on a work budget instead of the clock, so
+    the results do not depend on machine load or executor (SCIP and packers keep the clock)."""
     specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape,
-                       prefer_growth, budget) for sc in scenes for m in methods]
+                       prefer_growth, budget, deterministic) for sc in scenes for m in methods]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
     results: list[Trial] = []

@@ -178,6 +178,10 @@ def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
         raise typer.Exit(1)
 
 
+DeterministicOpt = typer.Option(
+    False, "--deterministic",
+    help="CP-SAT solves stop on a deterministic work budget (--time-limit read as "
+    "deterministic seconds, one worker): identical results under any load and executor.")
 BudgetOpt = typer.Option(
     None, "--budget", min=0.1,
     help="Seconds for the whole box search (each solve gets at most what is left; the smallest "
@@ -343,13 +347,13 @@ PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit: float,
                executor: str, prefs: Optional[str], out: Path, title: str, as_json: bool,
                scaling: bool = False, prefer_growth: float = 0.0,
-               budget: Optional[float] = None) -> None:
+               budget: Optional[float] = None, deterministic: bool = False) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
 
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
                         executor=executor, prefs=prefs, progress=not as_json, shape=shape,
-                        prefer_growth=prefer_growth, budget=budget)
+                        prefer_growth=prefer_growth, budget=budget, deterministic=deterministic)
     md, files = write_outputs(trials, names, out, title, scaling=scaling)
     if as_json:
         _emit_json({"summary": summarize(trials, names), "files": [str(f) for f in files],
@@ -374,6 +378,7 @@ def bench_paper(
         help="ipack protocol, cpsat methods: box volume growth (relative) accepted to honour "
         "the soft stacking preferences; 0 = always the smallest box."),
     budget: Optional[float] = BudgetOpt,
+    deterministic: bool = DeterministicOpt,
     executor: str = typer.Option("process", help="process (local pool), serial, or ray "
                                                  "(ipack[ray]; RAY_ADDRESS picks a cluster)."),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
@@ -392,8 +397,10 @@ def bench_paper(
         title += f", preference growth <= {prefer_growth:g}"
     if budget:
         title += f", {budget:g} s per search"
+    if deterministic:
+        title += ", deterministic"
     _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
-               as_json, prefer_growth=prefer_growth, budget=budget)
+               as_json, prefer_growth=prefer_growth, budget=budget, deterministic=deterministic)
 
 
 @bench_app.command("scale")
@@ -405,6 +412,7 @@ def bench_scale(
     protocol: str = typer.Option("paper"),
     time_limit: float = typer.Option(10.0, "--time-limit"),
     budget: Optional[float] = BudgetOpt,
+    deterministic: bool = DeterministicOpt,
     executor: str = typer.Option("process", help="process, serial or ray."),
     prefs: Optional[str] = typer.Option(None, "--prefs"),
     out: Path = typer.Option(Path("bench-out/scale"), "--out"),
@@ -418,8 +426,10 @@ def bench_scale(
     title = f"scaling, n = {sizes}, {trials} trials each, {time_limit:g} s per call"
     if budget:
         title += f", {budget:g} s per search"
+    if deterministic:
+        title += ", deterministic"
     _bench_run(scenes, methods, protocol, "paper", time_limit, executor, prefs, out, title,
-               as_json, scaling=True, budget=budget)
+               as_json, scaling=True, budget=budget, deterministic=deterministic)
 
 
 @bench_app.command("semantics")
