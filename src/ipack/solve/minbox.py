@@ -310,8 +310,9 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
     more = _volume(dims) / _volume(res.dims) - 1
     res.dims, res.plan = dims, p
     res.density = scene.item_volume / _volume(dims)
+    change = f"volume {more:+.1%}" if abs(more) >= 5e-4 else "same volume"
     res.message = (res.message + "; " if res.message else "") + \
-        f"box changed to honour the soft stacking preferences (volume {more:+.1%})"
+        f"box changed to honour the soft stacking preferences ({change})"
 
 
 def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget) -> None:
