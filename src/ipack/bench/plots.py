@@ -33,6 +33,10 @@ def density_vs_ac(trials: Sequence[Trial], methods: Sequence[str], path: Path) -
         pts = [(t.density, t.C) for t in trials if t.method == m and t.density is not None]
         if pts:
             ax.scatter([p[0] for p in pts], [p[1] for p in pts], label=m, alpha=0.7)
+    bounds = {t.instance: t.density_bound for t in trials if t.density_bound is not None}
+    if bounds:
+        ax.axvline(sum(bounds.values()) / len(bounds), color="grey", ls="--",
+                   label="density bound (mean)")
     ax.set_xlabel("density")
     ax.set_ylabel("C (violations per box, lower is better)")
     ax.legend()
