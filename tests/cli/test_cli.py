@@ -60,6 +60,19 @@ def test_minbox_json(tmp_path):
     assert data["solver_calls"] >= 2 and load_plan(out).validated
 
 
+def test_unknown_shape_or_protocol_is_one_clear_error(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
+                     "containers:\n  - {id: c, dims: [1, 1, 1]}\n")
+    for args, msg in ((("minbox", str(scene), "--shape", "blob"), "unknown box shape 'blob'"),
+                      (("bench", "scale", "--sizes", "6", "--trials", "1", "--shape", "blob"),
+                       "unknown box shape 'blob'; choose paper, cube, proportional, free"),
+                      (("bench", "paper", "--trials", "1", "--protocol", "fast"),
+                       "unknown protocol 'fast'; choose paper, ipack")):
+        r = run_cli(*args, "--out", str(tmp_path / "o")) if args[0] == "bench" else run_cli(*args)
+        assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
+
+
 def test_schema_is_json_schema():
     r = run_cli("schema")
     assert r.returncode == 0

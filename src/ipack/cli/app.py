@@ -212,14 +212,10 @@ def minbox(
 ) -> None:
     """Find the smallest box of a family that holds every item."""
     from ipack.cli.render import print_minbox
-    from ipack.solve.minbox import BoxShape, Protocol
     from ipack.solve.minbox import minbox as search
+    from ipack.solve.minbox import parse_search
 
-    try:
-        shp, proto = BoxShape(shape), Protocol(protocol)
-    except ValueError as e:
-        raise IpackError(f"{e}; shapes: paper, cube, proportional; protocols: ipack, paper") \
-            from None
+    shp, proto = parse_search(shape, protocol)
     scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
                             as_json)
     res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth,
@@ -349,7 +345,9 @@ def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit
                scaling: bool = False, prefer_growth: float = 0.0,
                budget: Optional[float] = None, deterministic: bool = False) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
+    from ipack.solve.minbox import parse_search
 
+    parse_search(shape, protocol)  # bad names fail here, before any trial starts
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
                         executor=executor, prefs=prefs, progress=not as_json, shape=shape,
@@ -410,6 +408,7 @@ def bench_scale(
     seed: int = typer.Option(0, "--seed"),
     methods: str = typer.Option("ipack,greedy", "--methods"),
     protocol: str = typer.Option("paper"),
+    shape: str = typer.Option("paper", help="paper (the authors' box family) or free."),
     time_limit: float = typer.Option(10.0, "--time-limit"),
     budget: Optional[float] = BudgetOpt,
     deterministic: bool = DeterministicOpt,
@@ -423,12 +422,13 @@ def bench_scale(
 
     scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in
               random_scenes(n, trials, seed)]
-    title = f"scaling, n = {sizes}, {trials} trials each, {time_limit:g} s per call"
+    title = (f"scaling, n = {sizes}, {trials} trials each, protocol {protocol}, shape {shape}, "
+             f"{time_limit:g} s per call")
     if budget:
         title += f", {budget:g} s per search"
     if deterministic:
         title += ", deterministic"
-    _bench_run(scenes, methods, protocol, "paper", time_limit, executor, prefs, out, title,
+    _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
                as_json, scaling=True, budget=budget, deterministic=deterministic)
 
 

@@ -31,7 +31,7 @@ from enum import Enum
 
 from pydantic import BaseModel, ConfigDict
 
-from ipack.errors import ItemFitError, SceneError
+from ipack.errors import IpackError, ItemFitError, SceneError
 from ipack.model import Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
@@ -56,6 +56,21 @@ class BoxShape(str, Enum):
 class Protocol(str, Enum):
     PAPER = "paper"
     IPACK = "ipack"
+
+
+def parse_search(shape: BoxShape | str, protocol: Protocol | str) -> tuple[BoxShape, Protocol]:
+    """The shape and protocol by name; an unknown name is an error listing the valid ones."""
+    try:
+        shp = BoxShape(shape)
+    except ValueError:
+        raise IpackError(f"unknown box shape '{shape}'; choose "
+                         + ", ".join(s.value for s in BoxShape)) from None
+    try:
+        proto = Protocol(protocol)
+    except ValueError:
+        raise IpackError(f"unknown protocol '{protocol}'; choose "
+                         + ", ".join(p.value for p in Protocol)) from None
+    return shp, proto
 
 
 class MinBoxCall(BaseModel):
@@ -366,7 +381,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     """
     t0 = time.perf_counter()
     clock = _Budget(scene, time_limit, budget)
-    shape, protocol = BoxShape(shape), Protocol(protocol)
+    shape, protocol = parse_search(shape, protocol)
     for it in scene.items:
         if max(it.dims) > MAX_SIDE:
             raise SceneError(f"item '{it.id}': dims {list(it.dims)} m exceed the largest box the "
