@@ -72,7 +72,7 @@ def test_free_shape_never_worse_than_the_family():
     assert free.density >= 0.9
 
 
-def test_ipack_free_search_minimises_each_side_by_optimisation():
+def test_ipack_free_search_minimises_the_volume_by_optimisation():
     sc = cubes(4, 0.1, (1, 1, 1))
     res = minbox(sc, shape="free", protocol="ipack")
     assert res.plan is not None and res.plan.validated
@@ -83,21 +83,6 @@ def test_ipack_free_search_minimises_each_side_by_optimisation():
     assert independent_check(boxed, res.plan) == []
     # the final plan is re-solved with the scene's objective: everything on the floor
     assert all(p.position[2] == 0 for p in res.plan.placements) or res.dims[2] > 0.1
-
-
-def test_min_extent_is_proven_optimal():
-    from ipack.solve.cpsat import CpSatBackend
-    from ipack.solve.problem import build_problem
-
-    sc = cubes(3, 0.1, (0.3, 0.1, 0.5))  # three cubes in a 30 x 10 cm footprint
-    prob = build_problem(sc)
-    status, sol, ext = CpSatBackend().min_extent(prob, prob.boxes[0], 2, 10)
-    assert status.value == "optimal" and ext == 100  # 10 cm on the 1 mm grid
-    status, _, ext = CpSatBackend().min_extent(prob, prob.boxes[0], 0, 10)
-    assert status.value == "optimal" and ext == 100  # stacked three high
-    flat = build_problem(cubes(3, 0.1, (0.3, 0.1, 0.1)))
-    status, sol, ext = CpSatBackend().min_extent(flat, flat.boxes[0], 0, 10)
-    assert status.value == "optimal" and ext == 300 and sol is not None
 
 
 def test_min_volume_is_proven_optimal_and_reshapes_the_box():

@@ -189,7 +189,7 @@ class _Builder:
 
     def extent(self, axis: int) -> Any:
         """A variable bounded below by every item's far side along ``axis`` (plus the wall
-        clearance for x and y), for minimising one side of the box."""
+        clearance for x and y), for minimising the box's sides."""
         m, p = self.m, (self.prob.pad if axis < 2 else 0)
         pos = (self.x, self.y, self.z)[axis]
         e = m.NewIntVar(0, self.box.dims[axis], f"extent{axis}")
@@ -296,31 +296,6 @@ class CpSatBackend(SolverBackend):
         if code == cp.MODEL_INVALID:
             raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
         return self._status_map(cp)[code], solver
-
-    def min_extent(self, prob: Problem, box: GridBox, axis: int, seconds: float,
-                   hint: Solution | None = None, keep_preferences: bool = False
-                   ) -> tuple[Status, Solution | None, int | None]:
-        """Shortest side ``axis`` of ``box`` (the other two fixed) that holds every item:
-        (status, a packing within it, the side in grid units). ``optimal`` proves that no
-        shorter side works. ``keep_preferences`` treats the soft preferences as hard."""
-        from ortools.sat.python import cp_model as cp
-
-        if not prob.plausible(box):
-            return Status.INFEASIBLE, None, None
-        t0 = time.perf_counter()
-        b = _Builder(cp, prob, box, objective="none")
-        if b.trivially_infeasible:
-            return Status.INFEASIBLE, None, None
-        e = b.extent(axis)
-        if keep_preferences:
-            b.forbid_reversed()
-        b.m.Minimize(e)
-        if hint is not None and hint.box_id == box.id:
-            b.add_hint(hint)
-        status, solver = self._run(cp, prob, b, seconds, t0)
-        if not status.has_solution:
-            return status, None, None
-        return status, b.solution(solver), int(solver.Value(e))
 
     def min_volume(self, prob: Problem, box: GridBox, seconds: float,
                    hint: Solution | None = None, max_volume: int | None = None,

@@ -241,42 +241,57 @@ def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
 VOLUME_CAP = 1.3
 
 
+def _volume_round(scene: Scene, res: MinBoxResult, caps: Vec3, growth: float, budget: _Budget,
+                  keep_preferences: bool = False) -> tuple[Status, Vec3, Plan, bool] | None:
+    """One CP-SAT min-volume solve (records the call): every side within ``caps`` (metres), at
+    most ``growth`` times the volume of the box found, seeded with its layout. Returns the
+    status, the box, its validated plan and whether a side reached its cap (None: no packing)."""
+    from ipack.solve.cpsat import CpSatBackend
+
+    assert res.dims is not None and res.plan is not None
+    tc = time.perf_counter()
+    prob = _grid_problem(scene, caps)
+    if prob is None:
+        return None
+    g = scene.settings.grid
+    current = [to_grid_down(v, g) for v in res.dims]
+    allowed = int(current[0] * current[1] * current[2] * growth)
+    status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], budget.limit(),
+                                                   _as_hint(scene, res.plan), allowed,
+                                                   keep_preferences=keep_preferences)
+    if sol is None or sides is None:
+        res.calls.append(MinBoxCall(dims=caps, status=status, seconds=time.perf_counter() - tc,
+                                    solved=True))
+        return None
+    dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
+    p = _validated_plan(scene, dims, prob, status, sol)
+    res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
+                                solved=True))
+    return status, dims, p, any(sides[a] >= prob.boxes[0].dims[a] for a in range(3))
+
+
+def _scaled(d: Vec3, f: float) -> Vec3:
+    return (d[0] * f, d[1] * f, d[2] * f)
+
+
 def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
                    rounds: int = 4) -> None:
     """Minimise the box volume directly (CP-SAT only): every side free within ``VOLUME_CAP``
     times the box found, seeded with its layout. A round whose optimum reaches a cap starts
     another round around the new box; a proven optimum inside the caps, a round that shrinks
     nothing, or a solve that ends without proof stops the search."""
-    from ipack.solve.cpsat import CpSatBackend
-
-    assert res.dims is not None and res.plan is not None
-    backend = CpSatBackend()
-    g = scene.settings.grid
+    assert res.dims is not None
     for _ in range(rounds):
         if budget.spent or len(res.calls) >= max_calls:
             return
-        caps = (res.dims[0] * VOLUME_CAP, res.dims[1] * VOLUME_CAP, res.dims[2] * VOLUME_CAP)
-        tc = time.perf_counter()
-        prob = _grid_problem(scene, caps)
-        if prob is None:
+        found = _volume_round(scene, res, _scaled(res.dims, VOLUME_CAP), 1.0, budget)
+        if found is None:
             return
-        current = [to_grid_down(v, g) for v in res.dims]
-        status, sol, sides = backend.min_volume(prob, prob.boxes[0], budget.limit(),
-                                                _as_hint(scene, res.plan),
-                                                max_volume=current[0] * current[1] * current[2])
-        if sol is None or sides is None:
-            res.calls.append(MinBoxCall(dims=caps, status=status,
-                                        seconds=time.perf_counter() - tc, solved=True))
-            return
-        dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
-        p = _validated_plan(scene, dims, prob, status, sol)
-        res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
-                                    solved=True))
+        status, dims, p, at_cap = found
         if _volume(dims) >= _volume(res.dims) - 1e-12:
             return
         res.dims, res.plan = dims, p
         res.density = scene.item_volume / _volume(dims)
-        at_cap = any(sides[a] >= prob.boxes[0].dims[a] for a in range(3))
         if status is not Status.OPTIMAL or not at_cap:
             return
 
@@ -297,31 +312,15 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
     ``1 + growth`` times the volume in which none is reversed (one CP-SAT min-volume solve with
     the preferences hard; each side may grow by ``1 + growth``, or by ``VOLUME_CAP`` for the
     free shape); keep it if found."""
-    from ipack.solve.cpsat import CpSatBackend
-
     assert res.dims is not None and res.plan is not None
     if growth <= 0 or budget.spent or reversed_preferences(scene, res.plan) == 0:
         return
-    g = scene.settings.grid
     side = max(1 + growth, VOLUME_CAP) if free else 1 + growth
-    caps = (res.dims[0] * side, res.dims[1] * side, res.dims[2] * side)
-    tc = time.perf_counter()
-    prob = _grid_problem(scene, caps)
-    if prob is None:
+    found = _volume_round(scene, res, _scaled(res.dims, side), 1 + growth, budget,
+                          keep_preferences=True)
+    if found is None:
         return
-    current = [to_grid_down(v, g) for v in res.dims]
-    allowed = int(current[0] * current[1] * current[2] * (1 + growth))
-    status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], budget.limit(),
-                                                   _as_hint(scene, res.plan), allowed,
-                                                   keep_preferences=True)
-    if sol is None or sides is None:
-        res.calls.append(MinBoxCall(dims=caps, status=status, seconds=time.perf_counter() - tc,
-                                    solved=True))
-        return
-    dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
-    p = _validated_plan(scene, dims, prob, status, sol)
-    res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
-                                solved=True))
+    _, dims, p, _ = found
     more = _volume(dims) / _volume(res.dims) - 1
     res.dims, res.plan = dims, p
     res.density = scene.item_volume / _volume(dims)
