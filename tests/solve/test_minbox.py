@@ -85,6 +85,15 @@ def test_ipack_free_search_minimises_the_volume_by_optimisation():
     assert all(p.position[2] == 0 for p in res.plan.placements) or res.dims[2] > 0.1
 
 
+def test_free_search_turns_a_cube_into_a_row():
+    # three 10 cm cubes: the family gives a 20 cm cube (L-shaped packing); the smallest box is
+    # a 30 x 10 x 10 cm row, a side 1.5x the family's
+    res = minbox(cubes(3, 0.1, (1, 1, 1)), shape="free", protocol="ipack")
+    assert res.plan is not None and res.plan.validated
+    assert res.density == pytest.approx(1.0, abs=0.02)
+    assert sorted(res.dims) == pytest.approx([0.1, 0.1, 0.3], abs=0.0021)
+
+
 def test_min_volume_is_proven_optimal_and_reshapes_the_box():
     from ipack.solve.cpsat import CpSatBackend
     from ipack.solve.problem import build_problem
@@ -121,7 +130,7 @@ def test_grid_rounding_makes_a_box_infeasible_not_an_error():
 def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     from ipack.bench.instances import paper_scenes
     from ipack.semantics import apply_generator
-    from ipack.solve.minbox import reversed_preferences
+    from ipack.solve.minbox import VOLUME_CAP, reversed_preferences
 
     # deterministic solves: both searches reach the same box before the preference step
     sc, _ = apply_generator(paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1,
@@ -133,7 +142,7 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     assert reversed_preferences(sc, tight.plan) > 0  # this trial's smallest box reverses some
     assert reversed_preferences(sc, kept.plan) == 0
     assert kept.density >= tight.density / 1.1 - 1e-9  # at most 10 % more volume
-    assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= 1.3 + 1e-9
+    assert max(k / t for k, t in zip(kept.dims, tight.dims)) <= VOLUME_CAP + 1e-9
     assert "honour the soft stacking preferences" in kept.message
 
 

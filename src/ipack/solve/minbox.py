@@ -236,9 +236,9 @@ def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
 
 
 #: In one min-volume round every side of the box found may grow by this factor (the volume
-#: may not): a wide enough neighbourhood to turn a cube-like box into a flat or slim one, small
-#: enough for CP-SAT to prove the round's optimum within seconds on 9 items.
-VOLUME_CAP = 1.3
+#: may not): wide enough to turn a cube-like box into a flat or a slim one (three 10 cm cubes:
+#: from 20 x 20 x 20 cm to a 30 x 10 x 10 cm row; 1.3 stopped at 20 x 20 x 10 cm).
+VOLUME_CAP = 2.0
 
 
 def _volume_round(scene: Scene, res: MinBoxResult, caps: Vec3, growth: float, budget: _Budget,
@@ -270,8 +270,14 @@ def _volume_round(scene: Scene, res: MinBoxResult, caps: Vec3, growth: float, bu
     return status, dims, p, any(sides[a] >= prob.boxes[0].dims[a] for a in range(3))
 
 
-def _scaled(d: Vec3, f: float) -> Vec3:
-    return (d[0] * f, d[1] * f, d[2] * f)
+def _volume_caps(scene: Scene, dims: Vec3, factor: float, growth: float = 1.0) -> Vec3:
+    """Caps for a min-volume round: ``factor`` times each side, but never longer than a box of
+    ``growth`` times the volume allows when the other two sides are at their floors."""
+    vol = _volume(dims) * growth
+    floor = [_side_floor(scene, a) for a in range(3)]
+    caps = [min(dims[a] * factor, vol / (floor[(a + 1) % 3] * floor[(a + 2) % 3]))
+            for a in range(3)]
+    return (max(caps[0], dims[0]), max(caps[1], dims[1]), max(caps[2], dims[2]))
 
 
 def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
@@ -284,7 +290,8 @@ def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: 
     for _ in range(rounds):
         if budget.spent or len(res.calls) >= max_calls:
             return
-        found = _volume_round(scene, res, _scaled(res.dims, VOLUME_CAP), 1.0, budget)
+        found = _volume_round(scene, res, _volume_caps(scene, res.dims, VOLUME_CAP), 1.0,
+                              budget)
         if found is None:
             return
         status, dims, p, at_cap = found
@@ -316,8 +323,8 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
     if growth <= 0 or budget.spent or reversed_preferences(scene, res.plan) == 0:
         return
     side = max(1 + growth, VOLUME_CAP) if free else 1 + growth
-    found = _volume_round(scene, res, _scaled(res.dims, side), 1 + growth, budget,
-                          keep_preferences=True)
+    found = _volume_round(scene, res, _volume_caps(scene, res.dims, side, 1 + growth),
+                          1 + growth, budget, keep_preferences=True)
     if found is None:
         return
     _, dims, p, _ = found
