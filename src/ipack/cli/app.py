@@ -348,6 +348,10 @@ def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit
     from ipack.solve.minbox import parse_search
 
     parse_search(shape, protocol)  # bad names fail here, before any trial starts
+    if budget:
+        title += f", {budget:g} s per search"
+    if deterministic:
+        title += ", deterministic"
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
                         executor=executor, prefs=prefs, progress=not as_json, shape=shape,
@@ -393,10 +397,6 @@ def bench_paper(
              f"{time_limit:g} s per call")
     if protocol == "ipack" and prefer_growth > 0:
         title += f", preference growth <= {prefer_growth:g}"
-    if budget:
-        title += f", {budget:g} s per search"
-    if deterministic:
-        title += ", deterministic"
     _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
                as_json, prefer_growth=prefer_growth, budget=budget, deterministic=deterministic)
 
@@ -424,10 +424,6 @@ def bench_scale(
               random_scenes(n, trials, seed)]
     title = (f"scaling, n = {sizes}, {trials} trials each, protocol {protocol}, shape {shape}, "
              f"{time_limit:g} s per call")
-    if budget:
-        title += f", {budget:g} s per search"
-    if deterministic:
-        title += ", deterministic"
     _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
                as_json, scaling=True, budget=budget, deterministic=deterministic)
 

@@ -216,6 +216,11 @@ def _as_hint(scene: Scene, p: Plan) -> Solution:
     return Solution("minbox", layout)  # type: ignore[arg-type]
 
 
+def _note(res: MinBoxResult, text: str) -> None:
+    """Append ``text`` to the result's message."""
+    res.message = f"{res.message}; {text}" if res.message else text
+
+
 def _volume(d: Vec3) -> float:
     return d[0] * d[1] * d[2]
 
@@ -332,8 +337,7 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
     res.dims, res.plan = dims, p
     res.density = scene.item_volume / _volume(dims)
     change = f"volume {more:+.1%}" if abs(more) >= 5e-4 else "same volume"
-    res.message = (res.message + "; " if res.message else "") + \
-        f"box changed to honour the soft stacking preferences ({change})"
+    _note(res, f"box changed to honour the soft stacking preferences ({change})")
 
 
 def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget) -> None:
@@ -465,8 +469,7 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             if res.dims != before:
                 _polish(scene, res, name, clock)
     if clock.spent:
-        res.message = (res.message + "; " if res.message else "") + \
-            f"search budget of {budget:g} s spent"
+        _note(res, f"search budget of {budget:g} s spent")
     res.solver_calls = sum(c.solved for c in res.calls)
     res.total_s = time.perf_counter() - t0
     solve_times = [c.seconds for c in res.calls if c.solved]
