@@ -19,8 +19,7 @@ ALL = [s for s in ("greedy", "cpsat", "scip") if s in available()]
 
 
 @pytest.fixture(autouse=True)
-def _private_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch
-                   ) -> None:
+def _private_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
     """Every test gets its own LLM answer cache and no provider keys from the environment."""
     monkeypatch.setenv("IPACK_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
     for k in ("OPENAI_API_KEY", "ANTHROPIC_API_KEY", "GEMINI_API_KEY", "GOOGLE_API_KEY"):
@@ -74,14 +73,16 @@ def independent_check(scene: Scene, plan: Plan) -> list[str]:
     # intersection volume of boxes grown by `pad` horizontally must be zero
     grow = np.array([pad, pad, 0.0])
     glo, ghi = lo - grow + eps, hi + grow - eps
-    inter = np.clip(np.minimum(ghi[:, None], ghi[None]) - np.maximum(glo[:, None], glo[None]),
-                    0, None).prod(axis=2)
+    inter = np.clip(np.minimum(ghi[:, None], ghi[None]) - np.maximum(glo[:, None], glo[None]), 0, None).prod(
+        axis=2
+    )
     np.fill_diagonal(inter, 0)
     for a, b in zip(*np.nonzero(np.triu(inter))):
         errs.append(f"{ids[a]} and {ids[b]} intersect")
     idx = {i: k for k, i in enumerate(ids)}
-    area = np.clip(np.minimum(hi[:, None, :2], hi[None, :, :2])
-                   - np.maximum(lo[:, None, :2], lo[None, :, :2]), 0, None).prod(axis=2)
+    area = np.clip(
+        np.minimum(hi[:, None, :2], hi[None, :, :2]) - np.maximum(lo[:, None, :2], lo[None, :, :2]), 0, None
+    ).prod(axis=2)
     for c in scene.constraints.no_stack_on:
         b, t = idx[c.bottom], idx[c.top]
         if area[b, t] > 1e-9 and lo[t, 2] + hi[t, 2] > lo[b, 2] + hi[b, 2]:
@@ -98,9 +99,14 @@ def independent_check(scene: Scene, plan: Plan) -> list[str]:
             if lo[k, 2] <= grid + eps:
                 continue
             probe = np.array([(lo[k, 0] + hi[k, 0]) / 2, (lo[k, 1] + hi[k, 1]) / 2])
-            under = [(j) for j in range(len(ids)) if j != k
-                     and (lo[j, :2] - eps <= probe).all() and (probe <= hi[j, :2] + eps).all()
-                     and -eps <= lo[k, 2] - hi[j, 2] <= grid + eps]
+            under = [
+                (j)
+                for j in range(len(ids))
+                if j != k
+                and (lo[j, :2] - eps <= probe).all()
+                and (probe <= hi[j, :2] + eps).all()
+                and -eps <= lo[k, 2] - hi[j, 2] <= grid + eps
+            ]
             if not under:
                 errs.append(f"{ids[k]} floats")
     return errs
@@ -108,5 +114,6 @@ def independent_check(scene: Scene, plan: Plan) -> list[str]:
 
 def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run ``python -m ipack ARGS`` as a user would."""
-    return subprocess.run([sys.executable, "-m", "ipack", *args], capture_output=True, text=True,
-                          cwd=cwd, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "ipack", *args], capture_output=True, text=True, cwd=cwd, timeout=timeout
+    )

@@ -31,10 +31,7 @@ class MissingDependencyError(SolverError, ImportError):
     """An optional dependency is not installed; the message names the extra."""
 
     def __init__(self, package: str, extra: str, feature: str):
-        super().__init__(
-            f"{feature} needs the optional package '{package}': "
-            f'pip install "ipack[{extra}]"'
-        )
+        super().__init__(f"{feature} needs the optional package '{package}': pip install \"ipack[{extra}]\"")
         self.package = package
         self.extra = extra
 

@@ -46,8 +46,7 @@ register_packer("broken", broken_packer)
 
 def test_plugged_in_packer_is_measured_and_failures_recorded():
     scenes = paper_scenes(1, 0)
-    trials = run_trials(scenes, ["row", "broken", "greedy"], time_limit=5, executor="serial",
-                        progress=False)
+    trials = run_trials(scenes, ["row", "broken", "greedy"], time_limit=5, executor="serial", progress=False)
     by = {t.method: t for t in trials}
     assert by["row"].status == "ok" and by["row"].density > 0 and by["row"].validated
     assert by["broken"].status == "error" and "always fails" in by["broken"].error
@@ -60,8 +59,7 @@ def test_py3dbp_baseline_is_validated_not_trusted():
     from ipack.bench.methods import external_plan, py3dbp_packer
     from ipack.verify import validate
 
-    trials = run_trials(paper_scenes(1, 0), ["py3dbp"], time_limit=5, executor="serial",
-                        progress=False)
+    trials = run_trials(paper_scenes(1, 0), ["py3dbp"], time_limit=5, executor="serial", progress=False)
     assert trials[0].status == "ok" and trials[0].density > 0 and trials[0].validated
     # the validator decides, whatever py3dbp claims: a floating layout is no packing
     sc0 = paper_scenes(1, 0)[0]
@@ -85,15 +83,15 @@ def test_executors_agree():
     scenes = paper_scenes(2, 3)
     methods = ["ipack", "greedy", "row"]
     a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
-    b = run_trials(scenes, methods, time_limit=10, executor="process", workers=2,
-                   progress=False)
+    b = run_trials(scenes, methods, time_limit=10, executor="process", workers=2, progress=False)
     key = [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in a]
     assert key == [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in b]
 
 
 def test_outputs(tmp_path):
-    trials = run_trials(paper_scenes(1, 0), ["greedy", "row"], time_limit=5,
-                        executor="serial", progress=False)
+    trials = run_trials(
+        paper_scenes(1, 0), ["greedy", "row"], time_limit=5, executor="serial", progress=False
+    )
     md, files = write_outputs(trials, ["greedy", "row"], tmp_path, "t", scaling=True)
     assert "| greedy |" in md and "| row |" in md and "aC" in md
     for f in files:
@@ -103,7 +101,8 @@ def test_outputs(tmp_path):
     table = table_markdown(s)
     assert table.count("\n") == 6  # header, rule, two rows, blank, density bound (no ipack)
     bound = sum(it.volume for it in paper_scenes(1, 0)[0].items) / sum(
-        it.dims[0] * it.dims[1] * it.dims[2] for it in paper_scenes(1, 0)[0].items)
+        it.dims[0] * it.dims[1] * it.dims[2] for it in paper_scenes(1, 0)[0].items
+    )
     assert f"Density bound {bound:.3f}" in table
     assert all(t.density_bound == pytest.approx(bound) and t.density <= bound for t in trials)
 
@@ -115,8 +114,7 @@ def test_ray_executor_matches_serial():
     a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
     b = run_trials(scenes, methods, time_limit=10, executor="ray", workers=2, progress=False)
     key = [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls) for t in a]
-    assert key == [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls)
-                   for t in b]
+    assert key == [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls) for t in b]
     assert all(t.status == "ok" and t.validated for t in b)
 
 
@@ -124,11 +122,25 @@ def test_table_prints_ratios_to_ipack_from_the_same_run():
     from ipack.bench.harness import Trial
 
     def t(method, inst, dens, secs):
-        return Trial(instance=inst, method=method, n_items=9, status="ok", density=dens, C=0,
-                     N_o=0, time_per_box_s=secs, validated=True, density_bound=0.7)
+        return Trial(
+            instance=inst,
+            method=method,
+            n_items=9,
+            status="ok",
+            density=dens,
+            C=0,
+            N_o=0,
+            time_per_box_s=secs,
+            validated=True,
+            density_bound=0.7,
+        )
 
-    trials = [t("ipack", "a", 0.6, 2.0), t("ipack", "b", 0.5, 4.0),
-              t("slow", "a", 0.55, 30.0), t("slow", "b", 0.55, 60.0)]
+    trials = [
+        t("ipack", "a", 0.6, 2.0),
+        t("ipack", "b", 0.5, 4.0),
+        t("slow", "a", 0.55, 30.0),
+        t("slow", "b", 0.55, 60.0),
+    ]
     table = table_markdown(summarize(trials, ["ipack", "slow"]))
     assert "slow: density x1.00, time x15" in table  # 0.55 / 0.55, 45 s / 3 s
     assert "Density bound 0.700" in table
@@ -141,16 +153,15 @@ def test_deterministic_free_search_is_identical_across_executors():
     from ipack.solve.minbox import minbox
 
     scene = paper_scenes(1, 0)[0]
-    sc, _ = apply_generator(scene.with_settings(time_limit=0.5, threads=1, deterministic=True),
-                            "knowledge")
+    sc, _ = apply_generator(scene.with_settings(time_limit=0.5, threads=1, deterministic=True), "knowledge")
     r1 = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
     r2 = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)
     assert any(c.status.value == "feasible" for c in r1.calls)  # a limit, not a proof, ended one
     assert [(c.dims, c.status) for c in r1.calls] == [(c.dims, c.status) for c in r2.calls]
-    kw = dict(protocol="ipack", shape="free", time_limit=0.5, prefer_growth=0.1,
-              deterministic=True, progress=False)
+    kw = dict(
+        protocol="ipack", shape="free", time_limit=0.5, prefer_growth=0.1, deterministic=True, progress=False
+    )
     a = run_trials([scene], ["ipack"], executor="serial", **kw)
     b = run_trials([scene], ["ipack"], executor="process", workers=1, **kw)
     assert a[0].status == "ok" and a[0].validated and a[0].dims == r1.dims
-    assert [(t.density, t.C, t.dims, t.calls) for t in a] == \
-        [(t.density, t.C, t.dims, t.calls) for t in b]
+    assert [(t.density, t.C, t.dims, t.calls) for t in a] == [(t.density, t.C, t.dims, t.calls) for t in b]

@@ -38,8 +38,9 @@ def test_validate_rejects_tampered_plan(tmp_path, demo):
     assert run_cli("plan", str(scene), "-o", str(out)).returncode == 0
     data = json.loads(out.read_text())
     data["placements"][1]["position"] = data["placements"][0]["position"]
-    data["placements"][1]["center"] = [a + b / 2 for a, b in zip(data["placements"][1]["position"],
-                                                                  data["placements"][1]["dims"])]
+    data["placements"][1]["center"] = [
+        a + b / 2 for a, b in zip(data["placements"][1]["position"], data["placements"][1]["dims"])
+    ]
     out.write_text(json.dumps(data))
     r = run_cli("validate", str(scene), str(out), "--json")
     assert r.returncode == 1
@@ -49,9 +50,11 @@ def test_validate_rejects_tampered_plan(tmp_path, demo):
 
 def test_minbox_json(tmp_path):
     scene = tmp_path / "s.yaml"
-    scene.write_text("items:\n" + "".join(f"  - {{id: c{i}, dims: [0.1, 0.1, 0.1]}}\n"
-                                          for i in range(4))
-                     + "containers:\n  - {id: c, dims: [1, 1, 1]}\n")
+    scene.write_text(
+        "items:\n"
+        + "".join(f"  - {{id: c{i}, dims: [0.1, 0.1, 0.1]}}\n" for i in range(4))
+        + "containers:\n  - {id: c, dims: [1, 1, 1]}\n"
+    )
     out = tmp_path / "p.json"
     r = run_cli("minbox", str(scene), "--shape", "cube", "--json", "-o", str(out))
     assert r.returncode == 0, r.stderr
@@ -62,13 +65,20 @@ def test_minbox_json(tmp_path):
 
 def test_unknown_shape_or_protocol_is_one_clear_error(tmp_path):
     scene = tmp_path / "s.yaml"
-    scene.write_text("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
-                     "containers:\n  - {id: c, dims: [1, 1, 1]}\n")
-    for args, msg in ((("minbox", str(scene), "--shape", "blob"), "unknown box shape 'blob'"),
-                      (("bench", "scale", "--sizes", "6", "--trials", "1", "--shape", "blob"),
-                       "unknown box shape 'blob'; choose paper, cube, proportional, free"),
-                      (("bench", "paper", "--trials", "1", "--protocol", "fast"),
-                       "unknown protocol 'fast'; choose paper, ipack")):
+    scene.write_text(
+        "items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\ncontainers:\n  - {id: c, dims: [1, 1, 1]}\n"
+    )
+    for args, msg in (
+        (("minbox", str(scene), "--shape", "blob"), "unknown box shape 'blob'"),
+        (
+            ("bench", "scale", "--sizes", "6", "--trials", "1", "--shape", "blob"),
+            "unknown box shape 'blob'; choose paper, cube, proportional, free",
+        ),
+        (
+            ("bench", "paper", "--trials", "1", "--protocol", "fast"),
+            "unknown protocol 'fast'; choose paper, ipack",
+        ),
+    ):
         r = run_cli(*args, "--out", str(tmp_path / "o")) if args[0] == "bench" else run_cli(*args)
         assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
 
@@ -81,17 +91,29 @@ def test_schema_is_json_schema():
 
 
 BAD = {
-    "neg.yaml": ("items:\n  - {id: eggs, dims: [0.1, -0.1, 0.1]}\ncontainers:\n"
-                 "  - {id: c, dims: [1, 1, 1]}\n", "item 'eggs' field 'dims'"),
-    "nan.json": ('{"items": [{"id": "a", "dims": [NaN, 0.1, 0.1]}], '
-                 '"containers": [{"id": "c", "dims": [1, 1, 1]}]}', "item 'a' field 'dims'"),
-    "dup.yaml": ("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
-                 "containers:\n  - {id: c, dims: [1, 1, 1]}\n", "duplicate item id 'a'"),
-    "ref.yaml": ("items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\ncontainers:\n"
-                 "  - {id: c, dims: [1, 1, 1]}\nconstraints:\n  no_stack_on:\n"
-                 "    - {bottom: a, top: ghost}\n", "unknown item id 'ghost'"),
-    "fit.yaml": ("items:\n  - {id: pole, dims: [2, 0.1, 0.1]}\ncontainers:\n"
-                 "  - {id: c, dims: [1, 1, 1]}\n", "item 'pole' with dims [2.0, 0.1, 0.1]"),
+    "neg.yaml": (
+        "items:\n  - {id: eggs, dims: [0.1, -0.1, 0.1]}\ncontainers:\n  - {id: c, dims: [1, 1, 1]}\n",
+        "item 'eggs' field 'dims'",
+    ),
+    "nan.json": (
+        '{"items": [{"id": "a", "dims": [NaN, 0.1, 0.1]}], "containers": [{"id": "c", "dims": [1, 1, 1]}]}',
+        "item 'a' field 'dims'",
+    ),
+    "dup.yaml": (
+        "items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
+        "containers:\n  - {id: c, dims: [1, 1, 1]}\n",
+        "duplicate item id 'a'",
+    ),
+    "ref.yaml": (
+        "items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\ncontainers:\n"
+        "  - {id: c, dims: [1, 1, 1]}\nconstraints:\n  no_stack_on:\n"
+        "    - {bottom: a, top: ghost}\n",
+        "unknown item id 'ghost'",
+    ),
+    "fit.yaml": (
+        "items:\n  - {id: pole, dims: [2, 0.1, 0.1]}\ncontainers:\n  - {id: c, dims: [1, 1, 1]}\n",
+        "item 'pole' with dims [2.0, 0.1, 0.1]",
+    ),
     "syntax.json": ('{"items": [\n  {"id": "a",\n}', "syntax.json:3"),
     "syntax.yaml": ("items: [\n  {id: a\ncontainers: x\n", "syntax.yaml:"),
 }
@@ -112,11 +134,12 @@ def test_bad_input_is_one_line_exit_2(tmp_path, name):
 def test_infeasible_scene_lists_conflict(tmp_path):
     p = tmp_path / "cycle.yaml"
     p.write_text(
-        "items:\n" + "".join(f"  - {{id: {k}, dims: [0.15, 0.15, 0.05], upright: true}}\n"
-                             for k in "abc")
+        "items:\n"
+        + "".join(f"  - {{id: {k}, dims: [0.15, 0.15, 0.05], upright: true}}\n" for k in "abc")
         + "containers:\n  - {id: box, dims: [0.2, 0.2, 0.2]}\n"
         + "constraints:\n  no_stack_on:\n    - {bottom: a, top: b}\n    - {bottom: b, top: c}\n"
-        + "    - {bottom: c, top: a}\n")
+        + "    - {bottom: c, top: a}\n"
+    )
     r = run_cli("plan", str(p), "--json")
     assert r.returncode == 1
     data = json.loads(r.stdout)
@@ -155,7 +178,8 @@ def test_score_command(tmp_path):
         "items:\n"
         "  - {id: can, name: tomato soup can, category: 005_tomato_soup_can, dims: [0.1, 0.1, 0.1]}\n"
         "  - {id: bread, name: bread, category: 101_bread, dims: [0.1, 0.1, 0.05]}\n"
-        "containers:\n  - {id: box, dims: [0.1, 0.1, 0.16]}\n")
+        "containers:\n  - {id: box, dims: [0.1, 0.1, 0.16]}\n"
+    )
     plan = tmp_path / "p.json"
     assert run_cli("plan", str(scene), "-c", "none", "-o", str(plan)).returncode == 0
     r = run_cli("score", str(scene), str(plan), "--json")

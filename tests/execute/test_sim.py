@@ -16,19 +16,24 @@ from tests.conftest import run_cli
 pytest.importorskip("pybullet")
 pytest.importorskip("ompl")
 
-ITEMS = [Item(id="butter", name="butter", dims=(0.103, 0.053, 0.024), mass=0.25),
-         Item(id="tuna", name="canned tuna", dims=(0.066, 0.066, 0.033), mass=0.15),
-         Item(id="ketchup", name="bottle of ketchup", dims=(0.148, 0.064, 0.043), mass=0.4)]
-BOXES = [Container(id="small", dims=(0.26, 0.2, 0.12)),
-         Container(id="large", dims=(0.34, 0.26, 0.16))]
+ITEMS = [
+    Item(id="butter", name="butter", dims=(0.103, 0.053, 0.024), mass=0.25),
+    Item(id="tuna", name="canned tuna", dims=(0.066, 0.066, 0.033), mass=0.15),
+    Item(id="ketchup", name="bottle of ketchup", dims=(0.148, 0.064, 0.043), mass=0.4),
+]
+BOXES = [Container(id="small", dims=(0.26, 0.2, 0.12)), Container(id="large", dims=(0.34, 0.26, 0.16))]
 
 
 def test_ompl_path_avoids_an_obstacle():
     mp = MotionPlanner(time_limit=5.0, seed=3)
     try:
         r = mp.robot
-        mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
-                 Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
+        mp.sync(
+            [
+                Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
+                Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1)),
+            ]
+        )
         a = r.ik(np.array([0.45, -0.25, 0.15]), 0.0)
         b = r.ik(np.array([0.45, 0.25, 0.15]), 0.0)
         assert a is not None and b is not None
@@ -55,7 +60,8 @@ def test_short_headless_episode_end_to_end():
     assert not res.debug_attach and res.note == "friction grasps"
     assert res.container_id == "small"
     assert [it.success for it in res.items] == [True, True, True], [
-        (it.item_id, it.cause) for it in res.items]
+        (it.item_id, it.cause) for it in res.items
+    ]
     assert res.success_rate == 1.0
     for it in res.items:
         assert it.picked and it.placed and it.position_error_m < 0.05
@@ -106,8 +112,9 @@ def test_motion_plans_are_reproducible_across_processes():
 
     outs = []
     for _ in range(2):
-        run = subprocess.run([sys.executable, "-c", _PLAN_SCRIPT], capture_output=True,
-                             text=True, timeout=120)
+        run = subprocess.run(
+            [sys.executable, "-c", _PLAN_SCRIPT], capture_output=True, text=True, timeout=120
+        )
         assert run.returncode == 0, run.stderr[-2000:]
         outs.append(next(line for line in run.stdout.splitlines() if line.startswith("PATH")))
     assert outs[0] == outs[1]  # budgets count collision checks, not seconds
@@ -116,8 +123,12 @@ def test_motion_plans_are_reproducible_across_processes():
 def test_motion_planning_stops_on_its_check_budget():
     mp = MotionPlanner(seed=3, max_checks=20)
     try:
-        mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
-                 Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
+        mp.sync(
+            [
+                Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
+                Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1)),
+            ]
+        )
         a = mp.robot.ik(np.array([0.45, -0.25, 0.15]), 0.0)
         b = mp.robot.ik(np.array([0.45, 0.25, 0.15]), 0.0)
         before = mp.checks

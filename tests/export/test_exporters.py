@@ -36,7 +36,8 @@ def test_mjcf_loads_in_mujoco_with_planned_poses(packed):
         np.testing.assert_allclose(centre, np.add(pl.center, origin), atol=1e-9)
         np.testing.assert_allclose(extents, pl.dims, atol=1e-6)
         assert model.body_mass[model.body(f"item_{pl.item_id}").id] == pytest.approx(
-            scene.item(pl.item_id).mass)
+            scene.item(pl.item_id).mass
+        )
 
 
 def test_mjcf_plan_is_physically_stable_for_a_second(packed):
@@ -56,8 +57,7 @@ def test_quaternions_rotate_own_dims_onto_placed_dims(packed):
     scene, p = packed
     for pl in p.placements:
         R = rotation_matrix(pl.orientation)
-        np.testing.assert_allclose(np.abs(R) @ np.array(scene.item(pl.item_id).dims), pl.dims,
-                                   atol=1e-9)
+        np.testing.assert_allclose(np.abs(R) @ np.array(scene.item(pl.item_id).dims), pl.dims, atol=1e-9)
 
 
 def test_collision_objects_round_trip(packed):
@@ -65,8 +65,7 @@ def test_collision_objects_round_trip(packed):
     objs = to_collision_objects(p, scene, frame_id="box_link", origin=(1.0, 2.0, 0.5))
     again = json.loads(json.dumps(objs))
     assert all(o["header"]["frame_id"] == "box_link" and o["operation"] == 0 for o in again)
-    assert all(set(o["primitive_poses"][0]["orientation"]) == {"x", "y", "z", "w"}
-               for o in again)
+    assert all(set(o["primitive_poses"][0]["orientation"]) == {"x", "y", "z", "w"} for o in again)
     rows = {r[0]: r for r in from_collision_objects(again)}
     for pl in p.placements:
         iid, dims, centre, q = rows[pl.item_id]
@@ -91,15 +90,21 @@ def test_export_cli(tmp_path, demo):
     scene_path.write_text(demo.model_dump_json())
     r = run_cli("plan", str(scene_path), "-o", str(tmp_path / "plan.json"))
     assert r.returncode == 0, r.stderr
-    r = run_cli("export", str(tmp_path / "plan.json"), str(scene_path), "-f", "moveit",
-                "--frame-id", "tray")
+    r = run_cli("export", str(tmp_path / "plan.json"), str(scene_path), "-f", "moveit", "--frame-id", "tray")
     assert r.returncode == 0, r.stderr
     assert {o["id"] for o in json.loads(r.stdout)} == {it.id for it in demo.items}
     r = run_cli("export", str(tmp_path / "plan.json"), "-f", "urdf")
     assert r.returncode == 2 and "unknown format 'urdf'" in r.stderr
     r = run_cli("export", str(tmp_path / "plan.json"), "--origin", "1,2")
     assert r.returncode == 2 and "--origin must be three numbers" in r.stderr
-    r = run_cli("view", str(tmp_path / "plan.json"), str(scene_path), "-o",
-                str(tmp_path / "v.html"), "--png", str(tmp_path / "v.png"))
+    r = run_cli(
+        "view",
+        str(tmp_path / "plan.json"),
+        str(scene_path),
+        "-o",
+        str(tmp_path / "v.html"),
+        "--png",
+        str(tmp_path / "v.png"),
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "v.html").stat().st_size > 1e6 and (tmp_path / "v.png").exists()

@@ -10,8 +10,13 @@ PREFS = PreferenceTable(p={("can", "bread"): 0.9, ("bread", "can"): 0.1}, n={})
 
 
 def scene(cat_a="can", cat_b="bread"):
-    return Scene(items=[Item(id="a", dims=(0.1, 0.1, 0.1), category=cat_a),
-                        Item(id="b", dims=(0.1, 0.1, 0.05), category=cat_b)], containers=[BOX])
+    return Scene(
+        items=[
+            Item(id="a", dims=(0.1, 0.1, 0.1), category=cat_a),
+            Item(id="b", dims=(0.1, 0.1, 0.05), category=cat_b),
+        ],
+        containers=[BOX],
+    )
 
 
 def test_stacking_against_preference_is_a_violation():
@@ -39,8 +44,9 @@ def test_theta_and_same_class():
 
 
 def test_missing_class_is_an_error_and_missing_pair_is_reported():
-    sc = Scene(items=[Item(id="a", dims=(0.1, 0.1, 0.1)), Item(id="b", dims=(0.1, 0.1, 0.05))],
-               containers=[BOX])
+    sc = Scene(
+        items=[Item(id="a", dims=(0.1, 0.1, 0.1)), Item(id="b", dims=(0.1, 0.1, 0.05))], containers=[BOX]
+    )
     plan = make_plan(sc, [("a", (0, 0, 0), 0), ("b", (0, 0, 0.1), 0)], box=BOX)
     with pytest.raises(SceneError, match="item 'a' has no preference class"):
         consistency(sc, plan, PREFS)

@@ -21,8 +21,14 @@ def test_malformed_yaml_names_file_and_line(tmp_path):
 
 def test_validation_error_names_item_and_field(tmp_path):
     p = tmp_path / "s.json"
-    p.write_text(json.dumps({"items": [{"id": "eggs", "dims": [0.1, -0.2, 0.1]}],
-                             "containers": [{"id": "c", "dims": [1, 1, 1]}]}))
+    p.write_text(
+        json.dumps(
+            {
+                "items": [{"id": "eggs", "dims": [0.1, -0.2, 0.1]}],
+                "containers": [{"id": "c", "dims": [1, 1, 1]}],
+            }
+        )
+    )
     with pytest.raises(SceneError) as e:
         load_scene(p)
     assert "item 'eggs'" in str(e.value) and "field 'dims'" in str(e.value)

@@ -16,14 +16,17 @@ from ipack.model.orientation import (
 
 
 def _scene(**kw):
-    base = dict(items=[Item(id="a", dims=(0.1, 0.2, 0.3)), Item(id="b", dims=(0.1, 0.1, 0.1))],
-                containers=[Container(id="c", dims=(1, 1, 1))])
+    base = dict(
+        items=[Item(id="a", dims=(0.1, 0.2, 0.3)), Item(id="b", dims=(0.1, 0.1, 0.1))],
+        containers=[Container(id="c", dims=(1, 1, 1))],
+    )
     base.update(kw)
     return Scene(**base)
 
 
-@pytest.mark.parametrize("dims", [(0, 0.1, 0.1), (-0.1, 0.1, 0.1), (math.nan, 0.1, 0.1),
-                                  (math.inf, 0.1, 0.1)])
+@pytest.mark.parametrize(
+    "dims", [(0, 0.1, 0.1), (-0.1, 0.1, 0.1), (math.nan, 0.1, 0.1), (math.inf, 0.1, 0.1)]
+)
 def test_bad_dims_rejected(dims):
     with pytest.raises(ValidationError):
         Item(id="x", dims=dims)

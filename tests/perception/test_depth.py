@@ -27,8 +27,10 @@ def test_finds_every_item_within_1cm_on_clean_frames(seed):
 
 def test_world_frame_from_the_table_when_no_pose_is_given():
     cam = look_down_camera(tilt_deg=10)
-    solids = [Solid(0.0, -0.05, 0.4, (0.18, 0.09, 0.06)), Solid(0.15, 0.05, 0.0,
-                                                             (0.07, 0.07, 0.12), "cylinder")]
+    solids = [
+        Solid(0.0, -0.05, 0.4, (0.18, 0.09, 0.06)),
+        Solid(0.15, 0.05, 0.0, (0.07, 0.07, 0.12), "cylinder"),
+    ]
     _, depth, _ = render(cam, solids)
     bare = Camera(K=cam.K, width=cam.width, height=cam.height)  # no T_world_camera
     dets, plane = detect(depth, bare)
@@ -67,8 +69,7 @@ def test_tracking_keeps_identities_when_items_move_slightly():
     cam = look_down_camera()
     solids = random_tabletop(5, np.random.default_rng(9))
     _, d0, _ = render(cam, solids)
-    moved = [Solid(s.x + 0.01, s.y - 0.008, s.yaw + 0.05, s.dims, s.shape, s.colour)
-             for s in solids]
+    moved = [Solid(s.x + 0.01, s.y - 0.008, s.yaw + 0.05, s.dims, s.shape, s.colour) for s in solids]
     _, d1, _ = render(cam, moved)
     a, _ = detect(d0, cam)
     b, _ = detect(d1, cam)
@@ -89,8 +90,10 @@ def test_grasp_from_a_synthetic_mask():
     rng = np.random.default_rng(1)
     u, v = rng.uniform(-0.1, 0.1, 4000), rng.uniform(-0.03, 0.03, 4000)
     a = np.radians(30)
-    pts = np.stack([0.3 + u * np.cos(a) - v * np.sin(a), -0.1 + u * np.sin(a) + v * np.cos(a),
-                    np.full_like(u, 0.05)], axis=1)
+    pts = np.stack(
+        [0.3 + u * np.cos(a) - v * np.sin(a), -0.1 + u * np.sin(a) + v * np.cos(a), np.full_like(u, 0.05)],
+        axis=1,
+    )
     g = top_down_grasp(pts, z_offset=-0.01)
     assert g.position == pytest.approx((0.3, -0.1, 0.04), abs=3e-3)
     # fingers close along the short side: perpendicular to the 30-degree long axis
@@ -120,16 +123,24 @@ def test_rle_round_trip():
 
 def test_intrinsics_errors(tmp_path):
     p = tmp_path / "K.json"
-    p.write_text(json.dumps({"K": [[600, 0, 320], [0, 600, 240]], "depth_scale": 0.001,
-                             "width": 640, "height": 480}))
+    p.write_text(
+        json.dumps({"K": [[600, 0, 320], [0, 600, 240]], "depth_scale": 0.001, "width": 640, "height": 480})
+    )
     with pytest.raises(SceneError, match="'K' must be a 3x3"):
         Camera.from_json(p)
-    p.write_text(json.dumps({"K": [[600, 0, 320], [0, 600, 240], [0, 0, 1]], "width": 640,
-                             "height": 480}))
+    p.write_text(json.dumps({"K": [[600, 0, 320], [0, 600, 240], [0, 0, 1]], "width": 640, "height": 480}))
     with pytest.raises(SceneError, match="missing field 'depth_scale'"):
         Camera.from_json(p)
-    p.write_text(json.dumps({"K": [[600, 0, 320], [0, 600, 240], [0, 0, 1]], "width": 640,
-                             "height": 480, "depth_scale": 0.001, "T_world_camera": [[2, 0, 0, 0],
-                             [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}))
+    p.write_text(
+        json.dumps(
+            {
+                "K": [[600, 0, 320], [0, 600, 240], [0, 0, 1]],
+                "width": 640,
+                "height": 480,
+                "depth_scale": 0.001,
+                "T_world_camera": [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+            }
+        )
+    )
     with pytest.raises(SceneError, match="rigid"):
         Camera.from_json(p)

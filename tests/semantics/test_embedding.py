@@ -16,11 +16,14 @@ def matcher():
     return EmbeddingMatcher()
 
 
-@pytest.mark.parametrize("name,expected", [
-    ("pork tenderloin", {"steak", "minced_meat", "sausages", "chicken"}),
-    ("bubble bath", {"shower_gel", "soap_bar", "lotion", "shampoo"}),
-    ("detergent pods", {"laundry_detergent", "detergent_powder", "dishwasher_tabs"}),
-])
+@pytest.mark.parametrize(
+    "name,expected",
+    [
+        ("pork tenderloin", {"steak", "minced_meat", "sausages", "chicken"}),
+        ("bubble bath", {"shower_gel", "soap_bar", "lotion", "shampoo"}),
+        ("detergent pods", {"laundry_detergent", "detergent_powder", "dishwasher_tabs"}),
+    ],
+)
 def test_semantic_neighbours_for_names_without_alias_words(matcher, name, expected):
     m = matcher.match(name)
     assert m.class_id in expected, m

@@ -53,11 +53,14 @@ def test_scene_mass_wins():
     assert ("eggs", "can") not in stack
 
 
-@pytest.mark.parametrize("a,b,rule", [
-    (SPINACH, BREAD, "condensation"),
-    (BLEACH, APPLE, "chemical_near_food"),
-    (CHICKEN, SALAD, "raw_meat_near_ready"),
-])
+@pytest.mark.parametrize(
+    "a,b,rule",
+    [
+        (SPINACH, BREAD, "condensation"),
+        (BLEACH, APPLE, "chemical_near_food"),
+        (CHICKEN, SALAD, "raw_meat_near_ready"),
+    ],
+)
 def test_no_contact_rules(a, b, rule):
     d = KnowledgeGenerator().generate(scene(a, b))
     assert [c.rule for c in d.constraints.no_contact] == [rule]
@@ -98,8 +101,10 @@ def test_apply_keeps_user_constraints_and_sets_upright():
 
 
 def test_registry():
-    assert get_generator("none").generate(scene(EGGS, CAN)).constraints == \
-        get_generator("none").generate(scene(EGGS)).constraints
+    assert (
+        get_generator("none").generate(scene(EGGS, CAN)).constraints
+        == get_generator("none").generate(scene(EGGS)).constraints
+    )
     with pytest.raises(IpackError, match="unknown constraint generator"):
         get_generator("oracle")
 
@@ -154,5 +159,4 @@ def test_sturdy_items_are_preferred_below_softly():
     assert "sturdier" in soft[("can", "apple")].reason
     # soft preferences are not constraints: they never join the hard set
     assert all(c.kind != "prefer_below" for c in d.constraints.all())
-    assert not KnowledgeGenerator(preferences=False).generate(
-        scene(cereal, APPLE)).constraints.prefer_below
+    assert not KnowledgeGenerator(preferences=False).generate(scene(cereal, APPLE)).constraints.prefer_below

@@ -17,10 +17,30 @@ def test_at_least_200_classes_with_complete_properties():
 
 def test_covers_the_required_groups():
     fam = Counter(c.family for c in default_kb().classes.values())
-    for f in ("berries", "soft_fruit", "hard_fruit", "leafy", "bakery", "eggs", "dairy_cup",
-              "dairy_block", "raw_meat", "frozen", "canned", "glass_jar", "glass_bottle",
-              "plastic_bottle", "carton", "dry_box", "dry_bag", "snack_bag", "cleaning",
-              "toiletry", "household", "fragile_ware"):
+    for f in (
+        "berries",
+        "soft_fruit",
+        "hard_fruit",
+        "leafy",
+        "bakery",
+        "eggs",
+        "dairy_cup",
+        "dairy_block",
+        "raw_meat",
+        "frozen",
+        "canned",
+        "glass_jar",
+        "glass_bottle",
+        "plastic_bottle",
+        "carton",
+        "dry_box",
+        "dry_bag",
+        "snack_bag",
+        "cleaning",
+        "toiletry",
+        "household",
+        "fragile_ware",
+    ):
         assert fam[f] >= 1, f
 
 
@@ -37,5 +57,11 @@ def test_semantics_of_key_classes():
 
 def test_parse_errors_name_the_class():
     with pytest.raises(IpackError, match="class 'x' names unknown family 'nope'"):
-        parse_kb({"families": {}, "classes": [{"id": "x", "family": "nope", "aliases": ["x"],
-                                                "dims": [1, 1, 1], "mass": [1, 1]}]})
+        parse_kb(
+            {
+                "families": {},
+                "classes": [
+                    {"id": "x", "family": "nope", "aliases": ["x"], "dims": [1, 1, 1], "mass": [1, 1]}
+                ],
+            }
+        )

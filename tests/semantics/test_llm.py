@@ -13,14 +13,18 @@ from ipack.errors import ProviderError
 from ipack.semantics import apply_generator, get_generator
 from ipack.semantics.llm import LLMGenerator, parse_spec, select_items
 
-ITEMS = [Item(id="eggs", name="eggs", dims=(0.3, 0.1, 0.07), mass=0.4),
-         Item(id="milk", name="milk 1l", dims=(0.07, 0.07, 0.2), mass=1.05),
-         Item(id="bread", name="bread", dims=(0.25, 0.12, 0.1), mass=0.5),
-         Item(id="peas", name="frozen peas", dims=(0.15, 0.1, 0.05), mass=0.45)]
+ITEMS = [
+    Item(id="eggs", name="eggs", dims=(0.3, 0.1, 0.07), mass=0.4),
+    Item(id="milk", name="milk 1l", dims=(0.07, 0.07, 0.2), mass=1.05),
+    Item(id="bread", name="bread", dims=(0.25, 0.12, 0.1), mass=0.5),
+    Item(id="peas", name="frozen peas", dims=(0.15, 0.1, 0.05), mass=0.45),
+]
 SCENE = Scene(items=ITEMS, containers=[Container(id="box", dims=(0.5, 0.4, 0.3))])
-GOOD = {"no_stack_on": [{"bottom": "eggs", "top": "milk", "reason": "heavy on fragile"}],
-        "no_contact": [{"a": "peas", "b": "bread", "reason": "condensation"}],
-        "unstable_stacking": []}
+GOOD = {
+    "no_stack_on": [{"bottom": "eggs", "top": "milk", "reason": "heavy on fragile"}],
+    "no_contact": [{"a": "peas", "b": "bread", "reason": "condensation"}],
+    "unstable_stacking": [],
+}
 
 
 def oai(server, **opts: object) -> str:
@@ -35,8 +39,10 @@ def anth(server, monkeypatch, **opts: object) -> str:
 
 
 def _pairs(d):
-    return ({(c.bottom, c.top) for c in d.constraints.no_stack_on},
-            {frozenset((c.a, c.b)) for c in d.constraints.no_contact})
+    return (
+        {(c.bottom, c.top) for c in d.constraints.no_stack_on},
+        {frozenset((c.a, c.b)) for c in d.constraints.no_contact},
+    )
 
 
 @pytest.mark.parametrize("proto", ["openai", "anthropic"])
@@ -62,15 +68,19 @@ def test_correct_constraints_parsed(llm_server, monkeypatch, proto):
     assert d.stats["input_tokens"] > 0 and d.stats["requests"] == 1
 
 
-@pytest.mark.parametrize("bad, needle", [
-    ({"text": "Sure! Here are the constraints: {no_stack_on: ..."}, "not valid JSON"),
-    ({"json": {**GOOD, "no_stack_on": [{"bottom": "eggs", "top": "caviar", "reason": "x"}]}},
-     "unknown item id 'caviar'"),
-    ({"json": {**GOOD, "no_contact": [{"a": "milk", "b": "milk", "reason": "x"}]}},
-     "with itself"),
-    ({"json": {"no_stack_on": []}}, "Field required"),
-    ({"text": json.dumps(GOOD)[:40], "finish": "length"}, "finish_reason=length"),
-])
+@pytest.mark.parametrize(
+    "bad, needle",
+    [
+        ({"text": "Sure! Here are the constraints: {no_stack_on: ..."}, "not valid JSON"),
+        (
+            {"json": {**GOOD, "no_stack_on": [{"bottom": "eggs", "top": "caviar", "reason": "x"}]}},
+            "unknown item id 'caviar'",
+        ),
+        ({"json": {**GOOD, "no_contact": [{"a": "milk", "b": "milk", "reason": "x"}]}}, "with itself"),
+        ({"json": {"no_stack_on": []}}, "Field required"),
+        ({"text": json.dumps(GOOD)[:40], "finish": "length"}, "finish_reason=length"),
+    ],
+)
 @pytest.mark.parametrize("proto", ["openai", "anthropic"])
 def test_invalid_answer_is_reasked_with_the_error(llm_server, monkeypatch, proto, bad, needle):
     spec = oai(llm_server) if proto == "openai" else anth(llm_server, monkeypatch)
@@ -140,8 +150,9 @@ def test_total_deadline_bounds_everything(llm_server):
     assert time.monotonic() - t0 < 3.0
 
 
-@pytest.mark.parametrize("status, needle", [(401, "check OPENAI_API_KEY"),
-                                            (404, "is 'toy' served"), (400, "HTTP 400")])
+@pytest.mark.parametrize(
+    "status, needle", [(401, "check OPENAI_API_KEY"), (404, "is 'toy' served"), (400, "HTTP 400")]
+)
 def test_client_errors_fail_at_once(llm_server, status, needle):
     llm_server.push({"status": status})
     with pytest.raises(ProviderError, match=needle):
@@ -158,8 +169,7 @@ def test_missing_key_names_the_variable_and_the_offline_generator():
 
 def test_connection_refused_is_a_clear_error():
     with pytest.raises(ProviderError, match="cannot connect"):
-        apply_generator(SCENE, "llm:openai-compatible/x?base_url=http://127.0.0.1:9/v1"
-                               "&retries=1&timeout=1")
+        apply_generator(SCENE, "llm:openai-compatible/x?base_url=http://127.0.0.1:9/v1&retries=1&timeout=1")
 
 
 def test_cache_prevents_a_second_request_and_keeps_no_secret(llm_server, monkeypatch, tmp_path):
@@ -213,8 +223,13 @@ def test_unstable_stacking_only_in_hardware_mode(llm_server):
 
 
 def test_vote_majority_and_union_record_agreement(llm_server):
-    a = {**GOOD, "no_stack_on": [{"bottom": "eggs", "top": "milk", "reason": "r"},
-                                 {"bottom": "bread", "top": "milk", "reason": "r"}]}
+    a = {
+        **GOOD,
+        "no_stack_on": [
+            {"bottom": "eggs", "top": "milk", "reason": "r"},
+            {"bottom": "bread", "top": "milk", "reason": "r"},
+        ],
+    }
     b = {**GOOD, "no_stack_on": [{"bottom": "eggs", "top": "milk", "reason": "r"}]}
     u1, u2 = oai(llm_server), f"llm:openai-compatible/other?base_url={llm_server.url}/v1"
     llm_server.push({"json": a}, {"json": b})
@@ -225,8 +240,7 @@ def test_vote_majority_and_union_record_agreement(llm_server):
     assert stacks[("eggs", "milk")].source.startswith("vote 2/3: llm:openai-compatible/toy+")
     gen_u = get_generator(f"vote-union:{u1},{u2}")
     d_u = gen_u.generate(SCENE)  # answers now come from the cache
-    assert {(c.bottom, c.top) for c in d_u.constraints.no_stack_on} == {
-        ("eggs", "milk"), ("bread", "milk")}
+    assert {(c.bottom, c.top) for c in d_u.constraints.no_stack_on} == {("eggs", "milk"), ("bread", "milk")}
 
 
 def test_vote_member_failure_abstains(llm_server):
@@ -240,10 +254,13 @@ def test_spec_parsing_and_errors():
     assert (s.provider, s.model, s.timeout, s.reasks) == ("gemini", "gemini-3-flash", 5, 1)
     assert "generativelanguage" in (s.base_url or "")
     assert parse_spec("ollama/qwen3").base_url == "http://localhost:11434/v1"
-    for bad, msg in [("llm:gpt5", "provider/model"), ("llm:foo/bar", "unknown provider"),
-                     ("llm:openai/x?colour=red", "unknown option 'colour'"),
-                     ("llm:openai/x?timeout=abc", "must be a number"),
-                     ("llm:openai-compatible/x", "needs \\?base_url")]:
+    for bad, msg in [
+        ("llm:gpt5", "provider/model"),
+        ("llm:foo/bar", "unknown provider"),
+        ("llm:openai/x?colour=red", "unknown option 'colour'"),
+        ("llm:openai/x?timeout=abc", "must be a number"),
+        ("llm:openai-compatible/x", "needs \\?base_url"),
+    ]:
         with pytest.raises(ProviderError, match=msg):
             parse_spec(bad)
 
@@ -275,19 +292,21 @@ def test_vlm_selection_path(llm_server, monkeypatch, proto):
     from PIL import Image
 
     png = _annotated_png(4)
-    spec = (oai(llm_server) if proto == "openai" else anth(llm_server, monkeypatch))
-    ans = {"items": [{"number": 1, "name": "milk", "dims": [0.07, 0.07, 0.2], "mass": 1.0,
-                      "confidence": 0.9},
-                     {"number": 3, "name": "eggs", "dims": [0.3, 0.1, 0.07], "mass": 0.4,
-                      "confidence": 0.8}]}
-    bad = {"items": [{"number": 7, "name": "robot", "dims": [0.1, 0.1, 0.1], "mass": 1.0,
-                      "confidence": 0.5}]}
+    spec = oai(llm_server) if proto == "openai" else anth(llm_server, monkeypatch)
+    ans = {
+        "items": [
+            {"number": 1, "name": "milk", "dims": [0.07, 0.07, 0.2], "mass": 1.0, "confidence": 0.9},
+            {"number": 3, "name": "eggs", "dims": [0.3, 0.1, 0.07], "mass": 0.4, "confidence": 0.8},
+        ]
+    }
+    bad = {"items": [{"number": 7, "name": "robot", "dims": [0.1, 0.1, 0.1], "mass": 1.0, "confidence": 0.5}]}
     llm_server.push({"json": bad}, {"json": ans})
     items, stats = select_items(png, [1, 2, 3, 4], spec)
     assert [(i.number, i.name) for i in items] == [(1, "milk"), (3, "eggs")]
     assert stats["reasks"] == 1
     first = llm_server.requests[0]["body"]
     import base64
+
     if proto == "openai":
         url = first["messages"][1]["content"][1]["image_url"]["url"]
         raw = base64.b64decode(url.split(",", 1)[1])
@@ -308,8 +327,18 @@ def test_bench_llms_end_to_end_table_ii(llm_server, tmp_path):
     from tests.conftest import run_cli
 
     model = f"openai-compatible/toy?base_url={llm_server.url}/v1"
-    r = run_cli("bench", "llms", "--models", f"knowledge,{model}", "--trials", "1",
-                "--time-limit", "5", "--out", str(tmp_path))
+    r = run_cli(
+        "bench",
+        "llms",
+        "--models",
+        f"knowledge,{model}",
+        "--trials",
+        "1",
+        "--time-limit",
+        "5",
+        "--out",
+        str(tmp_path),
+    )
     assert r.returncode == 0, r.stderr
     lines = [ln for ln in r.stdout.splitlines() if ln.startswith("|")]
     assert lines[0].startswith("| | Density | aC (↓) | N_o | Time [s] | API latency [s]")

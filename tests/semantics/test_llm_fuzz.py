@@ -15,12 +15,38 @@ from ipack.semantics.llm import AnswerInvalid, parse_constraints, parse_selectio
 from tests.semantics.test_llm import GOOD, SCENE
 
 IDS = [it.id for it in SCENE.items]
-RICH = {"no_stack_on": [{"bottom": a, "top": b, "reason": "r"} for a in IDS for b in IDS
-                        if a != b][:6],
-        "no_contact": [{"a": "peas", "b": "bread", "reason": "cold"}],
-        "unstable_stacking": [{"bottom": "milk", "top": "eggs", "reason": "round"}]}
-JUNK = ["", "null", "{", "}", "[", "]", ",", ":", '"', "\\", "caviar", "eggs", "milk", "1e999",
-        "NaN", "-1", "true", "{}", "[]", '"bottom"', '"top"', "\x00", "\ud800", "é", "```"]
+RICH = {
+    "no_stack_on": [{"bottom": a, "top": b, "reason": "r"} for a in IDS for b in IDS if a != b][:6],
+    "no_contact": [{"a": "peas", "b": "bread", "reason": "cold"}],
+    "unstable_stacking": [{"bottom": "milk", "top": "eggs", "reason": "round"}],
+}
+JUNK = [
+    "",
+    "null",
+    "{",
+    "}",
+    "[",
+    "]",
+    ",",
+    ":",
+    '"',
+    "\\",
+    "caviar",
+    "eggs",
+    "milk",
+    "1e999",
+    "NaN",
+    "-1",
+    "true",
+    "{}",
+    "[]",
+    '"bottom"',
+    '"top"',
+    "\x00",
+    "\ud800",
+    "é",
+    "```",
+]
 
 
 def _mutate(text: str, rng: random.Random) -> str:
@@ -29,7 +55,7 @@ def _mutate(text: str, rng: random.Random) -> str:
         op = rng.randrange(5)
         pos = rng.randrange(len(s) + 1)
         if op == 0 and s:  # delete a run
-            del s[pos:pos + rng.randint(1, 8)]
+            del s[pos : pos + rng.randint(1, 8)]
         elif op == 1:  # insert junk
             s[pos:pos] = list(rng.choice(JUNK))
         elif op == 2 and s:  # flip a character
@@ -38,7 +64,7 @@ def _mutate(text: str, rng: random.Random) -> str:
             s = s[:pos]
         else:  # duplicate a slice
             a = rng.randrange(len(s) + 1)
-            s[pos:pos] = s[a:a + rng.randint(1, 30)]
+            s[pos:pos] = s[a : a + rng.randint(1, 30)]
     return "".join(s)
 
 
@@ -99,13 +125,36 @@ def test_1500_corrupted_answers_through_the_parser():
 
 
 json_values = st.recursive(
-    st.none() | st.booleans() | st.floats(allow_nan=True) | st.integers()
-    | st.text(max_size=8) | st.sampled_from(IDS),
-    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(
-        st.sampled_from(["no_stack_on", "no_contact", "unstable_stacking", "bottom", "top",
-                         "a", "b", "reason", "items", "number"]) | st.text(max_size=5),
-        inner, max_size=5),
-    max_leaves=25)
+    st.none()
+    | st.booleans()
+    | st.floats(allow_nan=True)
+    | st.integers()
+    | st.text(max_size=8)
+    | st.sampled_from(IDS),
+    lambda inner: (
+        st.lists(inner, max_size=4)
+        | st.dictionaries(
+            st.sampled_from(
+                [
+                    "no_stack_on",
+                    "no_contact",
+                    "unstable_stacking",
+                    "bottom",
+                    "top",
+                    "a",
+                    "b",
+                    "reason",
+                    "items",
+                    "number",
+                ]
+            )
+            | st.text(max_size=5),
+            inner,
+            max_size=5,
+        )
+    ),
+    max_leaves=25,
+)
 
 
 @settings(max_examples=300, deadline=None)

@@ -24,14 +24,17 @@ def test_matching_accuracy(capsys):
     assert acc >= 0.95
 
 
-@pytest.mark.parametrize("raw,norm", [
-    ("Bio Vollmilch 1L", "vollmilch"),
-    ("frozen spinach 450 g", "frozen spinach"),
-    ("Äpfel", "aepfel"),
-    ("Lait demi-écrémé", "lait demi ecreme"),
-    ("Strawberries", "strawberry"),
-    ("Tomatoes 6 x 100g", "tomato"),
-])
+@pytest.mark.parametrize(
+    "raw,norm",
+    [
+        ("Bio Vollmilch 1L", "vollmilch"),
+        ("frozen spinach 450 g", "frozen spinach"),
+        ("Äpfel", "aepfel"),
+        ("Lait demi-écrémé", "lait demi ecreme"),
+        ("Strawberries", "strawberry"),
+        ("Tomatoes 6 x 100g", "tomato"),
+    ],
+)
 def test_normalize(raw, norm):
     assert normalize(raw) == norm
 

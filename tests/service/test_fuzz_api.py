@@ -13,8 +13,7 @@ from ipack.service.testing import running_server
 
 
 def test_no_server_errors_on_any_operation():
-    cfg = ServiceConfig(max_time_limit=0.5, max_items=8, max_minbox_calls=4, workers=2,
-                        request_deadline=30.0)
+    cfg = ServiceConfig(max_time_limit=0.5, max_items=8, max_minbox_calls=4, workers=2, request_deadline=30.0)
     seen: dict[str, set[int]] = {}
     with running_server(cfg) as url:
         schema = schemathesis.openapi.from_url(f"{url}/openapi.json")
@@ -23,14 +22,12 @@ def test_no_server_errors_on_any_operation():
         for op in ops:
             label = f"{op.method.upper()} {op.path}"
 
-            @given(op.as_strategy())
-            @settings(max_examples=40, deadline=None, database=None,
-                      suppress_health_check=list(HealthCheck))
-            def check(case) -> None:  # runs inside this iteration only
+            @given(case=op.as_strategy())
+            @settings(max_examples=40, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+            def check(case, label: str = label) -> None:  # runs inside this iteration only
                 response = case.call(base_url=url, timeout=60)
-                seen.setdefault(label, set()).add(response.status_code)  # noqa: B023
-                assert response.status_code < 500, (label, response.status_code,  # noqa: B023
-                                                    response.text[:500])
+                seen.setdefault(label, set()).add(response.status_code)
+                assert response.status_code < 500, (label, response.status_code, response.text[:500])
 
             check()
     print({k: sorted(v) for k, v in seen.items()})

@@ -55,8 +55,7 @@ def test_422_names_the_field(base, demo):
     assert r.status_code == 422 and "caviar" in r.text
     r = httpx.post(f"{base}/v1/plan?constraints=oracle", json=demo_body(demo))
     assert r.status_code == 422 and "unknown constraint generator 'oracle'" in r.text
-    r = httpx.post(f"{base}/v1/plan", content=b"{not json", headers={
-        "content-type": "application/json"})
+    r = httpx.post(f"{base}/v1/plan", content=b"{not json", headers={"content-type": "application/json"})
     assert r.status_code == 422
 
 
@@ -74,8 +73,7 @@ def test_limits(base, demo):
         for _ in range(30):
             yield b" " * 50_000
 
-    r = httpx.post(f"{base}/v1/plan", content=chunks(),
-                   headers={"content-type": "application/json"})
+    r = httpx.post(f"{base}/v1/plan", content=chunks(), headers={"content-type": "application/json"})
     assert r.status_code == 413
 
 
@@ -87,8 +85,9 @@ def test_time_limit_is_clamped(base, demo):
 
 
 def test_minbox_constraints_score(base, demo):
-    r = httpx.post(f"{base}/v1/minbox", json={"scene": demo_body(demo), "shape": "free",
-                                              "tol": 0.01}, timeout=120)
+    r = httpx.post(
+        f"{base}/v1/minbox", json={"scene": demo_body(demo), "shape": "free", "tol": 0.01}, timeout=120
+    )
     assert r.status_code == 200, r.text
     mb = r.json()
     assert mb["dims"] and mb["plan"]["validated"] and 0 < mb["density"] <= 1
@@ -123,8 +122,12 @@ def test_busy_deadline_provider_errors_and_responsive_loop(demo, llm_server):
         out: dict = {}
 
         def first() -> None:
-            out["r"] = httpx.post(f"{url}/v1/constraints", params={"generator": slow.replace(
-                "%26", "&")}, json=demo_body(demo), timeout=30)
+            out["r"] = httpx.post(
+                f"{url}/v1/constraints",
+                params={"generator": slow.replace("%26", "&")},
+                json=demo_body(demo),
+                timeout=30,
+            )
 
         t = threading.Thread(target=first)
         t.start()
@@ -139,16 +142,20 @@ def test_busy_deadline_provider_errors_and_responsive_loop(demo, llm_server):
         assert out["r"].status_code == 504 and "deadline" in out["r"].text
     with running_server(ServiceConfig(max_time_limit=2.0)) as url:
         llm_server.push({"status": 400})
-        r = httpx.post(f"{url}/v1/plan", params={
-            "constraints": f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0"},
-            json=demo_body(demo), timeout=30)
+        r = httpx.post(
+            f"{url}/v1/plan",
+            params={"constraints": f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0"},
+            json=demo_body(demo),
+            timeout=30,
+        )
         assert r.status_code == 502 and "HTTP 400" in r.text
 
 
 def test_openapi_is_generated_from_the_models(base):
     spec = httpx.get(f"{base}/openapi.json").json()
-    assert {"/v1/plan", "/v1/minbox", "/v1/constraints", "/v1/score", "/v1/health",
-            "/v1/version"} <= set(spec["paths"])
+    assert {"/v1/plan", "/v1/minbox", "/v1/constraints", "/v1/score", "/v1/health", "/v1/version"} <= set(
+        spec["paths"]
+    )
     assert "Scene" in spec["components"]["schemas"] and "Plan" in spec["components"]["schemas"]
 
 
@@ -160,8 +167,10 @@ def test_load_100_concurrent_plan_requests(capsys):
     with running_server(ServiceConfig(workers=2)) as url:
         rep = load_test(url, scenes)
     with capsys.disabled():
-        print(f"\nload test: {rep['requests']} concurrent plan requests, {rep['ok']} ok, "
-              f"throughput {rep['throughput_rps']:.1f} req/s, p50 {rep['p50_s']:.2f} s, "
-              f"p95 {rep['p95_s']:.2f} s")
+        print(
+            f"\nload test: {rep['requests']} concurrent plan requests, {rep['ok']} ok, "
+            f"throughput {rep['throughput_rps']:.1f} req/s, p50 {rep['p50_s']:.2f} s, "
+            f"p95 {rep['p95_s']:.2f} s"
+        )
     assert rep["ok"] == 100 and rep["errors"] == 0 and rep["validated"] == 100
     assert rep["answered_each_once"]

@@ -42,8 +42,11 @@ def test_infeasible_without_constraints(solver):
 @pytest.mark.parametrize("solver", EXACT)
 def test_cycle_of_no_stack_is_infeasible_and_explained(solver):
     items = [Item(id=k, dims=(0.15, 0.15, 0.05), upright=True) for k in "abcd"]
-    cyc = (NoStackOn(bottom="a", top="b", reason="r1"), NoStackOn(bottom="b", top="c"),
-           NoStackOn(bottom="c", top="a"))
+    cyc = (
+        NoStackOn(bottom="a", top="b", reason="r1"),
+        NoStackOn(bottom="b", top="c"),
+        NoStackOn(bottom="c", top="a"),
+    )
     extra = (NoStackOn(bottom="d", top="a"),)  # not needed for the conflict
     box = Container(id="box", dims=(0.2, 0.2, 0.2))
     sc = Scene(items=items, containers=[box], constraints=Constraints(no_stack_on=cyc + extra))
@@ -58,11 +61,16 @@ def test_cycle_of_no_stack_is_infeasible_and_explained(solver):
 
 @pytest.mark.parametrize("solver", ALL)
 def test_no_stack_on_respected(solver):
-    items = [Item(id="eggs", dims=(0.15, 0.15, 0.05), upright=True),
-             Item(id="can", dims=(0.15, 0.15, 0.05), upright=True)]
+    items = [
+        Item(id="eggs", dims=(0.15, 0.15, 0.05), upright=True),
+        Item(id="can", dims=(0.15, 0.15, 0.05), upright=True),
+    ]
     box = Container(id="box", dims=(0.16, 0.16, 0.2))
-    sc = Scene(items=items, containers=[box],
-               constraints=Constraints(no_stack_on=(NoStackOn(bottom="eggs", top="can"),)))
+    sc = Scene(
+        items=items,
+        containers=[box],
+        constraints=Constraints(no_stack_on=(NoStackOn(bottom="eggs", top="can"),)),
+    )
     p = solve(sc, solver=solver)
     assert p.status.has_solution
     assert p.placement("can").position[2] == 0 and p.placement("eggs").position[2] > 0
@@ -93,12 +101,14 @@ def test_padding(solver):
 
 @pytest.mark.parametrize("solver", ALL)
 def test_smallest_feasible_container_chosen(solver):
-    sc = cubes(4, 0.1, (0.2, 0.2, 0.1)).with_containers([
-        Container(id="huge", dims=(1, 1, 1)),
-        Container(id="tiny", dims=(0.15, 0.15, 0.15)),
-        Container(id="fit", dims=(0.2, 0.2, 0.1)),
-        Container(id="roomy", dims=(0.3, 0.3, 0.3)),
-    ])
+    sc = cubes(4, 0.1, (0.2, 0.2, 0.1)).with_containers(
+        [
+            Container(id="huge", dims=(1, 1, 1)),
+            Container(id="tiny", dims=(0.15, 0.15, 0.15)),
+            Container(id="fit", dims=(0.2, 0.2, 0.1)),
+            Container(id="roomy", dims=(0.3, 0.3, 0.3)),
+        ]
+    )
     p = solve(sc, solver=solver)
     assert p.container_id == "fit"
     _ok(sc, p)
@@ -108,31 +118,39 @@ def test_smallest_feasible_container_chosen(solver):
 
 @pytest.mark.parametrize("solver", EXACT)
 def test_explicit_cost_beats_volume(solver):
-    sc = cubes(2, 0.1, (1, 1, 1)).with_containers([
-        Container(id="small", dims=(0.2, 0.1, 0.1), cost=5.0),
-        Container(id="big-cheap", dims=(0.4, 0.4, 0.4), cost=1.0),
-    ])
+    sc = cubes(2, 0.1, (1, 1, 1)).with_containers(
+        [
+            Container(id="small", dims=(0.2, 0.1, 0.1), cost=5.0),
+            Container(id="big-cheap", dims=(0.4, 0.4, 0.4), cost=1.0),
+        ]
+    )
     assert solve(sc, solver=solver).container_id == "big-cheap"
 
 
 def test_mass_limit_filters_containers():
-    sc = cubes(2, 0.1, (1, 1, 1)).with_containers([
-        Container(id="weak", dims=(0.3, 0.3, 0.3), max_mass=0.15),
-        Container(id="strong", dims=(0.4, 0.4, 0.4), max_mass=5),
-    ])
+    sc = cubes(2, 0.1, (1, 1, 1)).with_containers(
+        [
+            Container(id="weak", dims=(0.3, 0.3, 0.3), max_mass=0.15),
+            Container(id="strong", dims=(0.4, 0.4, 0.4), max_mass=5),
+        ]
+    )
     assert solve(sc).container_id == "strong"
 
 
 def test_item_that_fits_nowhere_is_named():
-    sc = Scene(items=[Item(id="pole", dims=(2.0, 0.05, 0.05))],
-               containers=[Container(id="box", dims=(0.5, 0.5, 0.5))])
+    sc = Scene(
+        items=[Item(id="pole", dims=(2.0, 0.05, 0.05))],
+        containers=[Container(id="box", dims=(0.5, 0.5, 0.5))],
+    )
     with pytest.raises(ItemFitError, match="item 'pole' with dims"):
         solve(sc)
 
 
 def test_max_mass_needs_masses():
-    sc = Scene(items=[Item(id="a", dims=(0.1, 0.1, 0.1))],
-               containers=[Container(id="box", dims=(0.5, 0.5, 0.5), max_mass=1)])
+    sc = Scene(
+        items=[Item(id="a", dims=(0.1, 0.1, 0.1))],
+        containers=[Container(id="box", dims=(0.5, 0.5, 0.5), max_mass=1)],
+    )
     with pytest.raises(SceneError, match="no mass"):
         solve(sc)
 
@@ -147,8 +165,10 @@ def test_time_limit_returns_validated_incumbent(solver):
     import random
 
     rng = random.Random(3)
-    items = [Item(id=f"i{k}", dims=tuple(rng.choice([0.05, 0.07, 0.09, 0.11]) for _ in range(3)))
-             for k in range(14)]
+    items = [
+        Item(id=f"i{k}", dims=tuple(rng.choice([0.05, 0.07, 0.09, 0.11]) for _ in range(3)))
+        for k in range(14)
+    ]
     sc = Scene(items=items, containers=[Container(id="box", dims=(0.3, 0.25, 0.2))])
     p = solve(sc, solver=solver, time_limit=1.0)
     assert p.timings.total_s < 15
@@ -167,8 +187,10 @@ def test_demo_scene(solver, demo):
 
 @pytest.mark.parametrize("solver", ALL)
 def test_support_margin(solver):
-    items = [Item(id="base", dims=(0.1, 0.1, 0.05), upright=True),
-             Item(id="top", dims=(0.18, 0.1, 0.05), upright=True)]
+    items = [
+        Item(id="base", dims=(0.1, 0.1, 0.05), upright=True),
+        Item(id="top", dims=(0.18, 0.1, 0.05), upright=True),
+    ]
     box = Container(id="box", dims=(0.19, 0.1, 0.1))
     sc = Scene(items=items, containers=[box])
     p = solve(sc, solver=solver)
@@ -184,8 +206,7 @@ def test_greedy_keeps_gaps_for_no_contact_items():
     """An item that must not touch any other still finds a place (gap extreme points)."""
     items = [Item(id=f"c{i}", dims=(0.1, 0.1, 0.1)) for i in range(4)]
     cons = Constraints(no_contact=tuple(NoContact(a="c0", b=f"c{i}", gap=0.01) for i in (1, 2, 3)))
-    sc = Scene(items=items, containers=[Container(id="box", dims=(0.5, 0.5, 0.5))],
-               constraints=cons)
+    sc = Scene(items=items, containers=[Container(id="box", dims=(0.5, 0.5, 0.5))], constraints=cons)
     p = solve(sc, solver="greedy")
     assert p.status.has_solution
     _ok(sc, p)

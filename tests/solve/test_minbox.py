@@ -23,8 +23,7 @@ def test_lower_bound_is_sound_and_tight_for_cubes():
     sc = cubes(8, 0.1, (1, 1, 1))
     fam = _Family(sc, BoxShape.CUBE, None)
     assert lower_bound(sc, fam) == pytest.approx(0.2, rel=1e-6)
-    long = Scene(items=[Item(id="p", dims=(0.4, 0.01, 0.01))],
-                 containers=[Container(id="c", dims=(1, 1, 1))])
+    long = Scene(items=[Item(id="p", dims=(0.4, 0.01, 0.01))], containers=[Container(id="c", dims=(1, 1, 1))])
     assert lower_bound(long, _Family(long, BoxShape.CUBE, None)) == pytest.approx(0.4, rel=1e-6)
 
 
@@ -100,8 +99,11 @@ def test_min_volume_is_proven_optimal_and_reshapes_the_box():
 
     # two 10 cm cubes and a 20 x 10 x 10 cm bar: 4 litres, e.g. a 20 x 20 x 10 cm box; in a
     # 25 cm cube of caps no side is fixed, so only a volume objective finds it
-    items = [Item(id="a", dims=(0.1, 0.1, 0.1)), Item(id="b", dims=(0.1, 0.1, 0.1)),
-             Item(id="bar", dims=(0.2, 0.1, 0.1))]
+    items = [
+        Item(id="a", dims=(0.1, 0.1, 0.1)),
+        Item(id="b", dims=(0.1, 0.1, 0.1)),
+        Item(id="bar", dims=(0.2, 0.1, 0.1)),
+    ]
     sc = Scene(items=items, containers=[Container(id="c", dims=(0.25, 0.25, 0.25))])
     prob = build_problem(sc)
     status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], 20)
@@ -117,8 +119,9 @@ def test_grid_rounding_makes_a_box_infeasible_not_an_error():
     # search must read that as "does not fit" and go on
     from ipack.solve.minbox import _fits_alone, _plan_box
 
-    sc = Scene(items=[Item(id="a", dims=(0.0728, 0.0728, 0.0728))],
-               containers=[Container(id="c", dims=(1, 1, 1))])
+    sc = Scene(
+        items=[Item(id="a", dims=(0.0728, 0.0728, 0.0728))], containers=[Container(id="c", dims=(1, 1, 1))]
+    )
     box = (0.0729, 0.0729, 0.0729)  # 72.9 mm: 72 grid steps, the item needs 73
     assert _fits_alone(sc, box)
     p = _plan_box(sc, box, "cpsat", 5)
@@ -133,8 +136,9 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     from ipack.solve.minbox import VOLUME_CAP, reversed_preferences
 
     # deterministic solves: both searches reach the same box before the preference step
-    sc, _ = apply_generator(paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1,
-                                                                deterministic=True), "knowledge")
+    sc, _ = apply_generator(
+        paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1, deterministic=True), "knowledge"
+    )
     assert sc.constraints.prefer_below
     tight = minbox(sc, shape="free", protocol="ipack")
     kept = minbox(sc, shape="free", protocol="ipack", prefer_growth=0.1)

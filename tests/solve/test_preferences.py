@@ -12,8 +12,9 @@ def _stacked(prefer=(), hard=()):
     # the box holds one 10 x 10 cm footprint: the two items must stack
     items = [Item(id="a", dims=(0.1, 0.1, 0.05)), Item(id="b", dims=(0.1, 0.1, 0.05))]
     cons = Constraints(no_stack_on=tuple(hard), prefer_below=tuple(prefer))
-    return Scene(items=items, containers=[Container(id="c", dims=(0.1, 0.1, 0.1))],
-                 constraints=cons).with_settings(orientation="stable", time_limit=10)
+    return Scene(
+        items=items, containers=[Container(id="c", dims=(0.1, 0.1, 0.1))], constraints=cons
+    ).with_settings(orientation="stable", time_limit=10)
 
 
 @pytest.mark.parametrize("lower,upper", [("a", "b"), ("b", "a")])

@@ -23,16 +23,17 @@ def scenes(draw):
         items.append(Item(id=f"i{i}", dims=dims, upright=up, mass=0.2))
     big = max(max(it.dims) for it in items) + 0.01  # every item fits alone (with padding)
     side = st.integers(0, 1000).map(lambda v: round(big * (1 + 0.6 * v / 1000), 3))
-    boxes = [Container(id=f"b{k}", dims=(draw(side), draw(side), draw(side)))
-             for k in range(draw(st.integers(1, 2)))]
+    boxes = [
+        Container(id=f"b{k}", dims=(draw(side), draw(side), draw(side)))
+        for k in range(draw(st.integers(1, 2)))
+    ]
     ids = [it.id for it in items]
     pairs = st.tuples(st.sampled_from(ids), st.sampled_from(ids)).filter(lambda p: p[0] != p[1])
     stack = draw(st.lists(pairs, max_size=4, unique=True))
     contact = draw(st.lists(pairs, max_size=2, unique=True))
     cons = Constraints(
         no_stack_on=tuple(NoStackOn(bottom=a, top=b) for a, b in stack),
-        no_contact=tuple(NoContact(a=a, b=b, gap=draw(st.sampled_from([0.0, 0.01])))
-                         for a, b in contact),
+        no_contact=tuple(NoContact(a=a, b=b, gap=draw(st.sampled_from([0.0, 0.01]))) for a, b in contact),
     )
     sc = Scene(items=items, containers=boxes, constraints=cons)
     return sc.with_settings(
@@ -56,8 +57,7 @@ def test_backends_validate_and_agree(sc):
     for name, p in plans.items():
         assert p.validated, name
         assert independent_check(sc, p) == [], name
-    finished = {s: plans[s] for s in EXACT
-                if plans[s].status in (Status.OPTIMAL, Status.INFEASIBLE)}
+    finished = {s: plans[s] for s in EXACT if plans[s].status in (Status.OPTIMAL, Status.INFEASIBLE)}
     if len(finished) == 2:
         a, b = finished.values()
         assert a.status == b.status

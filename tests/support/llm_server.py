@@ -19,8 +19,24 @@ from collections import deque
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 
-FRAGILE = ("egg", "bread", "chip", "crisp", "berr", "banana", "tomato", "peach", "pear",
-           "plum", "mug", "glass", "cake", "croissant", "cracker", "grape")
+FRAGILE = (
+    "egg",
+    "bread",
+    "chip",
+    "crisp",
+    "berr",
+    "banana",
+    "tomato",
+    "peach",
+    "pear",
+    "plum",
+    "mug",
+    "glass",
+    "cake",
+    "croissant",
+    "cracker",
+    "grape",
+)
 FROZEN = ("frozen", "ice", "pizza")
 CHEMICAL = ("bleach", "detergent", "cleaner", "soap")
 
@@ -41,15 +57,24 @@ def rule_model(prompt: str) -> dict[str, Any]:
     """The stand-in's own answer: heavy (>= 0.4 kg) items must not rest on fragile ones."""
     items = _items_in(prompt)
     if "labelled regions are" in prompt:
-        nums = [int(n) for n in re.findall(r"\d+", prompt.split("labelled regions are", 1)[1]
-                                           .split(".", 1)[0])]
-        return {"items": [{"number": n, "name": f"item {n}", "dims": [0.1, 0.08, 0.05],
-                           "mass": 0.3, "confidence": 0.5} for n in nums]}
+        nums = [
+            int(n) for n in re.findall(r"\d+", prompt.split("labelled regions are", 1)[1].split(".", 1)[0])
+        ]
+        return {
+            "items": [
+                {"number": n, "name": f"item {n}", "dims": [0.1, 0.08, 0.05], "mass": 0.3, "confidence": 0.5}
+                for n in nums
+            ]
+        }
     name = {it["id"]: str(it.get("name", "")).lower() for it in items}
     fragile = [i for i in name if any(w in name[i] for w in FRAGILE)]
     heavy = [it["id"] for it in items if (it.get("mass") or 0) >= 0.4 and it["id"] not in fragile]
-    stacks = [{"bottom": f, "top": h, "reason": "heavy item on a fragile one"}
-              for f in fragile for h in heavy if f != h]
+    stacks = [
+        {"bottom": f, "top": h, "reason": "heavy item on a fragile one"}
+        for f in fragile
+        for h in heavy
+        if f != h
+    ]
     contacts = []
     for a in name:
         for b in name:
@@ -78,8 +103,13 @@ class StandIn:
                 n = int(self.headers.get("content-length", 0))
                 body = json.loads(self.rfile.read(n) or b"{}")
                 with srv.lock:
-                    srv.requests.append({"path": self.path, "body": body,
-                                         "headers": {k.lower(): v for k, v in self.headers.items()}})
+                    srv.requests.append(
+                        {
+                            "path": self.path,
+                            "body": body,
+                            "headers": {k.lower(): v for k, v in self.headers.items()},
+                        }
+                    )
                     beh = srv.script.popleft() if srv.script else {}
                 srv._respond(self, body, beh)
 
@@ -105,13 +135,13 @@ class StandIn:
         with self.lock:
             self.script.extend(behaviours)
 
-    def _respond(self, h: BaseHTTPRequestHandler, body: dict[str, Any],
-                 beh: dict[str, Any]) -> None:
+    def _respond(self, h: BaseHTTPRequestHandler, body: dict[str, Any], beh: dict[str, Any]) -> None:
         if "sleep" in beh:
             time.sleep(beh["sleep"])
         if "status" in beh:
-            payload = json.dumps({"error": {"message": beh.get("message", "stand-in error"),
-                                            "type": "error"}}).encode()
+            payload = json.dumps(
+                {"error": {"message": beh.get("message", "stand-in error"), "type": "error"}}
+            ).encode()
             h.send_response(beh["status"])
             for k, v in beh.get("headers", {}).items():
                 h.send_header(k, v)
@@ -122,8 +152,11 @@ class StandIn:
             return
         anthropic = h.path.endswith("/messages")
         prompt = _prompt_text(body, anthropic)
-        obj = beh.get("json") if "json" in beh else (
-            None if "text" in beh or "refusal" in beh else rule_model(prompt))
+        obj = (
+            beh.get("json")
+            if "json" in beh
+            else (None if "text" in beh or "refusal" in beh else rule_model(prompt))
+        )
         text = beh.get("text", json.dumps(obj) if obj is not None else "")
         finish = beh.get("finish", "stop")
         usage_in, usage_out = len(prompt) // 4, len(text) // 4
@@ -132,26 +165,39 @@ class StandIn:
                 content = [{"type": "text", "text": beh["refusal"]}]
                 stop = "refusal"
             elif obj is not None and body.get("tools") and finish == "stop":
-                content = [{"type": "tool_use", "id": "toolu_1",
-                            "name": body["tools"][0]["name"], "input": obj}]
+                content = [
+                    {"type": "tool_use", "id": "toolu_1", "name": body["tools"][0]["name"], "input": obj}
+                ]
                 stop = "tool_use"
             else:
                 content = [{"type": "text", "text": text}]
                 stop = "max_tokens" if finish == "length" else "end_turn"
-            out = {"id": "msg_1", "type": "message", "role": "assistant",
-                   "model": body.get("model"), "content": content, "stop_reason": stop,
-                   "stop_sequence": None,
-                   "usage": {"input_tokens": usage_in, "output_tokens": usage_out}}
+            out = {
+                "id": "msg_1",
+                "type": "message",
+                "role": "assistant",
+                "model": body.get("model"),
+                "content": content,
+                "stop_reason": stop,
+                "stop_sequence": None,
+                "usage": {"input_tokens": usage_in, "output_tokens": usage_out},
+            }
         else:
             msg: dict[str, Any] = {"role": "assistant", "content": text, "refusal": None}
             if "refusal" in beh:
                 msg = {"role": "assistant", "content": None, "refusal": beh["refusal"]}
-            out = {"id": "chatcmpl-1", "object": "chat.completion", "created": 0,
-                   "model": body.get("model"),
-                   "choices": [{"index": 0, "message": msg, "finish_reason": finish,
-                                "logprobs": None}],
-                   "usage": {"prompt_tokens": usage_in, "completion_tokens": usage_out,
-                             "total_tokens": usage_in + usage_out}}
+            out = {
+                "id": "chatcmpl-1",
+                "object": "chat.completion",
+                "created": 0,
+                "model": body.get("model"),
+                "choices": [{"index": 0, "message": msg, "finish_reason": finish, "logprobs": None}],
+                "usage": {
+                    "prompt_tokens": usage_in,
+                    "completion_tokens": usage_out,
+                    "total_tokens": usage_in + usage_out,
+                },
+            }
         payload = json.dumps(out).encode()
         h.send_response(200)
         h.send_header("content-type", "application/json")
@@ -173,8 +219,7 @@ def _prompt_text(body: dict[str, Any], anthropic: bool) -> str:
 
 if __name__ == "__main__":
     s = StandIn(int(sys.argv[1]) if len(sys.argv) > 1 else 8765).start()
-    print(f"LLM stand-in at {s.url}  (OpenAI base_url {s.url}/v1, Anthropic base_url {s.url})",
-          flush=True)
+    print(f"LLM stand-in at {s.url}  (OpenAI base_url {s.url}/v1, Anthropic base_url {s.url})", flush=True)
     try:
         s.thread.join()
     except KeyboardInterrupt:

@@ -42,8 +42,15 @@ def pid() -> str:
 
 def test_ranking_in_the_browser_lands_in_the_db_and_the_export(tmp_path, items):
     db = tmp_path / "survey.sqlite"
-    app = create_survey_app(db, items, subset=5, consent="Anonymous; no personal data.",
-                            admin_token="adm", min_seconds=0.0, seed=1)
+    app = create_survey_app(
+        db,
+        items,
+        subset=5,
+        consent="Anonymous; no personal data.",
+        admin_token="adm",
+        min_seconds=0.0,
+        seed=1,
+    )
     with serve_app(app) as url, browser_page() as (page, problems):
         page.goto(url + "/")
         page.click("#agree")
@@ -73,15 +80,16 @@ def test_ranking_in_the_browser_lands_in_the_db_and_the_export(tmp_path, items):
     (tmp_path / "prefs.csv").write_text(csv_text)
     table = load_preferences(tmp_path / "prefs.csv")
     for i, a in enumerate(order):
-        for b in order[i + 1:]:
+        for b in order[i + 1 :]:
             assert table.below(a, b) == 1.0 and table.below(b, a) == 0.0
     assert len(table.p) == 20  # 5 items -> 10 pairs, both orders
 
 
 @pytest.fixture
 def server(tmp_path, items):
-    app = create_survey_app(tmp_path / "s.sqlite", items, subset=4, admin_token="adm",
-                            min_seconds=0.0, max_seconds=3600, seed=2)
+    app = create_survey_app(
+        tmp_path / "s.sqlite", items, subset=4, admin_token="adm", min_seconds=0.0, max_seconds=3600, seed=2
+    )
     with serve_app(app) as url:
         yield url, app
 
@@ -97,10 +105,16 @@ def test_submission_validation(server):
     p = pid()
     s = _session(url, p)
     ids = [it["id"] for it in s["items"]]
-    post = (lambda body: httpx.post(f"{url}/api/submit", json=body))
+    post = lambda body: httpx.post(f"{url}/api/submit", json=body)
     base = {"session_id": s["session_id"], "participant": p}
-    others = {"100_half_egg_carton", "101_bread", "002_master_chef_can", "021_bleach_cleanser",
-              "011_banana", "005_tomato_soup_can"} - set(ids)
+    others = {
+        "100_half_egg_carton",
+        "101_bread",
+        "002_master_chef_can",
+        "021_bleach_cleanser",
+        "011_banana",
+        "005_tomato_soup_can",
+    } - set(ids)
     r = post(base | {"order": [*ids[:3], sorted(others)[0]]})
     assert r.status_code == 422 and "were not shown" in r.json()["detail"]
     r = post(base | {"order": [ids[0], *ids[:3]]})
@@ -113,14 +127,12 @@ def test_submission_validation(server):
     assert r.status_code == 404
     r = post({"session_id": "x", "participant": p, "order": ids})
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "session_id"]
-    r = httpx.post(f"{url}/api/submit", content=b"[" * 70_000,
-                   headers={"content-type": "application/json"})
+    r = httpx.post(f"{url}/api/submit", content=b"[" * 70_000, headers={"content-type": "application/json"})
     assert r.status_code == 413
     first = post(base | {"order": ids})
     assert first.status_code == 200 and first.json()["stored"] is True
     again = post(base | {"order": ids})  # the same submission twice: idempotent
-    assert again.status_code == 200 and again.json() == {**first.json(), "stored": False,
-                                                          "duplicate": True}
+    assert again.status_code == 200 and again.json() == {**first.json(), "stored": False, "duplicate": True}
     other = post(base | {"order": list(reversed(ids))})
     assert other.status_code == 409
     assert httpx.get(f"{url}/admin/stats").status_code == 401
@@ -133,19 +145,20 @@ def test_time_window(tmp_path, items):
     with serve_app(app) as url:
         p = pid()
         s = _session(url, p)
-        r = httpx.post(f"{url}/api/submit", json={"session_id": s["session_id"],
-                                                  "participant": p,
-                                                  "order": [i["id"] for i in s["items"]]})
+        r = httpx.post(
+            f"{url}/api/submit",
+            json={"session_id": s["session_id"], "participant": p, "order": [i["id"] for i in s["items"]]},
+        )
         assert r.status_code == 422 and "at least 30 s" in r.json()["detail"]
-    app = create_survey_app(tmp_path / "w2.sqlite", items, subset=3, min_seconds=0.0,
-                            max_seconds=0.2)
+    app = create_survey_app(tmp_path / "w2.sqlite", items, subset=3, min_seconds=0.0, max_seconds=0.2)
     with serve_app(app) as url:
         p = pid()
         s = _session(url, p)
         time.sleep(0.4)
-        r = httpx.post(f"{url}/api/submit", json={"session_id": s["session_id"],
-                                                  "participant": p,
-                                                  "order": [i["id"] for i in s["items"]]})
+        r = httpx.post(
+            f"{url}/api/submit",
+            json={"session_id": s["session_id"], "participant": p, "order": [i["id"] for i in s["items"]]},
+        )
         assert r.status_code == 422 and "expired" in r.json()["detail"]
 
 
@@ -168,12 +181,19 @@ def test_200_concurrent_submissions_none_lost_or_duplicated(server, capsys):
     async def run() -> list[tuple[int, float]]:
         limits = httpx.Limits(max_connections=200)
         async with httpx.AsyncClient(timeout=120, limits=limits) as c:
+
             async def one(k: int) -> tuple[int, float]:
                 t0 = time.perf_counter()
-                r = await c.post(f"{url}/api/submit", json={
-                    "session_id": sessions[k]["session_id"], "participant": people[k],
-                    "order": orders[k]})
+                r = await c.post(
+                    f"{url}/api/submit",
+                    json={
+                        "session_id": sessions[k]["session_id"],
+                        "participant": people[k],
+                        "order": orders[k],
+                    },
+                )
                 return r.status_code, time.perf_counter() - t0
+
             # every submission once, plus 50 of them sent a second time concurrently
             return await asyncio.gather(*[one(k) for k in [*range(200), *range(50)]])
 
@@ -183,9 +203,11 @@ def test_200_concurrent_submissions_none_lost_or_duplicated(server, capsys):
     lat = sorted(t for _, t in res)
     p95 = lat[int(0.95 * len(lat)) - 1]
     with capsys.disabled():
-        print(f"\nsurvey load test: {len(res)} concurrent submissions (200 + 50 repeats) in "
-              f"{wall:.2f} s, p50 {statistics.median(lat) * 1000:.0f} ms, "
-              f"p95 {p95 * 1000:.0f} ms")
+        print(
+            f"\nsurvey load test: {len(res)} concurrent submissions (200 + 50 repeats) in "
+            f"{wall:.2f} s, p50 {statistics.median(lat) * 1000:.0f} ms, "
+            f"p95 {p95 * 1000:.0f} ms"
+        )
     assert all(code == 200 for code, _ in res)
     stored = app.state.store.rankings()
     assert len(stored) == 200

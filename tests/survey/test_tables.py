@@ -28,8 +28,7 @@ def test_counts_by_hand(tmp_path):
     assert pc.p("c", "a") == pytest.approx(2 / 3)
     path = pc.write(tmp_path / "t.csv")
     rows = list(csv.DictReader(path.read_text().splitlines()))
-    assert list(rows[0]) == ["class_a", "class_b", "p_a_below_b", "n", "p_geo_a_below_b",
-                             "n_geo"]
+    assert list(rows[0]) == ["class_a", "class_b", "p_a_below_b", "n", "p_geo_a_below_b", "n_geo"]
     assert len(rows) == 6  # 3 unordered pairs, both orders
     table = load_preferences(path)  # usable by ipack score --prefs
     assert table.below("a", "c") == pytest.approx(0.3333, abs=1e-4)
@@ -44,8 +43,9 @@ def test_merge_pools_counts(tmp_path):
         b.add_order(["y", "x"])
     merged = merge_tables([a.write(tmp_path / "a.csv"), b.write(tmp_path / "b.csv")])
     assert merged.p("x", "y") == 0.25 and merged.n[("x", "y")] == 4  # not (1 + 0) / 2
-    r = run_cli("prefs", "merge", str(tmp_path / "a.csv"), str(tmp_path / "b.csv"), "-o",
-                str(tmp_path / "m.csv"))
+    r = run_cli(
+        "prefs", "merge", str(tmp_path / "a.csv"), str(tmp_path / "b.csv"), "-o", str(tmp_path / "m.csv")
+    )
     assert r.returncode == 0, r.stderr
     assert read_counts(tmp_path / "m.csv").n == merged.n
 
@@ -68,9 +68,17 @@ def _write_scene(root: Path, participant: int, scene: int, object_ids: list[str]
 
 
 def test_boxed_importer_by_hand(tmp_path):
-    _write_scene(tmp_path, 1, 1, ["004 sugar box(Clone)-1", "101 bread(Clone)-2",
-                                  "004 sugar box(Clone)-1",  # re-pick: first placement counts
-                                  "005 tomato soup can-3"])
+    _write_scene(
+        tmp_path,
+        1,
+        1,
+        [
+            "004 sugar box(Clone)-1",
+            "101 bread(Clone)-2",
+            "004 sugar box(Clone)-1",  # re-pick: first placement counts
+            "005 tomato soup can-3",
+        ],
+    )
     _write_scene(tmp_path, 3, 2, ["101 bread(Clone)-9", "004 sugar box(Clone)-8"])
     _write_scene(tmp_path, 2, 1, ["101 bread(Clone)-1", "004 sugar box(Clone)-2"])  # held out
     counts, scenes = import_boxed(tmp_path, "dev")
@@ -92,8 +100,7 @@ def test_boxed_importer_reproduces_the_shared_dev_table(tmp_path):
     preferences_dev.csv: every n equal, every p equal to its 4 printed decimals."""
     meta = json.loads((Path(__file__).parent / "data" / "scenes_dev.json").read_text())
     for sc in meta["scenes"]:
-        ids = [f"{c.replace('_', ' ', 1).replace('_', ' ')}(Clone)-{k}"
-               for k, c in enumerate(sc["classes"])]
+        ids = [f"{c.replace('_', ' ', 1).replace('_', ' ')}(Clone)-{k}" for k, c in enumerate(sc["classes"])]
         if ids:
             ids.insert(min(2, len(ids)), ids[0])  # a re-pick of the first object
         _write_scene(tmp_path, sc["participant"], sc["scene"], ids)
@@ -103,8 +110,7 @@ def test_boxed_importer_reproduces_the_shared_dev_table(tmp_path):
     r = run_cli("prefs", "import-boxed", str(tmp_path), "-o", str(tmp_path / "cli.csv"))
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "cli.csv").read_text() == out.read_text()
-    ref = {(r["class_a"], r["class_b"]): r
-           for r in csv.DictReader(BUNDLED.read_text().splitlines())}
+    ref = {(r["class_a"], r["class_b"]): r for r in csv.DictReader(BUNDLED.read_text().splitlines())}
     got = {(r["class_a"], r["class_b"]): r for r in csv.DictReader(out.open())}
     assert set(got) == set(ref) and len(ref) == 552
     for key, row in ref.items():

@@ -15,17 +15,31 @@ def make_plan(scene: Scene, rows, box=BOX, **kw) -> Plan:
     ps = []
     for step, (iid, pos, k) in enumerate(sorted(rows, key=lambda r: r[1][2])):
         d = placed_dims(scene.item(iid).dims, k)
-        ps.append(Placement(item_id=iid, container_id=box.id, position=pos, dims=d,
-                            orientation=k, center=tuple(pos[a] + d[a] / 2 for a in range(3)),
-                            quat_wxyz=quat_wxyz(k), order=step))
-    return Plan(status=Status.FEASIBLE, solver="test", container_id=box.id,
-                container_dims=box.dims, placements=tuple(ps),
-                constraints=scene.constraints, **kw)
+        ps.append(
+            Placement(
+                item_id=iid,
+                container_id=box.id,
+                position=pos,
+                dims=d,
+                orientation=k,
+                center=tuple(pos[a] + d[a] / 2 for a in range(3)),
+                quat_wxyz=quat_wxyz(k),
+                order=step,
+            )
+        )
+    return Plan(
+        status=Status.FEASIBLE,
+        solver="test",
+        container_id=box.id,
+        container_dims=box.dims,
+        placements=tuple(ps),
+        constraints=scene.constraints,
+        **kw,
+    )
 
 
 def scene(constraints=Constraints(), **settings):
-    items = [Item(id="a", dims=(0.1, 0.1, 0.1), mass=0.5),
-             Item(id="b", dims=(0.1, 0.1, 0.05), mass=0.5)]
+    items = [Item(id="a", dims=(0.1, 0.1, 0.1), mass=0.5), Item(id="b", dims=(0.1, 0.1, 0.05), mass=0.5)]
     s = Scene(items=items, containers=[BOX], constraints=constraints)
     return s.with_settings(**settings) if settings else s
 
@@ -46,16 +60,13 @@ def test_overlap_detected():
 
 def test_containment_detected():
     sc = scene()
-    assert "containment" in kinds(sc, make_plan(sc, [("a", (0.25, 0, 0), 0),
-                                                     ("b", (0, 0, 0), 0)]))
+    assert "containment" in kinds(sc, make_plan(sc, [("a", (0.25, 0, 0), 0), ("b", (0, 0, 0), 0)]))
 
 
 def test_padding_enforced_against_walls_and_neighbours():
     sc = scene(padding=0.005)
-    assert "containment" in kinds(sc, make_plan(sc, [("a", (0, 0.01, 0), 0),
-                                                     ("b", (0.15, 0.01, 0), 0)]))
-    assert "overlap" in kinds(sc, make_plan(sc, [("a", (0.01, 0.01, 0), 0),
-                                                 ("b", (0.115, 0.01, 0), 0)]))
+    assert "containment" in kinds(sc, make_plan(sc, [("a", (0, 0.01, 0), 0), ("b", (0.15, 0.01, 0), 0)]))
+    assert "overlap" in kinds(sc, make_plan(sc, [("a", (0.01, 0.01, 0), 0), ("b", (0.115, 0.01, 0), 0)]))
     assert validate(sc, make_plan(sc, [("a", (0.01, 0.01, 0), 0), ("b", (0.12, 0.01, 0), 0)])).ok
 
 
@@ -64,8 +75,9 @@ def test_floating_item_detected():
     assert "support" in kinds(sc, make_plan(sc, [("a", (0, 0, 0), 0), ("b", (0.15, 0, 0.05), 0)]))
     # centre of b outside a's footprint: not supported
     assert "support" in kinds(sc, make_plan(sc, [("a", (0, 0, 0), 0), ("b", (0.06, 0, 0.1), 0)]))
-    assert validate(scene(support=False),
-                    make_plan(scene(), [("a", (0, 0, 0), 0), ("b", (0.15, 0, 0.05), 0)])).ok
+    assert validate(
+        scene(support=False), make_plan(scene(), [("a", (0, 0, 0), 0), ("b", (0.15, 0, 0.05), 0)])
+    ).ok
 
 
 def test_no_stack_on_detected():
@@ -108,8 +120,7 @@ def test_missing_duplicate_unknown_items():
 
 
 def test_mass_limit():
-    items = (Item(id="a", dims=(0.1, 0.1, 0.1), mass=1.5), Item(id="b", dims=(0.1, 0.1, 0.05),
-                                                              mass=1.0))
+    items = (Item(id="a", dims=(0.1, 0.1, 0.1), mass=1.5), Item(id="b", dims=(0.1, 0.1, 0.05), mass=1.0))
     sc = scene().model_copy(update={"items": items})
     assert "mass" in kinds(sc, make_plan(sc, [("a", (0, 0, 0), 0), ("b", (0.15, 0, 0), 0)]))
 

@@ -21,12 +21,13 @@ def test_viewer_renders_every_item_without_console_errors(demo, tmp_path):
     assert re.search(r"<script[^>]*\bsrc=", text) is None and len(text) > 1_000_000
     with browser_page() as (page, problems):
         fetched: list[str] = []  # the page must need no network: record and block any fetch
-        page.route("http*://**", lambda route: (fetched.append(route.request.url),
-                                                 route.abort()))
+        page.route("http*://**", lambda route: (fetched.append(route.request.url), route.abort()))
         page.goto(html.as_uri())
         page.wait_for_selector(f"#{VIEW_DIV} .main-svg")
-        names = page.evaluate(f"document.getElementById('{VIEW_DIV}').data"
-                              ".filter(t => t.type === 'mesh3d').map(t => t.meta.item_id)")
+        names = page.evaluate(
+            f"document.getElementById('{VIEW_DIV}').data"
+            ".filter(t => t.type === 'mesh3d').map(t => t.meta.item_id)"
+        )
         assert sorted(names) == sorted(it.id for it in scene.items)
         legend = page.evaluate(f"document.querySelector('#{VIEW_DIV} .legend').textContent")
         for it in scene.items:
@@ -35,8 +36,10 @@ def test_viewer_renders_every_item_without_console_errors(demo, tmp_path):
         # step back to 3 items with the slider's own restyle: only 3 meshes stay visible
         page.evaluate(f"""(() => {{ const d = document.getElementById('{VIEW_DIV}');
             return Plotly.restyle(d, d.layout.sliders[0].steps[3].args[0]); }})()""")
-        shown = page.evaluate(f"document.getElementById('{VIEW_DIV}').data"
-                              ".filter(t => t.type === 'mesh3d' && t.visible === true).length")
+        shown = page.evaluate(
+            f"document.getElementById('{VIEW_DIV}').data"
+            ".filter(t => t.type === 'mesh3d' && t.visible === true).length"
+        )
         assert shown == 3
         page.evaluate(f"""(() => {{ const d = document.getElementById('{VIEW_DIV}');
             return Plotly.restyle(d, d.layout.sliders[0].steps.at(-1).args[0]); }})()""")

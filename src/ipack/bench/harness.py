@@ -87,18 +87,29 @@ def density_bound(scene: Scene) -> float:
 def run_trial(spec: TrialSpec) -> Trial:
     """Run one trial; failures are recorded, never raised."""
     scene = Scene.model_validate_json(spec.scene_json).with_settings(
-        time_limit=spec.time_limit, threads=1, deterministic=spec.deterministic)
+        time_limit=spec.time_limit, threads=1, deterministic=spec.deterministic
+    )
     t0 = time.perf_counter()
-    trial = Trial(instance=scene.name, method=spec.method, n_items=len(scene.items), status="ok",
-                  density_bound=density_bound(scene))
+    trial = Trial(
+        instance=scene.name,
+        method=spec.method,
+        n_items=len(scene.items),
+        status="ok",
+        density_bound=density_bound(scene),
+    )
     try:
         method = get_method(spec.method)
         run = method.prepare(scene)
         trial.constraints = len(run.constraints)
-        res = minbox(run, solver=method.backend if method.packer is None else None,
-                     protocol=spec.protocol, shape=spec.shape,
-                     check=method.check if method.packer is not None else None,
-                     prefer_growth=spec.prefer_growth, budget=spec.budget)
+        res = minbox(
+            run,
+            solver=method.backend if method.packer is None else None,
+            protocol=spec.protocol,
+            shape=spec.shape,
+            check=method.check if method.packer is not None else None,
+            prefer_growth=spec.prefer_growth,
+            budget=spec.budget,
+        )
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)
@@ -108,8 +119,7 @@ def run_trial(spec: TrialSpec) -> Trial:
         else:
             trial.density, trial.dims = res.density, res.dims
             trial.validated = res.plan.validated
-            rep = consistency(run, res.plan, _prefs(spec.prefs), theta=spec.theta,
-                              strict=False)
+            rep = consistency(run, res.plan, _prefs(spec.prefs), theta=spec.theta, strict=False)
             trial.C, trial.N_o, trial.unscored = rep.c, rep.n_o, len(rep.unscored)
     except (IpackError, ImportError) as e:
         trial.status, trial.error = "error", f"{type(e).__name__}: {e}"
@@ -118,16 +128,40 @@ def run_trial(spec: TrialSpec) -> Trial:
     return trial
 
 
-def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = "paper",
-               time_limit: float = 30.0, executor: str = "process", workers: int | None = None,
-               prefs: str | None = None, theta: float = 0.4, progress: bool = True,
-               shape: str = "paper", prefer_growth: float = 0.0,
-               budget: float | None = None, deterministic: bool = False) -> list[Trial]:
+def run_trials(
+    scenes: Sequence[Scene],
+    methods: Sequence[str],
+    protocol: str = "paper",
+    time_limit: float = 30.0,
+    executor: str = "process",
+    workers: int | None = None,
+    prefs: str | None = None,
+    theta: float = 0.4,
+    progress: bool = True,
+    shape: str = "paper",
+    prefer_growth: float = 0.0,
+    budget: float | None = None,
+    deterministic: bool = False,
+) -> list[Trial]:
     """Every method on every scene; results in (scene, method) order whatever the executor.
     With ``deterministic`` every CP-SAT solve stops on a work budget instead of the clock, so
     the results do not depend on machine load or executor (SCIP and packers keep the clock)."""
-    specs = [TrialSpec(sc.model_dump_json(), m, protocol, time_limit, prefs, theta, shape,
-                       prefer_growth, budget, deterministic) for sc in scenes for m in methods]
+    specs = [
+        TrialSpec(
+            sc.model_dump_json(),
+            m,
+            protocol,
+            time_limit,
+            prefs,
+            theta,
+            shape,
+            prefer_growth,
+            budget,
+            deterministic,
+        )
+        for sc in scenes
+        for m in methods
+    ]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
     results: list[Trial] = []
@@ -150,8 +184,9 @@ def run_trials(scenes: Sequence[Scene], methods: Sequence[str], protocol: str = 
     return results
 
 
-def _ray_map(specs: list[TrialSpec], workers: int | None,
-             done: Callable[[], None] = lambda: None) -> list[Trial]:
+def _ray_map(
+    specs: list[TrialSpec], workers: int | None, done: Callable[[], None] = lambda: None
+) -> list[Trial]:
     """Run the trials as Ray tasks (one CPU each) on the cluster at ``RAY_ADDRESS``, or on a
     local Ray instance started here; results come back in the order of ``specs``."""
     try:
@@ -193,9 +228,12 @@ def summarize(trials: Sequence[Trial], methods: Sequence[str]) -> dict[str, dict
     for m in methods:
         rows = [t for t in trials if t.method == m]
         ok = [t for t in rows if t.status == "ok"]
-        s: dict[str, Any] = {"trials": len(rows), "ok": len(ok),
-                             "failed": len(rows) - len(ok),
-                             "validated": sum(bool(t.validated) for t in ok)}
+        s: dict[str, Any] = {
+            "trials": len(rows),
+            "ok": len(ok),
+            "failed": len(rows) - len(ok),
+            "validated": sum(bool(t.validated) for t in ok),
+        }
         for key in ("density", "C", "N_o", "time_per_box_s", "per_call_s", "calls"):
             s[f"mean_{key}"], s[f"median_{key}"] = _stats([getattr(t, key) for t in ok])
         s["aC"] = s["mean_C"]
@@ -212,30 +250,42 @@ def _fmt(v: Any, spec: str) -> str:
 def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
     """The layout of the paper's Table I (means over trials; medians in brackets)."""
     lines = [f"**{title}**", ""] if title else []
-    lines += ["| | Density | aC (↓) | N_o | Time [s] | valid plans | failed |",
-              "|---|---|---|---|---|---|---|"]
+    lines += [
+        "| | Density | aC (↓) | N_o | Time [s] | valid plans | failed |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for m, s in summary.items():
         lines.append(
             f"| {m} | {_fmt(s['mean_density'], '.3f')} ({_fmt(s['median_density'], '.3f')}) "
             f"| {_fmt(s['aC'], '.2f')} | {_fmt(s['mean_N_o'], '.1f')} "
             f"| {_fmt(s['mean_time_per_box_s'], '.3f')} ({_fmt(s['median_time_per_box_s'], '.3f')})"
-            f" | {s['validated']}/{s['ok']} | {s['failed']} |")
+            f" | {s['validated']}/{s['ok']} | {s['failed']} |"
+        )
     ref = summary.get("ipack")
     if ref and ref.get("mean_density") and ref.get("mean_time_per_box_s"):
         parts = []
         for m, s in summary.items():
             if m == "ipack" or not s.get("mean_density") or not s.get("mean_time_per_box_s"):
                 continue
-            parts.append(f"{m}: density x{ref['mean_density'] / s['mean_density']:.2f}, "
-                         f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.3g}")
+            parts.append(
+                f"{m}: density x{ref['mean_density'] / s['mean_density']:.2f}, "
+                f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.3g}"
+            )
         if parts:
-            lines += ["", "ipack against each method (ipack's mean density over the method's; the "
-                      "method's mean time over ipack's): " + "; ".join(parts) + "."]
-    bounds = {round(s["mean_density_bound"], 3) for s in summary.values()
-              if s.get("mean_density_bound") is not None}
+            lines += [
+                "",
+                "ipack against each method (ipack's mean density over the method's; the "
+                "method's mean time over ipack's): " + "; ".join(parts) + ".",
+            ]
+    bounds = {
+        round(s["mean_density_bound"], 3) for s in summary.values() if s.get("mean_density_bound") is not None
+    }
     if len(bounds) == 1:
-        lines += ["", f"Density bound {bounds.pop():.3f}: the items' volumes over their bounding "
-                  "boxes' volumes (mean over trials); no packing exceeds it."]
+        lines += [
+            "",
+            f"Density bound {bounds.pop():.3f}: the items' volumes over their bounding "
+            "boxes' volumes (mean over trials); no packing exceeds it.",
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -248,8 +298,9 @@ def write_csv(trials: Sequence[Trial], path: Path) -> None:
         w.writerows(rows)
 
 
-def write_outputs(trials: Sequence[Trial], methods: Sequence[str], out: Path, title: str,
-                  scaling: bool = False) -> tuple[str, list[Path]]:
+def write_outputs(
+    trials: Sequence[Trial], methods: Sequence[str], out: Path, title: str, scaling: bool = False
+) -> tuple[str, list[Path]]:
     """Markdown table, CSV of every trial and the figures, all under ``out``."""
     from ipack.bench import plots
 
@@ -270,8 +321,10 @@ def write_outputs(trials: Sequence[Trial], methods: Sequence[str], out: Path, ti
 
 def scaling_markdown(trials: Sequence[Trial], methods: Sequence[str]) -> str:
     """Per method and item count: density, aC, search time, time per solver call, validity."""
-    lines = ["| method | n | density | aC | time per box [s] | per call [s] | max per call [s] "
-             "| valid |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| method | n | density | aC | time per box [s] | per call [s] | max per call [s] | valid |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for m in methods:
         for n in sorted({t.n_items for t in trials if t.method == m}):
             ok = [t for t in trials if t.method == m and t.n_items == n and t.status == "ok"]
@@ -281,7 +334,9 @@ def scaling_markdown(trials: Sequence[Trial], methods: Sequence[str]) -> str:
             tb, _ = _stats([t.time_per_box_s for t in ok])
             pc, _ = _stats([t.per_call_s for t in ok])
             mx = max((t.max_call_s or 0 for t in ok), default=None)
-            lines.append(f"| {m} | {n} | {_fmt(dens, '.3f')} | {_fmt(ac, '.2f')} | "
-                         f"{_fmt(tb, '.2f')} | {_fmt(pc, '.3f')} | {_fmt(mx, '.2f')} | "
-                         f"{sum(bool(t.validated) for t in ok)}/{len(rows)} |")
+            lines.append(
+                f"| {m} | {n} | {_fmt(dens, '.3f')} | {_fmt(ac, '.2f')} | "
+                f"{_fmt(tb, '.2f')} | {_fmt(pc, '.3f')} | {_fmt(mx, '.2f')} | "
+                f"{sum(bool(t.validated) for t in ok)}/{len(rows)} |"
+            )
     return "\n".join(lines) + "\n"

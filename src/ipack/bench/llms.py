@@ -31,10 +31,18 @@ def generator_spec(model: str) -> str:
     return f"llm:{m}"
 
 
-def run_llm_bench(models: list[str], trials: int = 10, seed: int = 0, dataset: str = "hope",
-                  time_limit: float = 30.0, protocol: str = "paper", shape: str = "paper",
-                  prefs_path: str | None = None, theta: float = 0.4,
-                  progress: bool = True) -> dict[str, Any]:
+def run_llm_bench(
+    models: list[str],
+    trials: int = 10,
+    seed: int = 0,
+    dataset: str = "hope",
+    time_limit: float = 30.0,
+    protocol: str = "paper",
+    shape: str = "paper",
+    prefs_path: str | None = None,
+    theta: float = 0.4,
+    progress: bool = True,
+) -> dict[str, Any]:
     """Every model on the same seeded scenes; failures are recorded as rows, never raised."""
     specs = [generator_spec(m) for m in models]
     if "knowledge" not in specs:
@@ -59,28 +67,46 @@ def run_llm_bench(models: list[str], trials: int = 10, seed: int = 0, dataset: s
                     run, d = apply_generator(sc, spec)
                     row["generate_s"] = time.perf_counter() - t0
                     st = d.stats
-                    row |= {"api_latency_s": st.get("latency_s", 0.0),
-                            "input_tokens": st.get("input_tokens", 0),
-                            "output_tokens": st.get("output_tokens", 0),
-                            "cached": bool(st.get("cached", False)),
-                            "source": d.source, "constraints": len(run.constraints)}
+                    row |= {
+                        "api_latency_s": st.get("latency_s", 0.0),
+                        "input_tokens": st.get("input_tokens", 0),
+                        "output_tokens": st.get("output_tokens", 0),
+                        "cached": bool(st.get("cached", False)),
+                        "source": d.source,
+                        "constraints": len(run.constraints),
+                    }
                     res = minbox(run, solver="cpsat", protocol=protocol, shape=shape)
                     row["opt_s"] = res.total_s
                     if res.plan is None:
                         row["status"] = "no-box"
                     else:
                         rep = consistency(run, res.plan, prefs, theta=theta, strict=False)
-                        row |= {"density": res.density, "C": rep.c, "N_o": rep.n_o,
-                                "validated": res.plan.validated}
+                        row |= {
+                            "density": res.density,
+                            "C": rep.c,
+                            "N_o": rep.n_o,
+                            "validated": res.plan.validated,
+                        }
                 except IpackError as e:
                     row |= {"status": "error", "error": f"{type(e).__name__}: {e}"[:400]}
                 rows.append(row)
                 bar.advance(task)
     summary = {s: _summary([r for r in rows if r["model"] == s]) for s in specs}
-    return {"config": {"models": specs, "trials": trials, "seed": seed, "set": dataset,
-                       "time_limit": time_limit, "protocol": protocol, "shape": shape,
-                       "prefs": prefs.source, "theta": theta},
-            "trials": rows, "summary": summary}
+    return {
+        "config": {
+            "models": specs,
+            "trials": trials,
+            "seed": seed,
+            "set": dataset,
+            "time_limit": time_limit,
+            "protocol": protocol,
+            "shape": shape,
+            "prefs": prefs.source,
+            "theta": theta,
+        },
+        "trials": rows,
+        "summary": summary,
+    }
 
 
 def _mean(xs: list[Any]) -> float | None:
@@ -90,27 +116,36 @@ def _mean(xs: list[Any]) -> float | None:
 
 def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
     ok = [r for r in rows if r["status"] == "ok"]
-    return {"trials": len(rows), "ok": len(ok), "failed": len(rows) - len(ok),
-            "density": _mean([r.get("density") for r in ok]),
-            "aC": _mean([r.get("C") for r in ok]), "N_o": _mean([r.get("N_o") for r in ok]),
-            "opt_s": _mean([r.get("opt_s") for r in ok]),
-            "api_latency_s": _mean([r.get("api_latency_s") for r in ok]),
-            "input_tokens": sum(r.get("input_tokens", 0) for r in ok),
-            "output_tokens": sum(r.get("output_tokens", 0) for r in ok),
-            "cached": sum(bool(r.get("cached")) for r in ok),
-            "validated": sum(bool(r.get("validated")) for r in ok),
-            "errors": sorted({r["error"] for r in rows if r.get("error")})[:3]}
+    return {
+        "trials": len(rows),
+        "ok": len(ok),
+        "failed": len(rows) - len(ok),
+        "density": _mean([r.get("density") for r in ok]),
+        "aC": _mean([r.get("C") for r in ok]),
+        "N_o": _mean([r.get("N_o") for r in ok]),
+        "opt_s": _mean([r.get("opt_s") for r in ok]),
+        "api_latency_s": _mean([r.get("api_latency_s") for r in ok]),
+        "input_tokens": sum(r.get("input_tokens", 0) for r in ok),
+        "output_tokens": sum(r.get("output_tokens", 0) for r in ok),
+        "cached": sum(bool(r.get("cached")) for r in ok),
+        "validated": sum(bool(r.get("validated")) for r in ok),
+        "errors": sorted({r["error"] for r in rows if r.get("error")})[:3],
+    }
 
 
 def llm_table_markdown(report: dict[str, Any]) -> str:
     """The layout of the paper's Table II, plus latency, tokens and failures."""
-    f = (lambda v, fmt: "-" if v is None else format(v, fmt))
-    lines = ["| | Density | aC (↓) | N_o | Time [s] | API latency [s] | tokens in/out | "
-             "cached | failed |", "|---|---|---|---|---|---|---|---|---|"]
+    f = lambda v, fmt: "-" if v is None else format(v, fmt)
+    lines = [
+        "| | Density | aC (↓) | N_o | Time [s] | API latency [s] | tokens in/out | cached | failed |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for m, s in report["summary"].items():
         label = m.split("?", 1)[0] if m.startswith("llm:") else m  # options (URLs) omitted
-        lines.append(f"| {label} | {f(s['density'], '.3f')} | {f(s['aC'], '.2f')} | "
-                     f"{f(s['N_o'], '.1f')} | {f(s['opt_s'], '.3f')} | "
-                     f"{f(s['api_latency_s'], '.3f')} | {s['input_tokens']}/{s['output_tokens']}"
-                     f" | {s['cached']}/{s['ok']} | {s['failed']} |")
+        lines.append(
+            f"| {label} | {f(s['density'], '.3f')} | {f(s['aC'], '.2f')} | "
+            f"{f(s['N_o'], '.1f')} | {f(s['opt_s'], '.3f')} | "
+            f"{f(s['api_latency_s'], '.3f')} | {s['input_tokens']}/{s['output_tokens']}"
+            f" | {s['cached']}/{s['ok']} | {s['failed']} |"
+        )
     return "\n".join(lines) + "\n"

@@ -32,8 +32,10 @@ from ipack.verify import validate
 
 #: An external packer: items and inner box dims (m) -> [(item_id, min corner (m), placed dims
 #: (m))] for every item, or None when it cannot pack them all.
-Packer = Callable[[Sequence[Item], tuple[float, float, float]],
-                  list[tuple[str, tuple[float, float, float], tuple[float, float, float]]] | None]
+Packer = Callable[
+    [Sequence[Item], tuple[float, float, float]],
+    list[tuple[str, tuple[float, float, float], tuple[float, float, float]]] | None,
+]
 
 
 @dataclass(frozen=True)
@@ -82,8 +84,10 @@ def get_method(spec: str) -> Method:
     if ":" in spec:
         backend, cons = spec.split(":", 1)
         return Method(spec, backend, cons)
-    raise IpackError(f"unknown method '{spec}'; built-ins: {sorted([*BUILTIN, 'py3dbp'])}, "
-                     "registered packers, or '<backend>:<constraints>'")
+    raise IpackError(
+        f"unknown method '{spec}'; built-ins: {sorted([*BUILTIN, 'py3dbp'])}, "
+        "registered packers, or '<backend>:<constraints>'"
+    )
 
 
 BUILTIN = {
@@ -102,33 +106,52 @@ def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
     rows = packer(scene.items, box.dims)
     took = time.perf_counter() - t0
     if rows is None:
-        return Plan(status=Status.UNKNOWN, solver=name, message="packer left items out",
-                    constraints=scene.constraints)
+        return Plan(
+            status=Status.UNKNOWN, solver=name, message="packer left items out", constraints=scene.constraints
+        )
     placements = []
     ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
     for step, (iid, pos, dims) in enumerate(ordered):
         it = scene.item(iid)
-        k = next((k for k in ALL_ORIENTATIONS if np.allclose(placed_dims(it.dims, k), dims,
-                                                              atol=1e-6)), 0)
-        placements.append(Placement(
-            item_id=iid, container_id=box.id, position=pos, dims=dims, orientation=k,
-            center=tuple(pos[a] + dims[a] / 2 for a in range(3)),  # type: ignore[arg-type]
-            quat_wxyz=quat_wxyz(k), order=step))
-    plan = Plan(status=Status.FEASIBLE, solver=name, container_id=box.id, container_dims=box.dims,
-                placements=tuple(placements), constraints=scene.constraints)
+        k = next((k for k in ALL_ORIENTATIONS if np.allclose(placed_dims(it.dims, k), dims, atol=1e-6)), 0)
+        placements.append(
+            Placement(
+                item_id=iid,
+                container_id=box.id,
+                position=pos,
+                dims=dims,
+                orientation=k,
+                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),  # type: ignore[arg-type]
+                quat_wxyz=quat_wxyz(k),
+                order=step,
+            )
+        )
+    plan = Plan(
+        status=Status.FEASIBLE,
+        solver=name,
+        container_id=box.id,
+        container_dims=box.dims,
+        placements=tuple(placements),
+        constraints=scene.constraints,
+    )
     plan.timings.solve_s = plan.timings.total_s = took
     rep = validate(scene, plan)
     if not rep.ok:
         # an invalid packing (floating, overlapping, outside) does not show that the box is
         # big enough: the search treats the box as not packed, like any other method's failure
-        return Plan(status=Status.UNKNOWN, solver=name, constraints=scene.constraints,
-                    message=f"packer's plan failed validation: {rep.summary()}")
+        return Plan(
+            status=Status.UNKNOWN,
+            solver=name,
+            constraints=scene.constraints,
+            message=f"packer's plan failed validation: {rep.summary()}",
+        )
     plan.validated = True
     return plan
 
 
-def py3dbp_packer(items: Sequence[Item], dims: tuple[float, float, float]
-                  ) -> list[tuple[str, tuple[float, float, float], tuple[float, float, float]]] | None:
+def py3dbp_packer(
+    items: Sequence[Item], dims: tuple[float, float, float]
+) -> list[tuple[str, tuple[float, float, float], tuple[float, float, float]]] | None:
     """Dube & Kanavathy's heuristic as implemented by the PyPI package ``py3dbp``.
 
     py3dbp's (width, height, depth) axes map to (x, y, z); it fills x, then y, then z, and
@@ -146,5 +169,11 @@ def py3dbp_packer(items: Sequence[Item], dims: tuple[float, float, float]
     p.pack(bigger_first=True, distribute_items=False, number_of_decimals=6)
     if _Bin.unfitted_items or len(_Bin.items) != len(items):
         return None
-    return [(i.name, tuple(float(v) for v in i.position),  # type: ignore[misc]
-             tuple(float(v) for v in i.get_dimension())) for i in _Bin.items]
+    return [
+        (
+            i.name,
+            tuple(float(v) for v in i.position),  # type: ignore[misc]
+            tuple(float(v) for v in i.get_dimension()),
+        )
+        for i in _Bin.items
+    ]

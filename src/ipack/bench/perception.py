@@ -15,8 +15,7 @@ from ipack.perception.synthetic import Solid, look_down_camera, render
 from ipack.perception.tracking import mask_iou
 
 
-def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26,
-                    gap: float = 0.03) -> list[Solid]:
+def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26, gap: float = 0.03) -> list[Solid]:
     """``n`` boxes / upright cylinders, separated by at least ``gap``, in a square region."""
     out: list[Solid] = []
     tries = 0
@@ -31,15 +30,13 @@ def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26,
             dims = (a, b, rng.uniform(0.03, 0.16))
         x, y, yaw = rng.uniform(-region, region), rng.uniform(-region, region), rng.uniform(-1.5, 1.5)
         r = np.hypot(dims[0], dims[1]) / 2
-        if all(np.hypot(x - s.x, y - s.y) > r + np.hypot(s.dims[0], s.dims[1]) / 2 + gap
-               for s in out):
+        if all(np.hypot(x - s.x, y - s.y) > r + np.hypot(s.dims[0], s.dims[1]) / 2 + gap for s in out):
             col = tuple(int(c) for c in rng.integers(30, 230, 3))
             out.append(Solid(x, y, 0.0 if cyl else yaw, dims, "cylinder" if cyl else "box", col))
     return out
 
 
-def evaluate_frame(camera: Camera, solids: list[Solid], noise: float, seed: int
-                   ) -> dict[str, Any]:
+def evaluate_frame(camera: Camera, solids: list[Solid], noise: float, seed: int) -> dict[str, Any]:
     _, depth, seg = render(camera, solids, noise_m=noise, seed=seed)
     plane = fit_plane(camera.backproject(depth).reshape(-1, 3))
     dets, _ = detect(depth, camera, plane=plane)
@@ -57,13 +54,18 @@ def evaluate_frame(camera: Camera, solids: list[Solid], noise: float, seed: int
             tp += 1
             m = measure(world_points(depth, d.mask, camera, T))
             true = solids[k_best].dims
-            errors.append(max(abs(m.dims[0] - max(true[:2])), abs(m.dims[1] - min(true[:2])),
-                              abs(m.dims[2] - true[2])))
+            errors.append(
+                max(abs(m.dims[0] - max(true[:2])), abs(m.dims[1] - min(true[:2])), abs(m.dims[2] - true[2]))
+            )
     return {"tp": tp, "detections": len(dets), "items": len(solids), "errors": errors}
 
 
-def run_perception_bench(scenes: int = 20, items: int = 6, noises: tuple[float, ...] = (
-        0.0, 0.001, 0.002, 0.005, 0.01), seed: int = 0) -> dict[str, Any]:
+def run_perception_bench(
+    scenes: int = 20,
+    items: int = 6,
+    noises: tuple[float, ...] = (0.0, 0.001, 0.002, 0.005, 0.01),
+    seed: int = 0,
+) -> dict[str, Any]:
     cam = look_down_camera()
     rng = np.random.default_rng(seed)
     sets = [random_tabletop(items, rng) for _ in range(scenes)]
@@ -75,11 +77,23 @@ def run_perception_bench(scenes: int = 20, items: int = 6, noises: tuple[float, 
             r = evaluate_frame(cam, s, noise, seed * 1000 + k)
             tp, det, tot = tp + r["tp"], det + r["detections"], tot + r["items"]
             errs += r["errors"]
-        rows.append({"noise_m": noise, "recall": tp / tot if tot else None,
-                     "precision": tp / det if det else None,
-                     "median_dims_error_m": statistics.median(errs) if errs else None,
-                     "p95_dims_error_m": float(np.quantile(errs, 0.95)) if errs else None,
-                     "max_dims_error_m": max(errs) if errs else None, "items": tot})
-    return {"config": {"scenes": scenes, "items": items, "seed": seed,
-                       "camera": "640x480, f=600 px, 0.9 m above the table, looking down"},
-            "rows": rows}
+        rows.append(
+            {
+                "noise_m": noise,
+                "recall": tp / tot if tot else None,
+                "precision": tp / det if det else None,
+                "median_dims_error_m": statistics.median(errs) if errs else None,
+                "p95_dims_error_m": float(np.quantile(errs, 0.95)) if errs else None,
+                "max_dims_error_m": max(errs) if errs else None,
+                "items": tot,
+            }
+        )
+    return {
+        "config": {
+            "scenes": scenes,
+            "items": items,
+            "seed": seed,
+            "camera": "640x480, f=600 px, 0.9 m above the table, looking down",
+        },
+        "rows": rows,
+    }

@@ -35,8 +35,7 @@ def density_vs_ac(trials: Sequence[Trial], methods: Sequence[str], path: Path) -
             ax.scatter([p[0] for p in pts], [p[1] for p in pts], label=m, alpha=0.7)
     bounds = {t.instance: t.density_bound for t in trials if t.density_bound is not None}
     if bounds:
-        ax.axvline(sum(bounds.values()) / len(bounds), color="grey", ls="--",
-                   label="density bound (mean)")
+        ax.axvline(sum(bounds.values()) / len(bounds), color="grey", ls="--", label="density bound (mean)")
     ax.set_xlabel("density")
     ax.set_ylabel("C (violations per box, lower is better)")
     ax.legend()
@@ -48,8 +47,7 @@ def time_per_method(trials: Sequence[Trial], methods: Sequence[str], path: Path)
     """Box plot of the time per box per method on a log scale."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
-    data = [[t.time_per_box_s for t in trials if t.method == m and t.status == "ok"]
-            for m in methods]
+    data = [[t.time_per_box_s for t in trials if t.method == m and t.status == "ok"] for m in methods]
     ax.boxplot([d or [float("nan")] for d in data], tick_labels=list(methods))
     ax.set_yscale("log")
     ax.set_ylabel("time per box [s] (log)")
@@ -68,8 +66,11 @@ def scaling(trials: Sequence[Trial], methods: Sequence[str], path: Path) -> Path
         for ax, key in zip(axes, ("density", "C", "time_per_box_s")):
             ys = []
             for n in ns:
-                v = [getattr(t, key) for t in trials if t.method == m and t.n_items == n
-                     and getattr(t, key) is not None]
+                v = [
+                    getattr(t, key)
+                    for t in trials
+                    if t.method == m and t.n_items == n and getattr(t, key) is not None
+                ]
                 ys.append(statistics.mean(v) if v else float("nan"))
             ax.plot(ns, ys, marker="o", label=m)
     for ax, lab in zip(axes, ("density", "aC", "time per box [s]")):

@@ -33,21 +33,33 @@ def oracle_constraints(scene: Scene, prefs: PreferenceTable, theta: float) -> Co
                 continue
             p = prefs.below(b.category, t.category)
             if p is not None and p < theta:
-                out.append(NoStackOn(bottom=b.id, top=t.id, source="oracle:preference-table",
-                                     reason=f"P({b.category} below {t.category}) = {p:.2f}"))
+                out.append(
+                    NoStackOn(
+                        bottom=b.id,
+                        top=t.id,
+                        source="oracle:preference-table",
+                        reason=f"P({b.category} below {t.category}) = {p:.2f}",
+                    )
+                )
     return Constraints(no_stack_on=tuple(out))
 
 
 def semantic_scenes(n: int, seed: int) -> list[Scene]:
     """Seeded BoxED scenes: 4 fragile + 5 non-fragile classes, category = BoxED class."""
     rng = np.random.default_rng(seed)
-    return [draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained=False)
-            for k in range(n)]
+    return [draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained=False) for k in range(n)]
 
 
-def run_semantics_bench(n: int = 10, seed: int = 0, solver: str = "cpsat",
-                        time_limit: float = 30.0, protocol: str = "paper", theta: float = 0.4,
-                        prefs_path: str | None = None, progress: bool = True) -> dict[str, Any]:
+def run_semantics_bench(
+    n: int = 10,
+    seed: int = 0,
+    solver: str = "cpsat",
+    time_limit: float = 30.0,
+    protocol: str = "paper",
+    theta: float = 0.4,
+    prefs_path: str | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
     """Min-box each scene under each method; score density, C and N_o."""
     prefs = load_preferences(prefs_path)
     scenes = [s.with_settings(time_limit=time_limit) for s in semantic_scenes(n, seed)]
@@ -64,9 +76,13 @@ def run_semantics_bench(n: int = 10, seed: int = 0, solver: str = "cpsat",
                 else:
                     run = sc.with_constraints(oracle_constraints(sc, prefs, theta))
                 res = minbox(run, solver=solver, protocol=protocol)
-                row: dict[str, Any] = {"scene": sc.name, "method": method,
-                                       "constraints": len(run.constraints),
-                                       "density": res.density, "total_s": res.total_s}
+                row: dict[str, Any] = {
+                    "scene": sc.name,
+                    "method": method,
+                    "constraints": len(run.constraints),
+                    "density": res.density,
+                    "total_s": res.total_s,
+                }
                 if res.plan is not None:
                     rep = consistency(run, res.plan, prefs, theta=theta)
                     row |= {"C": rep.c, "N_o": rep.n_o, "unscored": len(rep.unscored)}
@@ -79,36 +95,61 @@ def run_semantics_bench(n: int = 10, seed: int = 0, solver: str = "cpsat",
         rows = [t for t in trials if t["method"] == m]
         dens = [t["density"] for t in rows if t["density"] is not None]
         cs = [t["C"] for t in rows if t["C"] is not None]
-        summary[m] = {"median_density": statistics.median(dens) if dens else None,
-                      "aC": statistics.mean(cs) if cs else None,
-                      "mean_N_o": statistics.mean(t["N_o"] for t in rows if t["N_o"] is not None)
-                      if cs else None,
-                      "median_total_s": statistics.median(t["total_s"] for t in rows),
-                      "mean_constraints": statistics.mean(t["constraints"] for t in rows),
-                      "failed": sum(t["density"] is None for t in rows)}
+        summary[m] = {
+            "median_density": statistics.median(dens) if dens else None,
+            "aC": statistics.mean(cs) if cs else None,
+            "mean_N_o": statistics.mean(t["N_o"] for t in rows if t["N_o"] is not None) if cs else None,
+            "median_total_s": statistics.median(t["total_s"] for t in rows),
+            "mean_constraints": statistics.mean(t["constraints"] for t in rows),
+            "failed": sum(t["density"] is None for t in rows),
+        }
     v, k = summary["vanilla"]["median_density"], summary["knowledge"]["median_density"]
-    return {"config": {"n": n, "seed": seed, "solver": solver, "time_limit": time_limit,
-                       "protocol": protocol, "theta": theta, "prefs": prefs.source},
-            "trials": trials, "summary": summary,
-            "knowledge_density_loss": (1 - k / v) if v and k else None}
+    return {
+        "config": {
+            "n": n,
+            "seed": seed,
+            "solver": solver,
+            "time_limit": time_limit,
+            "protocol": protocol,
+            "theta": theta,
+            "prefs": prefs.source,
+        },
+        "trials": trials,
+        "summary": summary,
+        "knowledge_density_loss": (1 - k / v) if v and k else None,
+    }
 
 
 def print_semantics(console: Console, report: dict[str, Any]) -> None:
     cfg = report["config"]
-    t = Table(title=f"bench semantics: {cfg['n']} BoxED scenes (4 fragile + 5 other), seed "
-              f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']}",
-              title_justify="left")
-    for col in ("method", "median density", "aC", "mean N_o", "mean #constraints",
-                "median time [s]", "failed"):
+    t = Table(
+        title=f"bench semantics: {cfg['n']} BoxED scenes (4 fragile + 5 other), seed "
+        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']}",
+        title_justify="left",
+    )
+    for col in (
+        "method",
+        "median density",
+        "aC",
+        "mean N_o",
+        "mean #constraints",
+        "median time [s]",
+        "failed",
+    ):
         t.add_column(col)
     labels = {"oracle": "oracle (reads the eval table; bound only)"}
     for m, s in report["summary"].items():
-        f = (lambda v, fmt: "-" if v is None else format(v, fmt))
-        t.add_row(labels.get(m, m), f(s["median_density"], ".3f"), f(s["aC"], ".2f"),
-                  f(s["mean_N_o"], ".1f"), f(s["mean_constraints"], ".1f"),
-                  f(s["median_total_s"], ".2f"), str(s["failed"]))
+        f = lambda v, fmt: "-" if v is None else format(v, fmt)
+        t.add_row(
+            labels.get(m, m),
+            f(s["median_density"], ".3f"),
+            f(s["aC"], ".2f"),
+            f(s["mean_N_o"], ".1f"),
+            f(s["mean_constraints"], ".1f"),
+            f(s["median_total_s"], ".2f"),
+            str(s["failed"]),
+        )
     console.print(t)
     loss = report["knowledge_density_loss"]
     if loss is not None:
-        console.print(f"knowledge vs vanilla density loss: {loss:.1%}  (preferences: "
-                      f"{cfg['prefs']})")
+        console.print(f"knowledge vs vanilla density loss: {loss:.1%}  (preferences: {cfg['prefs']})")

@@ -16,14 +16,15 @@ from ipack.bench.instances import boxed_catalog, hope_catalog
 from ipack.model import Container, Item, Scene
 
 #: The two candidate boxes of the full-system runs (inner dims, metres).
-SYSTEM_BOXES = (Container(id="box-small", dims=(0.30, 0.22, 0.12)),
-                Container(id="box-large", dims=(0.36, 0.27, 0.16)))
+SYSTEM_BOXES = (
+    Container(id="box-small", dims=(0.30, 0.22, 0.12)),
+    Container(id="box-large", dims=(0.36, 0.27, 0.16)),
+)
 DEFAULT_MASS_DENSITY = 350.0  # kg/m^3 for catalogue items without a mass
 
 
 @lru_cache(maxsize=1)
-def graspable_catalog() -> tuple[tuple[str, str, tuple[float, float, float], float, str | None],
-                                 ...]:
+def graspable_catalog() -> tuple[tuple[str, str, tuple[float, float, float], float, str | None], ...]:
     from ipack.execute.task import MAX_GRASP_WIDTH, sim_geometry
 
     out = []
@@ -43,15 +44,20 @@ def system_scene(n: int, rng: np.random.Generator, name: str) -> Scene:
     items = []
     for k, i in enumerate(idx):
         key, label, dims, mass, cls = pool[int(i)]
-        items.append(Item(id=f"{key}-{k}", name=label, dims=dims, mass=round(mass, 3),
-                          category=cls))
+        items.append(Item(id=f"{key}-{k}", name=label, dims=dims, mass=round(mass, 3), category=cls))
     return Scene(name=name, items=items, containers=SYSTEM_BOXES).with_settings(
-        padding=0.005, orientation="stable", time_limit=10.0, deterministic=True)
+        padding=0.005, orientation="stable", time_limit=10.0, deterministic=True
+    )
 
 
-def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, seed: int = 0,
-                     containers: int = 2, constraints: str = "knowledge",
-                     debug_attach: bool = False) -> dict[str, Any]:
+def run_system_bench(
+    sizes: tuple[int, ...] = (6, 8, 10, 12),
+    trials: int = 5,
+    seed: int = 0,
+    containers: int = 2,
+    constraints: str = "knowledge",
+    debug_attach: bool = False,
+) -> dict[str, Any]:
     from ipack.errors import IpackError
     from ipack.execute import run_episode
     from ipack.semantics import apply_generator
@@ -67,8 +73,12 @@ def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, s
             try:
                 res, ep = run_episode(sc, seed=seed * 1000 + t, debug_attach=debug_attach)
                 ep.close()
-                row = {"n": n, "trial": t, "status": "ok", **{
-                    k: v for k, v in res.to_json().items() if k != "settled_plan"}}
+                row = {
+                    "n": n,
+                    "trial": t,
+                    "status": "ok",
+                    **{k: v for k, v in res.to_json().items() if k != "settled_plan"},
+                }
             except IpackError as e:
                 row = {"n": n, "trial": t, "status": "error", "error": str(e)}
             row["episode_wall_s"] = time.perf_counter() - t0
@@ -82,27 +92,38 @@ def run_system_bench(sizes: tuple[int, ...] = (6, 8, 10, 12), trials: int = 5, s
             if not it["success"]:
                 causes[it["cause"] or "unknown"] = causes.get(it["cause"] or "unknown", 0) + 1
         summary[n] = {
-            "episodes": len([r for r in rows if r["n"] == n]), "ok": len(ok),
+            "episodes": len([r for r in rows if r["n"] == n]),
+            "ok": len(ok),
             "success_rate": (sum(it["success"] for it in items) / len(items)) if items else None,
             "C_plan": statistics.mean(r["C_plan"] for r in ok) if ok else None,
             "C_settled": statistics.mean(r["C_settled"] for r in ok) if ok else None,
             "density_plan": statistics.mean(r["density_plan"] for r in ok) if ok else None,
             "density_settled": statistics.mean(r["density_settled"] for r in ok) if ok else None,
             "damaged": sum(it["damaged"] for it in items),
-            "wall_s_per_episode": statistics.mean(r["episode_wall_s"] for r in rows
-                                                  if r["n"] == n),
-            "failure_causes": causes}
+            "wall_s_per_episode": statistics.mean(r["episode_wall_s"] for r in rows if r["n"] == n),
+            "failure_causes": causes,
+        }
     all_items = [it for r in rows if r["status"] == "ok" for it in r["items"]]
     unplanned = sum(r["n"] for r in rows if r["status"] != "ok")
-    return {"config": {"sizes": list(sizes), "trials": trials, "seed": seed,
-                       "containers": containers, "constraints": constraints,
-                       "debug_attach": debug_attach},
-            "rows": rows, "summary": summary,
-            # manipulation success over the executed episodes (the paper's measure) ...
-            "overall_success_rate": (sum(it["success"] for it in all_items) / len(all_items))
-            if all_items else None,
-            # ... and over every item drawn, counting items of unplanned episodes as failed
-            "items_total": len(all_items) + unplanned, "items_unplanned": unplanned,
-            "success_rate_all_items": (sum(it["success"] for it in all_items)
-                                       / (len(all_items) + unplanned))
-            if all_items or unplanned else None}
+    return {
+        "config": {
+            "sizes": list(sizes),
+            "trials": trials,
+            "seed": seed,
+            "containers": containers,
+            "constraints": constraints,
+            "debug_attach": debug_attach,
+        },
+        "rows": rows,
+        "summary": summary,
+        # manipulation success over the executed episodes (the paper's measure) ...
+        "overall_success_rate": (sum(it["success"] for it in all_items) / len(all_items))
+        if all_items
+        else None,
+        # ... and over every item drawn, counting items of unplanned episodes as failed
+        "items_total": len(all_items) + unplanned,
+        "items_unplanned": unplanned,
+        "success_rate_all_items": (sum(it["success"] for it in all_items) / (len(all_items) + unplanned))
+        if all_items or unplanned
+        else None,
+    }

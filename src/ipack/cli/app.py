@@ -15,8 +15,9 @@ from ipack.errors import IpackError
 from ipack.model import Plan, Scene, load_plan, load_scene, save_json
 from ipack.model.io import demo_scene
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Constraint-aware packing of groceries into boxes.")
+app = typer.Typer(
+    add_completion=False, no_args_is_help=True, help="Constraint-aware packing of groceries into boxes."
+)
 bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks (print tables; not tests).")
 app.add_typer(bench_app, name="bench")
 survey_app = typer.Typer(no_args_is_help=True, help="Human packing-preference survey.")
@@ -45,10 +46,13 @@ def _settings(scene: Scene, solver: str | None, time_limit: float | None) -> Sce
 
 
 ConstraintsOpt = typer.Option(
-    "knowledge", "--constraints", "-c",
+    "knowledge",
+    "--constraints",
+    "-c",
     help="Constraint generator: none, knowledge (offline, default), llm:<provider>/<model> "
-         "(e.g. llm:openai/gpt-5, llm:ollama/qwen3), a fallback chain 'a,b', or a vote "
-         "'vote:a,b,c'. The scene's own constraints are always kept.")
+    "(e.g. llm:openai/gpt-5, llm:ollama/qwen3), a fallback chain 'a,b', or a vote "
+    "'vote:a,b,c'. The scene's own constraints are always kept.",
+)
 NoCacheOpt = typer.Option(False, "--no-cache", help="Do not read or write the LLM answer cache.")
 
 
@@ -82,8 +86,7 @@ def plan(
     from ipack.solve import plan as solve_plan
 
     _no_cache(no_cache)
-    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
-                            as_json)
+    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints, as_json)
     result = solve_plan(scene)
     _finish(scene, result, output, png, as_json)
 
@@ -102,35 +105,46 @@ def constraints_cmd(
     scene = load_scene(scene_path)
     d = get_generator(generator).generate(scene)
     if as_json:
-        _emit_json({"constraints": d.constraints.model_dump(mode="json"),
-                    "matches": {k: m.__dict__ for k, m in d.matches.items()},
-                    "upright": sorted(d.upright), "warnings": d.warnings, "stats": d.stats})
+        _emit_json(
+            {
+                "constraints": d.constraints.model_dump(mode="json"),
+                "matches": {k: m.__dict__ for k, m in d.matches.items()},
+                "upright": sorted(d.upright),
+                "warnings": d.warnings,
+                "stats": d.stats,
+            }
+        )
         return
     for iid, m in d.matches.items():
         cls = m.class_id or "UNKNOWN"
-        console.print(f"{iid:>16s}: {scene.item(iid).label!r} -> {cls} "
-                      f"({m.method}, confidence {m.confidence:.2f})", highlight=False)
+        console.print(
+            f"{iid:>16s}: {scene.item(iid).label!r} -> {cls} ({m.method}, confidence {m.confidence:.2f})",
+            highlight=False,
+        )
     for w in d.warnings:
         console.print(f"[yellow]warning[/]: {w}", highlight=False)
     console.print(f"[bold]{len(d.constraints)} constraints[/] from '{generator}':")
     for c in d.constraints.all():
         console.print(f"  - {c.describe()} (rule {c.rule})", highlight=False, markup=False)
     if d.constraints.prefer_below:
-        console.print(f"[bold]{len(d.constraints.prefer_below)} soft preferences[/] (never "
-                      "enforced; decide the order where the box leaves a choice):")
+        console.print(
+            f"[bold]{len(d.constraints.prefer_below)} soft preferences[/] (never "
+            "enforced; decide the order where the box leaves a choice):"
+        )
         for s in d.constraints.prefer_below:
-            console.print(f"  - {s.describe()} (weight {s.weight})", highlight=False,
-                          markup=False)
+            console.print(f"  - {s.describe()} (weight {s.weight})", highlight=False, markup=False)
 
 
 @app.command()
 def score(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
     plan_path: Path = typer.Argument(..., metavar="PLAN"),
-    prefs: Optional[Path] = typer.Option(None, "--prefs", help="Preference CSV (default: the "
-                                         "bundled BoxED dev table)."),
-    classes: Optional[Path] = typer.Option(None, "--classes", help="CSV item_id,class; default: "
-                                           "each item's category."),
+    prefs: Optional[Path] = typer.Option(
+        None, "--prefs", help="Preference CSV (default: the bundled BoxED dev table)."
+    ),
+    classes: Optional[Path] = typer.Option(
+        None, "--classes", help="CSV item_id,class; default: each item's category."
+    ),
     theta: float = typer.Option(0.4, help="Violation threshold on P(lower <= upper)."),
     as_json: bool = JsonOpt,
 ) -> None:
@@ -140,24 +154,29 @@ def score(
     scene, p = load_scene(scene_path), load_plan(plan_path)
     mapping = load_class_mapping(classes) if classes else None
     rep = consistency(scene, p, load_preferences(prefs), mapping, theta)
-    out = {"C": rep.c, "N_o": rep.n_o, "density": density(scene, p), "theta": theta,
-           "violations": [{"lower": a, "upper": b, "p": v} for a, b, v in rep.violations],
-           "unscored_pairs": [list(u) for u in rep.unscored]}
+    out = {
+        "C": rep.c,
+        "N_o": rep.n_o,
+        "density": density(scene, p),
+        "theta": theta,
+        "violations": [{"lower": a, "upper": b, "p": v} for a, b, v in rep.violations],
+        "unscored_pairs": [list(u) for u in rep.unscored],
+    }
     if as_json:
         _emit_json(out)
         return
     d = out["density"]
-    console.print(f"C = {rep.c}   N_o = {rep.n_o}   density = "
-                  f"{'-' if d is None else format(d, '.3f')}   (theta {theta})")
+    console.print(
+        f"C = {rep.c}   N_o = {rep.n_o}   density = "
+        f"{'-' if d is None else format(d, '.3f')}   (theta {theta})"
+    )
     for a, b, v in rep.violations:
         console.print(f"  - '{b}' above '{a}': P = {v:.2f} < {theta}", highlight=False)
     if rep.unscored:
-        console.print(f"[yellow]{len(rep.unscored)} stacked pair(s) not in the table[/]: "
-                      f"{rep.unscored}")
+        console.print(f"[yellow]{len(rep.unscored)} stacked pair(s) not in the table[/]: {rep.unscored}")
 
 
-def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
-            as_json: bool) -> None:
+def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None, as_json: bool) -> None:
     from ipack.cli.render import print_plan
 
     if output:
@@ -179,30 +198,45 @@ def _finish(scene: Scene, result: Plan, output: Path | None, png: Path | None,
 
 
 DeterministicOpt = typer.Option(
-    False, "--deterministic",
+    False,
+    "--deterministic",
     help="CP-SAT solves stop on a deterministic work budget (--time-limit read as "
-    "deterministic seconds, one worker): identical results under any load and executor.")
+    "deterministic seconds, one worker): identical results under any load and executor.",
+)
 BudgetOpt = typer.Option(
-    None, "--budget", min=0.1,
+    None,
+    "--budget",
+    min=0.1,
     help="Seconds for the whole box search (each solve gets at most what is left; the smallest "
-    "box found by then is returned). Default: no bound beyond --time-limit per solve.")
+    "box found by then is returned). Default: no bound beyond --time-limit per solve.",
+)
 PreferGrowthOpt = typer.Option(
-    0.0, "--prefer-growth", min=0.0, max=1.0,
+    0.0,
+    "--prefer-growth",
+    min=0.0,
+    max=1.0,
     help="ipack protocol, cpsat: if the smallest box's plan reverses soft stacking preferences, "
-    "accept a box of up to this much more volume (0.1 = 10 %) in which none is reversed.")
+    "accept a box of up to this much more volume (0.1 = 10 %) in which none is reversed.",
+)
 
 
 @app.command()
 def minbox(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
-    output: Optional[Path] = typer.Option(None, "-o", "--output",
-                                          help="Write the plan of the smallest box here."),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output", help="Write the plan of the smallest box here."
+    ),
     constraints: str = ConstraintsOpt,
-    shape: str = typer.Option("paper", help="paper (0.5 m cube, first side floored), cube, "
-                              "proportional (keeps the first container's proportions) or free "
-                              "(then every side minimised on its own)."),
-    protocol: str = typer.Option("ipack", help="ipack (full convergence from the lower "
-                                 "bound) or paper (the authors' early-stopping search)."),
+    shape: str = typer.Option(
+        "paper",
+        help="paper (0.5 m cube, first side floored), cube, "
+        "proportional (keeps the first container's proportions) or free "
+        "(then every side minimised on its own).",
+    ),
+    protocol: str = typer.Option(
+        "ipack",
+        help="ipack (full convergence from the lower bound) or paper (the authors' early-stopping search).",
+    ),
     tol: float = typer.Option(0.002, help="Stop when every side's bracket is <= tol (m)."),
     prefer_growth: float = PreferGrowthOpt,
     budget: Optional[float] = BudgetOpt,
@@ -216,10 +250,8 @@ def minbox(
     from ipack.solve.minbox import parse_search
 
     shp, proto = parse_search(shape, protocol)
-    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints,
-                            as_json)
-    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth,
-                 budget=budget)
+    scene = _with_generated(_settings(load_scene(scene_path), solver, time_limit), constraints, as_json)
+    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth, budget=budget)
     if output and res.plan is not None:
         save_json(res.plan, output)
     if as_json:
@@ -275,9 +307,15 @@ def solvers(as_json: bool = JsonOpt) -> None:
     """List solver backends and whether they are installed."""
     from ipack.solve.registry import _REGISTRY, registered
 
-    rows = [{"name": n, "installed": _REGISTRY[n].is_installed(),
-             "description": _REGISTRY[n].description,
-             "extra": _REGISTRY[n].extra} for n in registered()]
+    rows = [
+        {
+            "name": n,
+            "installed": _REGISTRY[n].is_installed(),
+            "description": _REGISTRY[n].description,
+            "extra": _REGISTRY[n].extra,
+        }
+        for n in registered()
+    ]
     if as_json:
         _emit_json(rows)
         return
@@ -302,9 +340,11 @@ def demo(
 
     scene, d = apply_generator(_settings(demo_scene(), solver, time_limit), "knowledge")
     if not as_json:
-        console.print(f"[bold]ipack demo[/]: {len(scene.items)} groceries, "
-                      f"{len(scene.containers)} candidate boxes; the offline knowledge base "
-                      f"derived {len(d.constraints)} product-integrity constraints:")
+        console.print(
+            f"[bold]ipack demo[/]: {len(scene.items)} groceries, "
+            f"{len(scene.containers)} candidate boxes; the offline knowledge base "
+            f"derived {len(d.constraints)} product-integrity constraints:"
+        )
         for c in scene.constraints.all():
             console.print(f"  - {c.describe()}", highlight=False, markup=False)
         if d.upright:
@@ -328,9 +368,15 @@ def bench_solvers(
     (serially, one thread per solve, so the timings compare)."""
     from ipack.bench.solvers import print_report, run_solver_bench
 
-    report = run_solver_bench(n=n, seed=seed, solvers=solvers_.split(","),
-                              time_limit=time_limit, protocol=protocol, csv_path=csv_path,
-                              progress=not as_json)
+    report = run_solver_bench(
+        n=n,
+        seed=seed,
+        solvers=solvers_.split(","),
+        time_limit=time_limit,
+        protocol=protocol,
+        csv_path=csv_path,
+        progress=not as_json,
+    )
     if as_json:
         _emit_json(report)
     else:
@@ -340,10 +386,22 @@ def bench_solvers(
 PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 
 
-def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit: float,
-               executor: str, prefs: Optional[str], out: Path, title: str, as_json: bool,
-               scaling: bool = False, prefer_growth: float = 0.0,
-               budget: Optional[float] = None, deterministic: bool = False) -> None:
+def _bench_run(
+    scenes: list,
+    methods: str,
+    protocol: str,
+    shape: str,
+    time_limit: float,
+    executor: str,
+    prefs: Optional[str],
+    out: Path,
+    title: str,
+    as_json: bool,
+    scaling: bool = False,
+    prefer_growth: float = 0.0,
+    budget: Optional[float] = None,
+    deterministic: bool = False,
+) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
     from ipack.solve.minbox import parse_search
 
@@ -353,13 +411,28 @@ def _bench_run(scenes: list, methods: str, protocol: str, shape: str, time_limit
     if deterministic:
         title += ", deterministic"
     names = [m.strip() for m in methods.split(",") if m.strip()]
-    trials = run_trials(scenes, names, protocol=protocol, time_limit=time_limit,
-                        executor=executor, prefs=prefs, progress=not as_json, shape=shape,
-                        prefer_growth=prefer_growth, budget=budget, deterministic=deterministic)
+    trials = run_trials(
+        scenes,
+        names,
+        protocol=protocol,
+        time_limit=time_limit,
+        executor=executor,
+        prefs=prefs,
+        progress=not as_json,
+        shape=shape,
+        prefer_growth=prefer_growth,
+        budget=budget,
+        deterministic=deterministic,
+    )
     md, files = write_outputs(trials, names, out, title, scaling=scaling)
     if as_json:
-        _emit_json({"summary": summarize(trials, names), "files": [str(f) for f in files],
-                    "trials": [t.__dict__ for t in trials]})
+        _emit_json(
+            {
+                "summary": summarize(trials, names),
+                "files": [str(f) for f in files],
+                "trials": [t.__dict__ for t in trials],
+            }
+        )
         return
     console.print(md, markup=False, highlight=False)
     console.print("wrote " + ", ".join(str(f) for f in files), highlight=False)
@@ -372,17 +445,24 @@ def bench_paper(
     methods: str = typer.Option(PAPER_METHODS, "--methods", help="Comma-separated methods."),
     dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
     protocol: str = typer.Option("paper", help="paper or ipack (full convergence)."),
-    shape: str = typer.Option("paper", help="paper (the authors' box family) or free "
-                              "(ipack: every side shrunk on its own afterwards)."),
+    shape: str = typer.Option(
+        "paper",
+        help="paper (the authors' box family) or free (ipack: every side shrunk on its own afterwards).",
+    ),
     time_limit: float = typer.Option(30.0, "--time-limit"),
     prefer_growth: float = typer.Option(
-        0.1, "--prefer-growth", min=0.0, max=1.0,
+        0.1,
+        "--prefer-growth",
+        min=0.0,
+        max=1.0,
         help="ipack protocol, cpsat methods: box volume growth (relative) accepted to honour "
-        "the soft stacking preferences; 0 = always the smallest box."),
+        "the soft stacking preferences; 0 = always the smallest box.",
+    ),
     budget: Optional[float] = BudgetOpt,
     deterministic: bool = DeterministicOpt,
-    executor: str = typer.Option("process", help="process (local pool), serial, or ray "
-                                                 "(ipack[ray]; RAY_ADDRESS picks a cluster)."),
+    executor: str = typer.Option(
+        "process", help="process (local pool), serial, or ray (ipack[ray]; RAY_ADDRESS picks a cluster)."
+    ),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
     out: Path = typer.Option(Path("bench-out/paper"), "--out"),
     as_json: bool = JsonOpt,
@@ -393,12 +473,27 @@ def bench_paper(
     if dataset not in ("hope", "grocery"):
         raise IpackError(f"unknown set '{dataset}'; choose hope or grocery")
     scenes = paper_scenes(trials, seed) if dataset == "hope" else grocery_set(trials, seed)
-    title = (f"{dataset} set, {trials} trials, seed {seed}, protocol {protocol}, shape {shape}, "
-             f"{time_limit:g} s per call")
+    title = (
+        f"{dataset} set, {trials} trials, seed {seed}, protocol {protocol}, shape {shape}, "
+        f"{time_limit:g} s per call"
+    )
     if protocol == "ipack" and prefer_growth > 0:
         title += f", preference growth <= {prefer_growth:g}"
-    _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
-               as_json, prefer_growth=prefer_growth, budget=budget, deterministic=deterministic)
+    _bench_run(
+        scenes,
+        methods,
+        protocol,
+        shape,
+        time_limit,
+        executor,
+        prefs,
+        out,
+        title,
+        as_json,
+        prefer_growth=prefer_growth,
+        budget=budget,
+        deterministic=deterministic,
+    )
 
 
 @bench_app.command("scale")
@@ -420,12 +515,26 @@ def bench_scale(
     """Scaling study: density, aC and time against the number of items."""
     from ipack.bench.instances import random_scenes
 
-    scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in
-              random_scenes(n, trials, seed)]
-    title = (f"scaling, n = {sizes}, {trials} trials each, protocol {protocol}, shape {shape}, "
-             f"{time_limit:g} s per call")
-    _bench_run(scenes, methods, protocol, shape, time_limit, executor, prefs, out, title,
-               as_json, scaling=True, budget=budget, deterministic=deterministic)
+    scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in random_scenes(n, trials, seed)]
+    title = (
+        f"scaling, n = {sizes}, {trials} trials each, protocol {protocol}, shape {shape}, "
+        f"{time_limit:g} s per call"
+    )
+    _bench_run(
+        scenes,
+        methods,
+        protocol,
+        shape,
+        time_limit,
+        executor,
+        prefs,
+        out,
+        title,
+        as_json,
+        scaling=True,
+        budget=budget,
+        deterministic=deterministic,
+    )
 
 
 @bench_app.command("semantics")
@@ -442,9 +551,16 @@ def bench_semantics(
     """Vanilla vs knowledge-base vs oracle constraints: median density and aC."""
     from ipack.bench.semantics import print_semantics, run_semantics_bench
 
-    report = run_semantics_bench(n=n, seed=seed, solver=solver, time_limit=time_limit,
-                                 protocol=protocol, theta=theta, prefs_path=prefs,
-                                 progress=not as_json)
+    report = run_semantics_bench(
+        n=n,
+        seed=seed,
+        solver=solver,
+        time_limit=time_limit,
+        protocol=protocol,
+        theta=theta,
+        prefs_path=prefs,
+        progress=not as_json,
+    )
     if as_json:
         _emit_json(report)
     else:
@@ -458,24 +574,25 @@ def _scene_for(plan_obj: Plan, scene_path: Path | None) -> Scene:
     if scene_path is not None:
         return load_scene(scene_path)
     if plan_obj.container_dims is None or not plan_obj.placements:
-        raise IpackError("the plan has no placements to show (status "
-                         f"{plan_obj.status.value})")
-    items = [Item(id=p.item_id, dims=tuple(sorted(p.dims, reverse=True)))  # type: ignore[arg-type]
-             for p in plan_obj.placements]
-    return Scene(name=plan_obj.scene_name, items=items,
-                 containers=[Container(id=plan_obj.container_id or "box",
-                                       dims=plan_obj.container_dims)])
+        raise IpackError(f"the plan has no placements to show (status {plan_obj.status.value})")
+    items = [
+        Item(id=p.item_id, dims=tuple(sorted(p.dims, reverse=True)))  # type: ignore[arg-type]
+        for p in plan_obj.placements
+    ]
+    return Scene(
+        name=plan_obj.scene_name,
+        items=items,
+        containers=[Container(id=plan_obj.container_id or "box", dims=plan_obj.container_dims)],
+    )
 
 
 @app.command()
 def view(
     plan_path: Path = typer.Argument(..., metavar="PLAN", help="Plan JSON."),
-    scene_path: Optional[Path] = typer.Argument(None, metavar="[SCENE]",
-                                                help="Scene (names, masses)."),
+    scene_path: Optional[Path] = typer.Argument(None, metavar="[SCENE]", help="Scene (names, masses)."),
     output: Path = typer.Option(Path("VIEW.html"), "-o", "--output", help="HTML file to write."),
     png: Optional[Path] = typer.Option(None, "--png", help="Also a static PNG."),
-    steps: Optional[Path] = typer.Option(None, "--steps",
-                                         help="Folder for one PNG per step and steps.md."),
+    steps: Optional[Path] = typer.Option(None, "--steps", help="Folder for one PNG per step and steps.md."),
 ) -> None:
     """Write an interactive, self-contained HTML viewer of PLAN (hover, step slider)."""
     from ipack.viz.viewer import write_steps, write_view
@@ -504,14 +621,20 @@ def _check_plan_matches(plan_obj: Plan, scene: Scene) -> None:
 def export(
     plan_path: Path = typer.Argument(..., metavar="PLAN"),
     scene_path: Optional[Path] = typer.Argument(None, metavar="[SCENE]"),
-    fmt: str = typer.Option("mjcf", "--format", "-f",
-                            help="mjcf (MuJoCo / pybullet.loadMJCF), moveit (ROS 2 "
-                                 "CollisionObject JSON, quaternion xyzw) or pybullet (JSON)."),
+    fmt: str = typer.Option(
+        "mjcf",
+        "--format",
+        "-f",
+        help="mjcf (MuJoCo / pybullet.loadMJCF), moveit (ROS 2 "
+        "CollisionObject JSON, quaternion xyzw) or pybullet (JSON).",
+    ),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="File (default stdout)."),
-    frame_id: str = typer.Option("ipack_container", "--frame-id",
-                                 help="moveit: header.frame_id of every object."),
-    origin: str = typer.Option("0,0,0", "--origin",
-                               help="Container frame origin in the target frame, metres x,y,z."),
+    frame_id: str = typer.Option(
+        "ipack_container", "--frame-id", help="moveit: header.frame_id of every object."
+    ),
+    origin: str = typer.Option(
+        "0,0,0", "--origin", help="Container frame origin in the target frame, metres x,y,z."
+    ),
     fixed: bool = typer.Option(False, "--fixed", help="mjcf: no free joints (items welded)."),
 ) -> None:
     """Export PLAN's poses for robotics tools (frames and quaternion order documented)."""
@@ -529,8 +652,10 @@ def export(
     if fmt == "mjcf":
         text = to_mjcf(plan_obj, scene, origin=o, free=not fixed)  # type: ignore[arg-type]
     elif fmt == "moveit":
-        text = json.dumps(to_collision_objects(plan_obj, scene, frame_id, o),  # type: ignore[arg-type]
-                          indent=2)
+        text = json.dumps(
+            to_collision_objects(plan_obj, scene, frame_id, o),  # type: ignore[arg-type]
+            indent=2,
+        )
     elif fmt == "pybullet":
         text = json.dumps(to_pybullet_primitives(plan_obj, scene, o), indent=2)  # type: ignore[arg-type]
     else:
@@ -548,12 +673,12 @@ def serve(
     port: int = typer.Option(8080, "--port"),
     workers: int = typer.Option(0, "--workers", help="Solver threads (0 = min(4, cores))."),
     max_items: int = typer.Option(60, "--max-items"),
-    max_time_limit: float = typer.Option(30.0, "--max-time-limit",
-                                         help="Seconds per solve (scenes asking more are "
-                                              "clamped)."),
-    api_key_env: Optional[str] = typer.Option(None, "--api-key-env",
-                                              help="Require X-API-Key equal to this "
-                                                   "environment variable's value."),
+    max_time_limit: float = typer.Option(
+        30.0, "--max-time-limit", help="Seconds per solve (scenes asking more are clamped)."
+    ),
+    api_key_env: Optional[str] = typer.Option(
+        None, "--api-key-env", help="Require X-API-Key equal to this environment variable's value."
+    ),
 ) -> None:
     """Serve the planner over HTTP (FastAPI + uvicorn); OpenAPI at /docs and /openapi.json."""
     try:
@@ -590,8 +715,7 @@ def bench_service(
     from ipack.service.loadtest import load_test
     from ipack.service.testing import running_server
 
-    scenes = [sc.with_settings(time_limit=time_limit) for sc in
-              random_scenes(items, requests_, seed)]
+    scenes = [sc.with_settings(time_limit=time_limit) for sc in random_scenes(items, requests_, seed)]
     cfg = ServiceConfig(**({"workers": workers} if workers else {}))
     with running_server(cfg) as base:
         report = load_test(base, scenes)
@@ -604,41 +728,59 @@ def bench_service(
         f"solver threads): {report['ok']} ok, {report['errors']} errors, "
         f"{report['validated']} validated; throughput {report['throughput_rps']:.1f} req/s; "
         f"latency p50 {report['p50_s']:.2f} s, p95 {report['p95_s']:.2f} s, "
-        f"max {report['max_s']:.2f} s", highlight=False)
+        f"max {report['max_s']:.2f} s",
+        highlight=False,
+    )
 
 
-def _perceive_files(rgb: Path, depth: Path, intrinsics: Path, detector: str, vlm: str | None,
-                    containers: Path | None, options: dict | None = None) -> object:
+def _perceive_files(
+    rgb: Path,
+    depth: Path,
+    intrinsics: Path,
+    detector: str,
+    vlm: str | None,
+    containers: Path | None,
+    options: dict | None = None,
+) -> object:
     from ipack.perception import Camera, perceive, read_depth, read_rgb
 
     cam = Camera.from_json(intrinsics)
     conts = None
     if containers is not None:
         conts = list(load_scene(containers).containers)
-    return perceive(read_rgb(rgb), read_depth(depth, cam), cam, detector=detector, vlm=vlm,
-                    containers=conts, name=rgb.stem, detector_options=options)
+    return perceive(
+        read_rgb(rgb),
+        read_depth(depth, cam),
+        cam,
+        detector=detector,
+        vlm=vlm,
+        containers=conts,
+        name=rgb.stem,
+        detector_options=options,
+    )
 
 
 PerceiveArgs = {
-    "intrinsics": typer.Option(..., "--intrinsics", "-K", help='K.json: {"K": 3x3, '
-                               '"depth_scale": m per unit, "width", "height", '
-                               '"T_world_camera"?: 4x4}.'),
-    "detector": typer.Option("depth", "--detector", help="depth (no weights) or a registered "
-                             "detector."),
-    "vlm": typer.Option(None, "--vlm", help="provider/model that picks and names the items "
-                        "(e.g. openai/gpt-5)."),
-    "containers": typer.Option(None, "--containers", help="Scene file whose containers to use "
-                               "(default: the demo's two boxes)."),
-    "detector_model": typer.Option(None, "--detector-model", help="grounding-dino: model "
-                                   "folder or hub id."),
+    "intrinsics": typer.Option(
+        ...,
+        "--intrinsics",
+        "-K",
+        help='K.json: {"K": 3x3, "depth_scale": m per unit, "width", "height", "T_world_camera"?: 4x4}.',
+    ),
+    "detector": typer.Option("depth", "--detector", help="depth (no weights) or a registered detector."),
+    "vlm": typer.Option(
+        None, "--vlm", help="provider/model that picks and names the items (e.g. openai/gpt-5)."
+    ),
+    "containers": typer.Option(
+        None, "--containers", help="Scene file whose containers to use (default: the demo's two boxes)."
+    ),
+    "detector_model": typer.Option(None, "--detector-model", help="grounding-dino: model folder or hub id."),
     "segmenter": typer.Option("sam", "--segmenter", help="grounding-dino: sam or sam2."),
-    "segmenter_model": typer.Option(None, "--segmenter-model", help="SAM / SAM 2 model folder "
-                                    "or hub id."),
+    "segmenter_model": typer.Option(None, "--segmenter-model", help="SAM / SAM 2 model folder or hub id."),
 }
 
 
-def _detector_options(detector: str, model: str | None, segmenter: str,
-                      seg_model: str | None) -> dict | None:
+def _detector_options(detector: str, model: str | None, segmenter: str, seg_model: str | None) -> dict | None:
     if detector != "grounding-dino":
         return None
     return {"detector_model": model, "segmenter": segmenter, "segmenter_model": seg_model}
@@ -656,13 +798,20 @@ def perceive(
     segmenter: str = PerceiveArgs["segmenter"],
     segmenter_model: Optional[str] = PerceiveArgs["segmenter_model"],
     output: Path = typer.Option(Path("SCENE.json"), "-o", "--output"),
-    annotated: Optional[Path] = typer.Option(None, "--annotated",
-                                             help="Annotated PNG (default: next to -o)."),
+    annotated: Optional[Path] = typer.Option(
+        None, "--annotated", help="Annotated PNG (default: next to -o)."
+    ),
 ) -> None:
     """Detect, measure and name the items of an RGB-D frame; write a plannable scene."""
-    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers,
-                          _detector_options(detector, detector_model, segmenter,
-                                            segmenter_model))
+    res = _perceive_files(
+        rgb,
+        depth,
+        intrinsics,
+        detector,
+        vlm,
+        containers,
+        _detector_options(detector, detector_model, segmenter, segmenter_model),
+    )
     save_json(res.scene, output)  # type: ignore[attr-defined]
     ann = annotated or output.with_name(output.stem + "_annotated.png")
     ann.write_bytes(res.annotated_png)  # type: ignore[attr-defined]
@@ -670,9 +819,12 @@ def perceive(
         err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
     for it in res.scene.items:  # type: ignore[attr-defined]
         dims = " x ".join(f"{v * 1000:.0f}" for v in it.dims)
-        console.print(f"{it.id}: {it.label!r} {dims} mm, {it.mass:.3f} kg "
-                      f"({it.observed.sources.get('dims_used')}, "
-                      f"mass {it.observed.sources.get('mass_used')})", highlight=False)
+        console.print(
+            f"{it.id}: {it.label!r} {dims} mm, {it.mass:.3f} kg "
+            f"({it.observed.sources.get('dims_used')}, "
+            f"mass {it.observed.sources.get('mass_used')})",
+            highlight=False,
+        )
     console.print(f"wrote {output} and {ann}", highlight=False)
 
 
@@ -703,8 +855,9 @@ def run(
 def bench_perception(
     scenes: int = typer.Option(20, "--scenes"),
     items: int = typer.Option(6, "--items"),
-    noise: str = typer.Option("0,0.001,0.002,0.005,0.01", "--noise",
-                              help="Depth noise levels (std, metres)."),
+    noise: str = typer.Option(
+        "0,0.001,0.002,0.005,0.01", "--noise", help="Depth noise levels (std, metres)."
+    ),
     seed: int = typer.Option(0, "--seed"),
     as_json: bool = JsonOpt,
 ) -> None:
@@ -716,30 +869,38 @@ def bench_perception(
     if as_json:
         _emit_json(rep)
         return
-    f = (lambda v, k=1000: "-" if v is None else f"{v * k:.1f}")
-    lines = ["| depth noise [mm] | recall | precision | median dims error [mm] | p95 [mm] | "
-             "max [mm] |", "|---|---|---|---|---|---|"]
+    f = lambda v, k=1000: "-" if v is None else f"{v * k:.1f}"
+    lines = [
+        "| depth noise [mm] | recall | precision | median dims error [mm] | p95 [mm] | max [mm] |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in rep["rows"]:
-        lines.append(f"| {r['noise_m'] * 1000:.1f} | {r['recall']:.3f} | {r['precision']:.3f} | "
-                     f"{f(r['median_dims_error_m'])} | {f(r['p95_dims_error_m'])} | "
-                     f"{f(r['max_dims_error_m'])} |")
-    sys.stdout.write(f"{scenes} scenes x {items} items ({rep['config']['camera']})\n"
-                     + "\n".join(lines) + "\n")
+        lines.append(
+            f"| {r['noise_m'] * 1000:.1f} | {r['recall']:.3f} | {r['precision']:.3f} | "
+            f"{f(r['median_dims_error_m'])} | {f(r['p95_dims_error_m'])} | "
+            f"{f(r['max_dims_error_m'])} |"
+        )
+    sys.stdout.write(
+        f"{scenes} scenes x {items} items ({rep['config']['camera']})\n" + "\n".join(lines) + "\n"
+    )
 
 
 @app.command()
 def sim(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
-    plan_path: Optional[Path] = typer.Option(None, "--plan", help="Plan to execute (default: "
-                                             "plan the robot-executable scene first)."),
+    plan_path: Optional[Path] = typer.Option(
+        None, "--plan", help="Plan to execute (default: plan the robot-executable scene first)."
+    ),
     constraints: str = ConstraintsOpt,
     seed: int = typer.Option(0, "--seed", help="Start poses on the table."),
     gui: bool = typer.Option(False, "--gui", help="PyBullet's window instead of headless."),
-    out: Optional[Path] = typer.Option(None, "--out", help="Folder for result.json, "
-                                       "final.png (and episode.gif with --gif)."),
+    out: Optional[Path] = typer.Option(
+        None, "--out", help="Folder for result.json, final.png (and episode.gif with --gif)."
+    ),
     gif: bool = typer.Option(False, "--gif", help="Record an animated GIF (slower)."),
-    debug_attach: bool = typer.Option(False, "--debug-attach", help="DEBUG ONLY: attach "
-                                      "objects to the hand by a constraint (not a result)."),
+    debug_attach: bool = typer.Option(
+        False, "--debug-attach", help="DEBUG ONLY: attach objects to the hand by a constraint (not a result)."
+    ),
     as_json: bool = JsonOpt,
 ) -> None:
     """Pick and place the plan with a simulated Franka Panda (PyBullet, OMPL)."""
@@ -753,45 +914,51 @@ def sim(
 
         rep = validate(scene, the_plan)
         if not rep.ok:
-            raise IpackError("the plan cannot be executed as given (the robot keeps items as "
-                             "they lie, shortest side up, and turns them only about z): "
-                             + "; ".join(v.message for v in rep.violations[:3]))
+            raise IpackError(
+                "the plan cannot be executed as given (the robot keeps items as "
+                "they lie, shortest side up, and turns them only about z): "
+                + "; ".join(v.message for v in rep.violations[:3])
+            )
     else:
         the_plan = solve_plan(scene)
         if not the_plan.status.has_solution:
             raise IpackError(f"no plan to execute: {the_plan.message}")
-    ep = Episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach,
-                 gif_every=24 if gif else 0)
+    ep = Episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach, gif_every=24 if gif else 0)
     try:
         res = ep.run()
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
-            (out / "result.json").write_text(json.dumps(res.to_json(), indent=2),
-                                             encoding="utf-8")
+            (out / "result.json").write_text(json.dumps(res.to_json(), indent=2), encoding="utf-8")
             ep.snapshot(str(out / "final.png"))
             if gif and ep.frames:
                 from PIL import Image
 
                 frames = [Image.fromarray(f) for f in ep.frames]
-                frames[0].save(out / "episode.gif", save_all=True, append_images=frames[1:],
-                               duration=100, loop=0)
+                frames[0].save(
+                    out / "episode.gif", save_all=True, append_images=frames[1:], duration=100, loop=0
+                )
     finally:
         ep.close()
     if as_json:
         _emit_json(res.to_json())
         return
-    console.print(f"[bold]{scene.name or scene_path.name}[/]: {res.success_rate:.0%} of "
-                  f"{len(res.items)} items packed into '{res.container_id}' "
-                  f"({res.wall_s:.1f} s wall, {res.sim_s:.0f} s simulated); C plan "
-                  f"{res.C_plan} / settled {res.C_settled}; density plan "
-                  f"{res.density_plan:.3f} / settled {res.density_settled:.3f}"
-                  + ("  [DEBUG ATTACH: not a manipulation result]" if debug_attach else ""),
-                  highlight=False)
+    console.print(
+        f"[bold]{scene.name or scene_path.name}[/]: {res.success_rate:.0%} of "
+        f"{len(res.items)} items packed into '{res.container_id}' "
+        f"({res.wall_s:.1f} s wall, {res.sim_s:.0f} s simulated); C plan "
+        f"{res.C_plan} / settled {res.C_settled}; density plan "
+        f"{res.density_plan:.3f} / settled {res.density_settled:.3f}"
+        + ("  [DEBUG ATTACH: not a manipulation result]" if debug_attach else ""),
+        highlight=False,
+    )
     for it in res.items:
         err = "-" if it.position_error_m is None else f"{it.position_error_m * 1000:.0f} mm"
-        console.print(f"  {'ok  ' if it.success else 'FAIL'} {it.item_id}: error {err}, "
-                      f"load {it.peak_load_n:.1f} N / limit {it.crush_limit_n:.1f} N"
-                      + (f"  ({it.cause})" if it.cause else ""), highlight=False)
+        console.print(
+            f"  {'ok  ' if it.success else 'FAIL'} {it.item_id}: error {err}, "
+            f"load {it.peak_load_n:.1f} N / limit {it.crush_limit_n:.1f} N"
+            + (f"  ({it.cause})" if it.cause else ""),
+            highlight=False,
+        )
 
 
 @bench_app.command("system")
@@ -807,37 +974,45 @@ def bench_system(
     """The paper's full-system evaluation in simulation: success rate and C per size."""
     from ipack.bench.system import run_system_bench
 
-    rep = run_system_bench(tuple(int(v) for v in sizes.split(",")), trials, seed, containers,
-                           constraints)
+    rep = run_system_bench(tuple(int(v) for v in sizes.split(",")), trials, seed, containers, constraints)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(json.dumps(rep, indent=2, default=str),
-                                          encoding="utf-8")
+        (out / "results.json").write_text(json.dumps(rep, indent=2, default=str), encoding="utf-8")
     if as_json:
         _emit_json(rep)
         return
-    lines = ["| items | episodes | success rate | C plan | C settled | density plan | "
-             "density settled | damaged | wall s / episode | failure causes |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    f = (lambda v, fmt: "-" if v is None else format(v, fmt))
+    lines = [
+        "| items | episodes | success rate | C plan | C settled | density plan | "
+        "density settled | damaged | wall s / episode | failure causes |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    f = lambda v, fmt: "-" if v is None else format(v, fmt)
     for n, s in rep["summary"].items():
         causes = "; ".join(f"{k} x{v}" for k, v in s["failure_causes"].items()) or "-"
-        lines.append(f"| {n} | {s['ok']}/{s['episodes']} | {f(s['success_rate'], '.1%')} | "
-                     f"{f(s['C_plan'], '.2f')} | {f(s['C_settled'], '.2f')} | "
-                     f"{f(s['density_plan'], '.3f')} | {f(s['density_settled'], '.3f')} | "
-                     f"{s['damaged']} | {s['wall_s_per_episode']:.1f} | {causes} |")
-    sys.stdout.write("\n".join(lines) + f"\noverall success rate (executed episodes): "
-                     f"{f(rep['overall_success_rate'], '.1%')}; over all "
-                     f"{rep['items_total']} items drawn, the {rep['items_unplanned']} of "
-                     f"episodes without a plan counted as failed: "
-                     f"{f(rep['success_rate_all_items'], '.1%')}\n")
+        lines.append(
+            f"| {n} | {s['ok']}/{s['episodes']} | {f(s['success_rate'], '.1%')} | "
+            f"{f(s['C_plan'], '.2f')} | {f(s['C_settled'], '.2f')} | "
+            f"{f(s['density_plan'], '.3f')} | {f(s['density_settled'], '.3f')} | "
+            f"{s['damaged']} | {s['wall_s_per_episode']:.1f} | {causes} |"
+        )
+    sys.stdout.write(
+        "\n".join(lines) + f"\noverall success rate (executed episodes): "
+        f"{f(rep['overall_success_rate'], '.1%')}; over all "
+        f"{rep['items_total']} items drawn, the {rep['items_unplanned']} of "
+        f"episodes without a plan counted as failed: "
+        f"{f(rep['success_rate_all_items'], '.1%')}\n"
+    )
 
 
 @bench_app.command("llms")
 def bench_llms(
-    models: str = typer.Option("knowledge", "--models", help="Comma-separated: knowledge, "
-                               "provider/model specs (openai/gpt-5, anthropic/claude-sonnet-4-5, "
-                               "openai-compatible/<m>?base_url=...), vote:... ensembles."),
+    models: str = typer.Option(
+        "knowledge",
+        "--models",
+        help="Comma-separated: knowledge, "
+        "provider/model specs (openai/gpt-5, anthropic/claude-sonnet-4-5, "
+        "openai-compatible/<m>?base_url=...), vote:... ensembles.",
+    ),
     trials: int = typer.Option(10, "--trials"),
     seed: int = typer.Option(0, "--seed"),
     dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
@@ -853,20 +1028,29 @@ def bench_llms(
 
     _no_cache(no_cache)
     names = _split_models(models)
-    report = run_llm_bench(names, trials=trials, seed=seed, dataset=dataset,
-                           time_limit=time_limit, protocol=protocol, prefs_path=prefs,
-                           progress=not as_json)
+    report = run_llm_bench(
+        names,
+        trials=trials,
+        seed=seed,
+        dataset=dataset,
+        time_limit=time_limit,
+        protocol=protocol,
+        prefs_path=prefs,
+        progress=not as_json,
+    )
     md = llm_table_markdown(report)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "table.md").write_text(md, encoding="utf-8")
-        (out / "trials.json").write_text(json.dumps(report, indent=2, default=str),
-                                         encoding="utf-8")
+        (out / "trials.json").write_text(json.dumps(report, indent=2, default=str), encoding="utf-8")
     if as_json:
         _emit_json(report)
         return
-    console.print(f"[bold]bench llms[/]: {trials} trials, set {dataset}, seed {seed}; "
-                  "Time = min-box optimisation without API latency", highlight=False)
+    console.print(
+        f"[bold]bench llms[/]: {trials} trials, set {dataset}, seed {seed}; "
+        "Time = min-box optimisation without API latency",
+        highlight=False,
+    )
     sys.stdout.write(md)
     for m, s in report["summary"].items():
         for e in s["errors"]:
@@ -895,10 +1079,11 @@ def survey_serve(
     subset: int = typer.Option(6, "--subset", help="Cards per participant."),
     consent: Optional[str] = typer.Option(None, "--consent", help="Consent text shown first."),
     admin_token_env: Optional[str] = typer.Option(
-        None, "--admin-token-env", help="Environment variable with the admin token "
-                                        "(default: a random token, printed)."),
-    min_seconds: float = typer.Option(2.0, "--min-seconds",
-                                      help="Earliest submission after the start."),
+        None,
+        "--admin-token-env",
+        help="Environment variable with the admin token (default: a random token, printed).",
+    ),
+    min_seconds: float = typer.Option(2.0, "--min-seconds", help="Earliest submission after the start."),
     max_seconds: float = typer.Option(3600.0, "--max-seconds", help="Session lifetime."),
 ) -> None:
     """Serve the survey: participants click cards bottom-first; admin view at /admin/."""
@@ -913,11 +1098,21 @@ def survey_serve(
     token = os.environ.get(admin_token_env) if admin_token_env else None
     if admin_token_env and not token:
         raise IpackError(f"--admin-token-env {admin_token_env}: the variable is not set")
-    web = create_survey_app(db, load_items(items), subset=subset, consent=consent,
-                            admin_token=token, min_seconds=min_seconds, max_seconds=max_seconds)
+    web = create_survey_app(
+        db,
+        load_items(items),
+        subset=subset,
+        consent=consent,
+        admin_token=token,
+        min_seconds=min_seconds,
+        max_seconds=max_seconds,
+    )
     if token is None:
-        err_console.print(f"admin: http://{host}:{port}/admin/?token={web.state.admin_token}",
-                          highlight=False, soft_wrap=True)
+        err_console.print(
+            f"admin: http://{host}:{port}/admin/?token={web.state.admin_token}",
+            highlight=False,
+            soft_wrap=True,
+        )
     uvicorn.run(web, host=host, port=port, log_level="info")
 
 
@@ -948,8 +1143,7 @@ def prefs_import_boxed(
 
     counts, scenes = import_boxed(dataset, split)
     counts.write(output)
-    console.print(f"wrote {output}: {len(counts.rows())} rows from {scenes} scenes",
-                  highlight=False)
+    console.print(f"wrote {output}: {len(counts.rows())} rows from {scenes} scenes", highlight=False)
 
 
 @prefs_app.command("merge")
@@ -962,8 +1156,7 @@ def prefs_merge(
 
     merged = merge_tables(tables)
     merged.write(output)
-    console.print(f"wrote {output}: {len(merged.rows())} rows from {len(tables)} tables",
-                  highlight=False)
+    console.print(f"wrote {output}: {len(merged.rows())} rows from {len(tables)} tables", highlight=False)
 
 
 def main() -> None:

@@ -19,14 +19,23 @@ def _mm(v: tuple[float, ...]) -> str:
 
 def plan_table(scene: Scene, plan: Plan) -> Table:
     """One row per item in placement order."""
-    t = Table(title=f"Plan for '{scene.name or 'scene'}' in '{plan.container_id}' "
-              f"[{_mm(plan.container_dims or ())} mm]", title_justify="left")
+    t = Table(
+        title=f"Plan for '{scene.name or 'scene'}' in '{plan.container_id}' "
+        f"[{_mm(plan.container_dims or ())} mm]",
+        title_justify="left",
+    )
     for col in ("order", "item", "name", "position [mm]", "placed dims [mm]", "orientation"):
         t.add_column(col, justify="right" if col in ("order", "orientation") else "left")
     for p in sorted(plan.placements, key=lambda q: q.order):
         perm = "".join(_AXES[a] for a in PERMUTATIONS[p.orientation])
-        t.add_row(str(p.order + 1), p.item_id, scene.item(p.item_id).name,
-                  _mm(p.position), _mm(p.dims), f"{p.orientation} ({perm})")
+        t.add_row(
+            str(p.order + 1),
+            p.item_id,
+            scene.item(p.item_id).name,
+            _mm(p.position),
+            _mm(p.dims),
+            f"{p.orientation} ({perm})",
+        )
     return t
 
 
@@ -39,16 +48,20 @@ def print_plan(console: Console, scene: Scene, plan: Plan) -> None:
         return
     console.print(plan_table(scene, plan))
     d = density(scene, plan)
-    console.print(f"status [bold]{plan.status.value}[/] by {plan.solver}; container "
-                  f"'{plan.container_id}'; density {d:.3f}; sum z {plan.objective.sum_z:.3f} m; "
-                  f"{len(plan.constraints)} constraints; validated: {plan.validated}; "
-                  f"{plan.timings.total_s:.2f} s")
+    console.print(
+        f"status [bold]{plan.status.value}[/] by {plan.solver}; container "
+        f"'{plan.container_id}'; density {d:.3f}; sum z {plan.objective.sum_z:.3f} m; "
+        f"{len(plan.constraints)} constraints; validated: {plan.validated}; "
+        f"{plan.timings.total_s:.2f} s"
+    )
 
 
 def print_minbox(console: Console, res: MinBoxResult) -> None:
     """Summary of a smallest-box search."""
-    t = Table(title=f"min-box search ({res.solver}, shape {res.shape.value}, "
-              f"protocol {res.protocol.value})", title_justify="left")
+    t = Table(
+        title=f"min-box search ({res.solver}, shape {res.shape.value}, protocol {res.protocol.value})",
+        title_justify="left",
+    )
     t.add_column("quantity")
     t.add_column("value")
     t.add_row("final box [mm]", _mm(res.dims) if res.dims else "none found")

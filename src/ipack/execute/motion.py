@@ -36,8 +36,14 @@ class MotionPlanner:
     ``simplify_checks``), not on the clock, so the same world and seed give the same path on
     any machine; ``time_limit`` is only a safety net (seconds per solve)."""
 
-    def __init__(self, margin: float = 0.005, time_limit: float = 20.0, seed: int = 0,
-                 max_checks: int = 20000, simplify_checks: int = 3000):
+    def __init__(
+        self,
+        margin: float = 0.005,
+        time_limit: float = 20.0,
+        seed: int = 0,
+        max_checks: int = 20000,
+        simplify_checks: int = 3000,
+    ):
         try:
             import pybullet as pb
             from ompl import base as ob
@@ -71,17 +77,17 @@ class MotionPlanner:
         for s in shapes:
             if s.key not in self.bodies:
                 if s.geom == "box":
-                    col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[d / 2 for d in s.dims],
-                                                  physicsClientId=c)
+                    col = pb.createCollisionShape(
+                        pb.GEOM_BOX, halfExtents=[d / 2 for d in s.dims], physicsClientId=c
+                    )
                 elif s.geom == "cylinder":
-                    col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=s.dims[0] / 2,
-                                                  height=s.dims[2], physicsClientId=c)
+                    col = pb.createCollisionShape(
+                        pb.GEOM_CYLINDER, radius=s.dims[0] / 2, height=s.dims[2], physicsClientId=c
+                    )
                 else:
-                    col = pb.createCollisionShape(pb.GEOM_SPHERE, radius=s.dims[0] / 2,
-                                                  physicsClientId=c)
+                    col = pb.createCollisionShape(pb.GEOM_SPHERE, radius=s.dims[0] / 2, physicsClientId=c)
                 self.bodies[s.key] = pb.createMultiBody(0, col, physicsClientId=c)
-            pb.resetBasePositionAndOrientation(self.bodies[s.key], s.position, s.quat,
-                                               physicsClientId=c)
+            pb.resetBasePositionAndOrientation(self.bodies[s.key], s.position, s.quat, physicsClientId=c)
 
     def hold(self, key: str | None, q: np.ndarray | None = None) -> None:
         """Attach item ``key`` to the hand in the copy (its pose relative to the hand at ``q``)."""
@@ -107,8 +113,7 @@ class MotionPlanner:
         if self.held is not None:
             held = self.held[0]
             hp, hq = self.robot.ee_pose()
-            wp, wq = pb.multiplyTransforms(list(hp), list(hq), list(self.held[1]),
-                                           list(self.held[2]))
+            wp, wq = pb.multiplyTransforms(list(hp), list(hq), list(self.held[1]), list(self.held[2]))
             pb.resetBasePositionAndOrientation(held, wp, wq, physicsClientId=c)
         rb = self.robot.body
         table = self.bodies.get("table")
@@ -119,8 +124,7 @@ class MotionPlanner:
             # the robot's base and first link stand on the table by design
             if any(not (b == table and pt[3] in (-1, 0)) for pt in pts):
                 return False
-            if held is not None and pb.getClosestPoints(held, b, self.margin / 2,
-                                                        physicsClientId=c):
+            if held is not None and pb.getClosestPoints(held, b, self.margin / 2, physicsClientId=c):
                 return False
         # self-collision between non-adjacent links (hand vs upper arm, etc.)
         for a, b in ((8, 2), (8, 1), (8, 0), (9, 2), (10, 2), (6, 1)):
@@ -143,18 +147,23 @@ class MotionPlanner:
                 if not (name == "table" and pt[3] in (-1, 0)):
                     out[name] = f"link {pt[3]}, d={pt[8] * 1000:.1f} mm"
                     break
-            if held is not None and name not in out and pb.getClosestPoints(
-                    held, b, self.margin / 2, physicsClientId=c):
+            if (
+                held is not None
+                and name not in out
+                and pb.getClosestPoints(held, b, self.margin / 2, physicsClientId=c)
+            ):
                 out[name] = "touches the held item"
         return out
 
-    def segment_valid(self, a: np.ndarray, b: np.ndarray, step: float = 0.02,
-                      ignore: set[str] = frozenset()) -> bool:  # type: ignore[assignment]
+    def segment_valid(
+        self, a: np.ndarray, b: np.ndarray, step: float = 0.02, ignore: set[str] = frozenset()
+    ) -> bool:  # type: ignore[assignment]
         n = max(2, int(np.ceil(np.max(np.abs(b - a)) / step)) + 1)
         return all(self.valid(a + (b - a) * t, ignore) for t in np.linspace(0, 1, n))
 
-    def plan(self, start: np.ndarray, goal: np.ndarray, ignore: set[str] = frozenset()
-             ) -> list[np.ndarray] | None:  # type: ignore[assignment]
+    def plan(
+        self, start: np.ndarray, goal: np.ndarray, ignore: set[str] = frozenset()
+    ) -> list[np.ndarray] | None:  # type: ignore[assignment]
         """A collision-free path start -> goal (straight if that is free), or None."""
         self.start_invalid = not self.valid(start, ignore)
         self.goal_invalid = not self.valid(goal, ignore)
@@ -170,8 +179,7 @@ class MotionPlanner:
             bounds.setHigh(i, float(self.robot.upper[i]))
         space.setBounds(bounds)
         ss = og.SimpleSetup(space)
-        ss.setStateValidityChecker(
-            lambda s: self.valid(np.array([s[i] for i in range(7)]), ignore))
+        ss.setStateValidityChecker(lambda s: self.valid(np.array([s[i] for i in range(7)]), ignore))
         ss.getSpaceInformation().setStateValidityCheckingResolution(0.005)
         st, gl = space.allocState(), space.allocState()
         for i in range(7):
@@ -182,15 +190,15 @@ class MotionPlanner:
             return None
         ss.simplifySolution(self._budget(self.simplify_checks))
         path = ss.getSolutionPath()
-        way = [np.array([path.getState(k)[i] for i in range(7)])
-               for k in range(path.getStateCount())]
+        way = [np.array([path.getState(k)[i] for i in range(7)]) for k in range(path.getStateCount())]
         return _densify(way)
 
     def _budget(self, checks: int) -> Any:
         """Stop after ``checks`` more collision checks (or, as a safety net, time_limit s)."""
         start, deadline = self.checks, time.perf_counter() + self.time_limit
         return self.ob.PlannerTerminationCondition(
-            lambda: self.checks - start >= checks or time.perf_counter() > deadline)
+            lambda: self.checks - start >= checks or time.perf_counter() > deadline
+        )
 
 
 def _densify(way: list[np.ndarray], step: float = 0.01) -> list[np.ndarray]:
@@ -207,16 +215,28 @@ class _Client:
     def __init__(self, pb: Any, cid: int):
         self._pb, self._cid = pb, cid
 
-    PURE = {"getQuaternionFromEuler", "getEulerFromQuaternion", "multiplyTransforms",
-            "invertTransform", "getMatrixFromQuaternion", "getAxisAngleFromQuaternion",
-            "getQuaternionSlerp", "getDifferenceQuaternion", "computeViewMatrix",
-            "computeProjectionMatrixFOV", "connect", "disconnect"}
+    PURE = {
+        "getQuaternionFromEuler",
+        "getEulerFromQuaternion",
+        "multiplyTransforms",
+        "invertTransform",
+        "getMatrixFromQuaternion",
+        "getAxisAngleFromQuaternion",
+        "getQuaternionSlerp",
+        "getDifferenceQuaternion",
+        "computeViewMatrix",
+        "computeProjectionMatrixFOV",
+        "connect",
+        "disconnect",
+    }
 
     def __getattr__(self, name: str) -> Any:
         attr = getattr(self._pb, name)
         if callable(attr) and name[0].islower() and name not in self.PURE:
+
             def bound(*a: Any, **kw: Any) -> Any:
                 kw.setdefault("physicsClientId", self._cid)
                 return attr(*a, **kw)
+
             return bound
         return attr

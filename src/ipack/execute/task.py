@@ -69,12 +69,20 @@ def sim_scene(scene: Scene) -> Scene:
     for it in scene.items:
         geom, dims = sim_geometry(it)
         shape = {"box": Shape.BOX, "cylinder": Shape.CYLINDER, "sphere": Shape.SPHERE}[geom]
-        items.append(it.model_copy(update={"dims": dims, "shape": shape,
-                                           "allowed_orientations": UPRIGHT_ORIENTATIONS,
-                                           "upright": False}))
+        items.append(
+            it.model_copy(
+                update={
+                    "dims": dims,
+                    "shape": shape,
+                    "allowed_orientations": UPRIGHT_ORIENTATIONS,
+                    "upright": False,
+                }
+            )
+        )
     s = scene.settings
     return scene.model_copy(update={"items": tuple(items)}).with_settings(
-        padding=max(s.padding, 0.005), orientation="stable")
+        padding=max(s.padding, 0.005), orientation="stable"
+    )
 
 
 @dataclass
@@ -160,9 +168,18 @@ def _wrap(a: float, period: float) -> float:
 class Episode:
     """One pick-and-place episode of ``plan`` (for ``scene``) in a fresh world."""
 
-    def __init__(self, scene: Scene, plan: Plan, seed: int = 0, gui: bool = False,
-                 debug_attach: bool = False, grasp_z_offset: float = -0.012,
-                 planner_time: float = 20.0, gif_every: int = 0, retries: int = 1):
+    def __init__(
+        self,
+        scene: Scene,
+        plan: Plan,
+        seed: int = 0,
+        gui: bool = False,
+        debug_attach: bool = False,
+        grasp_z_offset: float = -0.012,
+        planner_time: float = 20.0,
+        gif_every: int = 0,
+        retries: int = 1,
+    ):
         from ipack.execute.motion import MotionPlanner
         from ipack.execute.world import SimWorld
 
@@ -175,8 +192,7 @@ class Episode:
         self.debug_attach = debug_attach
         self.retries = retries
         self.z_offset = grasp_z_offset
-        self.results = {it.id: ItemResult(it.id, crush_limit_n=_crush_limit(it))
-                        for it in scene.items}
+        self.results = {it.id: ItemResult(it.id, crush_limit_n=_crush_limit(it)) for it in scene.items}
         self.motion_plans = self.motion_failures = 0
         self.frames: list[np.ndarray] = []
         self.gif_every = gif_every
@@ -186,11 +202,13 @@ class Episode:
     # -- set-up -------------------------------------------------------------------------
     def setup(self) -> None:
         w = self.world
-        for k, c in enumerate(self.scene.containers[:len(CONTAINER_SPOTS)]):
+        for k, c in enumerate(self.scene.containers[: len(CONTAINER_SPOTS)]):
             w.add_container(c, CONTAINER_SPOTS[k])
         if self.plan.container_id not in w.containers:
-            raise IpackError(f"container '{self.plan.container_id}' has no place on the table "
-                             f"(at most {len(CONTAINER_SPOTS)} containers)")
+            raise IpackError(
+                f"container '{self.plan.container_id}' has no place on the table "
+                f"(at most {len(CONTAINER_SPOTS)} containers)"
+            )
         if not self._random_layout():
             self._shelf_layout()
         self.camera = w.camera()
@@ -207,10 +225,19 @@ class Episode:
             geom = it.shape.value if it.shape is not None else "box"
             for _ in range(3000):
                 yaw = float(self.rng.uniform(-1.2, 1.2))
-                rect = _rect(float(self.rng.uniform(x0, x1)), float(self.rng.uniform(y0, y1)),
-                             yaw, it.dims[0] + 0.03, it.dims[1] + 0.03)
-                inside = (rect[:, 0].min() >= x0 and rect[:, 0].max() <= x1
-                          and rect[:, 1].min() >= y0 and rect[:, 1].max() <= y1)
+                rect = _rect(
+                    float(self.rng.uniform(x0, x1)),
+                    float(self.rng.uniform(y0, y1)),
+                    yaw,
+                    it.dims[0] + 0.03,
+                    it.dims[1] + 0.03,
+                )
+                inside = (
+                    rect[:, 0].min() >= x0
+                    and rect[:, 0].max() <= x1
+                    and rect[:, 1].min() >= y0
+                    and rect[:, 1].max() <= y1
+                )
                 if inside and not any(_overlap(rect, q) for q in placed):
                     break
             else:
@@ -236,8 +263,10 @@ class Episode:
             if y + L > y1:
                 x, y, row_depth = x + row_depth + gap, y0, 0.0
             if x + W > x1:
-                raise IpackError(f"no room on the table for item '{it.id}' (the start region "
-                                 f"is {x1 - x0:.2f} x {y1 - y0:.2f} m)")
+                raise IpackError(
+                    f"no room on the table for item '{it.id}' (the start region "
+                    f"is {x1 - x0:.2f} x {y1 - y0:.2f} m)"
+                )
             yaw = math.pi / 2 + float(self.rng.uniform(-0.15, 0.15))
             geom = it.shape.value if it.shape is not None else "box"
             w.add_item(it, geom, x + W / 2, y + L / 2, yaw)
@@ -246,8 +275,7 @@ class Episode:
             row_depth = max(row_depth, W)
 
     # -- sensing ------------------------------------------------------------------------
-    def observe(self, max_height: float | None = None
-                ) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
+    def observe(self, max_height: float | None = None) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
         rgb, depth, seg = self.world.render()
         if not hasattr(self, "plane"):
             self.plane = fit_plane(self.camera.backproject(depth).reshape(-1, 3))
@@ -258,11 +286,14 @@ class Episode:
         for cb in self.world.containers.values():
             L, W, _ = cb.container.dims
             x0, y0 = cb.origin[0] - 0.015, cb.origin[1] - 0.015
-            inside = ((pts[..., 0] >= x0) & (pts[..., 0] <= x0 + L + 0.03)
-                      & (pts[..., 1] >= y0) & (pts[..., 1] <= y0 + W + 0.03))
+            inside = (
+                (pts[..., 0] >= x0)
+                & (pts[..., 0] <= x0 + L + 0.03)
+                & (pts[..., 1] >= y0)
+                & (pts[..., 1] <= y0 + W + 0.03)
+            )
             depth[inside] = 0.0
-        dets, _ = detect(depth, self.camera, plane=self.plane, min_pixels=40,
-                         max_height=max_height)
+        dets, _ = detect(depth, self.camera, plane=self.plane, min_pixels=40, max_height=max_height)
         # only what lies in the start region of the table (not in the containers)
         T = self.camera.T_world_camera
         keep = []
@@ -357,14 +388,18 @@ class Episode:
             pl = self.planner
             if log.isEnabledFor(logging.DEBUG):
                 log.debug("motion plan failed; start touches %s", pl.colliding(start))
-            self.last_failure = ("start in collision" if pl.start_invalid else
-                                 "goal in collision" if pl.goal_invalid else "no path found")
+            self.last_failure = (
+                "start in collision"
+                if pl.start_invalid
+                else "goal in collision"
+                if pl.goal_invalid
+                else "no path found"
+            )
             return False
         self.execute(path)
         return True
 
-    def _ik_either(self, pos: np.ndarray, low: np.ndarray, yaw: float
-                   ) -> tuple[np.ndarray | None, float]:
+    def _ik_either(self, pos: np.ndarray, low: np.ndarray, yaw: float) -> tuple[np.ndarray | None, float]:
         """IK at ``pos`` (and at ``low``, the end of the approach) for ``yaw`` or yaw + pi."""
         r = self.world.robot
         for y in (yaw, _wrap(yaw + math.pi, 2 * math.pi)):
@@ -401,8 +436,7 @@ class Episode:
         fingers = set(w.robot.finger_links())
         out = []
         for iid, ib in w.items.items():
-            if any(c[2] == w.robot.body and c[4] in fingers
-                   for c in w.p.getContactPoints(bodyA=ib.body)):
+            if any(c[2] == w.robot.body and c[4] in fingers for c in w.p.getContactPoints(bodyA=ib.body)):
                 out.append(iid)
         return out
 
@@ -432,19 +466,22 @@ class Episode:
             pos, _ = r.ee_pose()
             self.straight(pos, pos + [0, 0, 0.12], yaw)
             w.step(30, self.monitor)
-            log.debug("%s was wedged in the hand: put back at (%.3f, %.3f), now in hand: %s",
-                      iid, x, y, self.in_hand())
+            log.debug(
+                "%s was wedged in the hand: put back at (%.3f, %.3f), now in hand: %s",
+                iid,
+                x,
+                y,
+                self.in_hand(),
+            )
         if stuck:
             self.move(r.VIEW)
         return stuck
 
     def _hand_yaw(self) -> float:
         _, q = self.world.robot.ee_pose()
-        return _wrap(float(self.world.p.getEulerFromQuaternion(list(q))[2]) - math.pi / 2,
-                     2 * math.pi)
+        return _wrap(float(self.world.p.getEulerFromQuaternion(list(q))[2]) - math.pi / 2, 2 * math.pi)
 
-    def straight(self, a: np.ndarray, b: np.ndarray, yaw: float, n: int = 6,
-                 tol: float = 0.01) -> bool:
+    def straight(self, a: np.ndarray, b: np.ndarray, yaw: float, n: int = 6, tol: float = 0.01) -> bool:
         """Vertical approach/retreat: IK at points on the line, executed in joint space."""
         r = self.world.robot
         way = [r.joints()]
@@ -496,9 +533,13 @@ class Episode:
         # after the lift tells whether the grasp held
         if not self.straight(above, grasp, gyaw, tol=0.025):
             res.cause = "grasp pose not reached (unreachable or blocked)"
-            log.debug("%s: grasp not reached: hand %s, target %s, robot touches %s", iid,
-                      np.round(r.ee_pose()[0], 3), np.round(grasp, 3),
-                      {(c[2], c[3]) for c in w.p.getContactPoints(bodyA=r.body)})
+            log.debug(
+                "%s: grasp not reached: hand %s, target %s, robot touches %s",
+                iid,
+                np.round(r.ee_pose()[0], 3),
+                np.round(grasp, 3),
+                {(c[2], c[3]) for c in w.p.getContactPoints(bodyA=r.body)},
+            )
             self.recover(iid)
             return
         before = mask.copy()
@@ -511,8 +552,9 @@ class Episode:
             bp, bq = w.pose(iid)
             inv = w.p.invertTransform(list(hp), list(hq))
             rp, rq = w.p.multiplyTransforms(inv[0], inv[1], list(bp), list(bq))
-            constraint = w.p.createConstraint(r.body, r.ee_link, w.items[iid].body, -1,
-                                              w.pb.JOINT_FIXED, [0, 0, 0], rp, [0, 0, 0], rq)
+            constraint = w.p.createConstraint(
+                r.body, r.ee_link, w.items[iid].body, -1, w.pb.JOINT_FIXED, [0, 0, 0], rp, [0, 0, 0], rq
+            )
             self._constraints = [constraint]
         self.straight(grasp, above, gyaw)  # a heavy item may sag a little: checked below
         # the item left its table position: nothing at table level overlaps its old mask
@@ -521,11 +563,18 @@ class Episode:
         res.picked = bool(left_its_place(before, low) and z > w.items[iid].dims[2] / 2 + 0.03)
         if not res.picked:
             if log.isEnabledFor(logging.DEBUG):
-                log.debug("%s: grasp failed: item at %s (z %.3f), hand %s, grasp %s yaw %.2f "
-                          "width %.3f, robot touches %s", iid, np.round(w.pose(iid)[0], 3), z,
-                          np.round(r.ee_pose()[0], 3), np.round(grasp, 3), gyaw, g.width,
-                          {(w.body_name(c[2]), c[3])
-                           for c in w.p.getContactPoints(bodyA=r.body)})
+                log.debug(
+                    "%s: grasp failed: item at %s (z %.3f), hand %s, grasp %s yaw %.2f "
+                    "width %.3f, robot touches %s",
+                    iid,
+                    np.round(w.pose(iid)[0], 3),
+                    z,
+                    np.round(r.ee_pose()[0], 3),
+                    np.round(grasp, 3),
+                    gyaw,
+                    g.width,
+                    {(w.body_name(c[2]), c[3]) for c in w.p.getContactPoints(bodyA=r.body)},
+                )
             res.cause = "grasp failed (item left on the table)"
             self.recover(iid)
             return
@@ -540,8 +589,7 @@ class Episode:
         off = np.array(g.position[:2]) - np.array(meas.centre)
         local = np.array([c * off[0] + s * off[1], -s * off[0] + c * off[1]])
         ct, st = math.cos(yaw_target), math.sin(yaw_target)
-        hand_xy = target[:2] + np.array([ct * local[0] - st * local[1],
-                                         st * local[0] + ct * local[1]])
+        hand_xy = target[:2] + np.array([ct * local[0] - st * local[1], st * local[0] + ct * local[1]])
         place = np.array([hand_xy[0], hand_xy[1], pl.position[2] + gz + 0.006])
         over = place + [0, 0, max(0.12, cb.container.dims[2] + 0.05)]
         q_over = r.ik(over, hand_yaw)
@@ -549,8 +597,7 @@ class Episode:
             # turning the hand by 180 degrees holds the item the same way
             hand_yaw = _wrap(hand_yaw + math.pi, 2 * math.pi)
             local = -local
-            hand_xy = target[:2] + np.array([ct * local[0] - st * local[1],
-                                             st * local[0] + ct * local[1]])
+            hand_xy = target[:2] + np.array([ct * local[0] - st * local[1], st * local[0] + ct * local[1]])
             place = np.array([hand_xy[0], hand_xy[1], place[2]])
             over = np.array([hand_xy[0], hand_xy[1], over[2]])
             q_over = r.ik(over, hand_yaw)
@@ -566,9 +613,14 @@ class Episode:
             res.cause = "place pose not reached (unreachable or blocked)"
             self.recover(iid)
             return
-        log.debug("%s: before release, item at %s, planned centre %s; hand %s, wanted %s",
-                  iid, np.round(w.pose(iid)[0] - cb.origin, 4), np.round(pl.center, 4),
-                  np.round(r.ee_pose()[0], 4), np.round(place, 4))
+        log.debug(
+            "%s: before release, item at %s, planned centre %s; hand %s, wanted %s",
+            iid,
+            np.round(w.pose(iid)[0] - cb.origin, 4),
+            np.round(pl.center, 4),
+            np.round(r.ee_pose()[0], 4),
+            np.round(place, 4),
+        )
         if constraint is not None:
             w.p.removeConstraint(constraint)
             self._constraints = []
@@ -586,8 +638,12 @@ class Episode:
             pos, quat = w.pose(iid)
             local = pos - cb.origin
             ib = w.items[iid]
-            inside = (-0.01 <= local[0] <= L + 0.01 and -0.01 <= local[1] <= W + 0.01
-                      and -0.01 <= local[2] - ib.dims[2] / 2 and local[2] <= H + 0.03)
+            inside = (
+                -0.01 <= local[0] <= L + 0.01
+                and -0.01 <= local[1] <= W + 0.01
+                and -0.01 <= local[2] - ib.dims[2] / 2
+                and local[2] <= H + 0.03
+            )
             res.placed = bool(inside)
             pl = self.plan.placement(iid)
             res.position_error_m = float(np.linalg.norm(local - np.array(pl.center)))
@@ -597,8 +653,7 @@ class Episode:
             res.success = bool(res.picked and res.placed)
             if res.picked and not res.placed and not res.cause:
                 res.cause = "fell or was pushed out of the container"
-            res.damaged = bool(res.crush_limit_n is not None
-                               and res.peak_load_n > res.crush_limit_n)
+            res.damaged = bool(res.crush_limit_n is not None and res.peak_load_n > res.crush_limit_n)
 
     def settled_plan(self) -> Plan:
         """The plan as it physically ended up: each item's settled box in the container frame
@@ -612,15 +667,28 @@ class Episode:
             turned = abs(_wrap(_yaw_of(quat, w.p), math.pi)) > math.pi / 4
             dims = (ib.dims[1], ib.dims[0], ib.dims[2]) if turned else ib.dims
             centre = tuple(float(v) for v in pos - cb.origin)
-            pls.append(Placement(item_id=iid, container_id=cb.container.id,
-                                 position=tuple(c - d / 2 for c, d in zip(centre, dims)),
-                                 dims=dims, orientation=1 if turned else 0, center=centre,
-                                 quat_wxyz=(float(quat[3]), float(quat[0]), float(quat[1]),
-                                            float(quat[2])), order=k))
-        return Plan(scene_name=self.scene.name, status=Status.FEASIBLE, solver="sim-settled",
-                    container_id=cb.container.id, container_dims=cb.container.dims,
-                    placements=tuple(pls), constraints=self.plan.constraints,
-                    message="settled poses after execution (measured, not validated)")
+            pls.append(
+                Placement(
+                    item_id=iid,
+                    container_id=cb.container.id,
+                    position=tuple(c - d / 2 for c, d in zip(centre, dims)),
+                    dims=dims,
+                    orientation=1 if turned else 0,
+                    center=centre,
+                    quat_wxyz=(float(quat[3]), float(quat[0]), float(quat[1]), float(quat[2])),
+                    order=k,
+                )
+            )
+        return Plan(
+            scene_name=self.scene.name,
+            status=Status.FEASIBLE,
+            solver="sim-settled",
+            container_id=cb.container.id,
+            container_dims=cb.container.dims,
+            placements=tuple(pls),
+            constraints=self.plan.constraints,
+            message="settled poses after execution (measured, not validated)",
+        )
 
     def run(self) -> EpisodeResult:
         from ipack.metrics import consistency, density
@@ -637,32 +705,44 @@ class Episode:
                 self.clear_hand()
                 if res.picked or attempt == self.retries:
                     break
-                log.debug("%s: attempt %d failed (%s); trying again", pl.item_id,
-                          attempt + 1, res.cause)
+                log.debug("%s: attempt %d failed (%s); trying again", pl.item_id, attempt + 1, res.cause)
                 res.cause = ""
         self.world.step(240, self.monitor)
         self.measure_final()
         settled = self.settled_plan()
         inside = [iid for iid, r in self.results.items() if r.placed]
         rep_plan = consistency(self.scene, self.plan, strict=False)
-        sub = settled.model_copy(update={"placements": tuple(
-            p for p in settled.placements if p.item_id in inside)})
+        sub = settled.model_copy(
+            update={"placements": tuple(p for p in settled.placements if p.item_id in inside)}
+        )
         rep_set = consistency(self.scene, sub, strict=False)
         vol = sum(self.scene.item(i).box_volume for i in inside)
         L, W, H = self.plan.container_dims  # type: ignore[misc]
         items = list(self.results.values())
         out = EpisodeResult(
-            scene=self.scene.name, container_id=self.plan.container_id,
-            success_rate=sum(r.success for r in items) / len(items), items=items,
-            C_plan=rep_plan.c, C_settled=rep_set.c, N_o_plan=rep_plan.n_o,
-            N_o_settled=rep_set.n_o, density_plan=density(self.scene, self.plan),
-            density_settled=vol / (L * W * H), wall_s=time.perf_counter() - t0,
-            sim_s=self.world.time, motion_plans=self.motion_plans,
-            motion_failures=self.motion_failures, collision_checks=self.planner.checks,
+            scene=self.scene.name,
+            container_id=self.plan.container_id,
+            success_rate=sum(r.success for r in items) / len(items),
+            items=items,
+            C_plan=rep_plan.c,
+            C_settled=rep_set.c,
+            N_o_plan=rep_plan.n_o,
+            N_o_settled=rep_set.n_o,
+            density_plan=density(self.scene, self.plan),
+            density_settled=vol / (L * W * H),
+            wall_s=time.perf_counter() - t0,
+            sim_s=self.world.time,
+            motion_plans=self.motion_plans,
+            motion_failures=self.motion_failures,
+            collision_checks=self.planner.checks,
             debug_attach=self.debug_attach,
-            note=("DEBUG: objects attached to the gripper by a constraint; not a manipulation "
-                  "result" if self.debug_attach else "friction grasps"),
-            settled_plan=settled.model_dump(mode="json"))
+            note=(
+                "DEBUG: objects attached to the gripper by a constraint; not a manipulation result"
+                if self.debug_attach
+                else "friction grasps"
+            ),
+            settled_plan=settled.model_dump(mode="json"),
+        )
         return out
 
     def snapshot(self, path: str) -> None:
@@ -682,8 +762,9 @@ class Episode:
         self.world.close()
 
 
-def run_episode(scene: Scene, plan: Plan | None = None, seed: int = 0, **kw: Any
-                ) -> tuple[EpisodeResult, Episode]:
+def run_episode(
+    scene: Scene, plan: Plan | None = None, seed: int = 0, **kw: Any
+) -> tuple[EpisodeResult, Episode]:
     """Plan (if needed) the robot-executable version of ``scene`` and execute it."""
     from ipack.solve import plan as solve_plan
 

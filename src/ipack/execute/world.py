@@ -49,8 +49,9 @@ class SimWorld:
         self.p.setTimeStep(timestep)
         self.timestep = timestep
         col = self.p.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.6, 0.8, 0.02])
-        vis = self.p.createVisualShape(pb.GEOM_BOX, halfExtents=[0.6, 0.8, 0.02],
-                                       rgbaColor=[0.75, 0.7, 0.6, 1])
+        vis = self.p.createVisualShape(
+            pb.GEOM_BOX, halfExtents=[0.6, 0.8, 0.02], rgbaColor=[0.75, 0.7, 0.6, 1]
+        )
         self.table = self.p.createMultiBody(0, col, vis, basePosition=[0.45, 0.0, -0.02])
         self.p.changeDynamics(self.table, -1, lateralFriction=0.8)
         self.robot = Panda(self.p, base=(-0.05, 0.0, 0.0))
@@ -62,8 +63,9 @@ class SimWorld:
     def close(self) -> None:
         self.pb.disconnect(self.cid)
 
-    def add_item(self, item: Item, geom: str, x: float, y: float, yaw: float,
-                 friction: float = 1.0) -> ItemBody:
+    def add_item(
+        self, item: Item, geom: str, x: float, y: float, yaw: float, friction: float = 1.0
+    ) -> ItemBody:
         """An item resting on the table at (x, y) with its long side along ``yaw``."""
         pb, p = self.pb, self.p
         L, W, H = item.dims
@@ -77,12 +79,21 @@ class SimWorld:
             vis = p.createVisualShape(pb.GEOM_SPHERE, radius=L / 2, rgbaColor=colour)
         else:
             col = p.createCollisionShape(pb.GEOM_BOX, halfExtents=[L / 2, W / 2, H / 2])
-            vis = p.createVisualShape(pb.GEOM_BOX, halfExtents=[L / 2, W / 2, H / 2],
-                                      rgbaColor=colour)
-        body = p.createMultiBody(item.mass or 0.2, col, vis, basePosition=[x, y, H / 2 + 1e-4],
-                                 baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]))
-        p.changeDynamics(body, -1, lateralFriction=friction, spinningFriction=0.002,
-                         rollingFriction=0.0005 if geom == "sphere" else 0.0)
+            vis = p.createVisualShape(pb.GEOM_BOX, halfExtents=[L / 2, W / 2, H / 2], rgbaColor=colour)
+        body = p.createMultiBody(
+            item.mass or 0.2,
+            col,
+            vis,
+            basePosition=[x, y, H / 2 + 1e-4],
+            baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]),
+        )
+        p.changeDynamics(
+            body,
+            -1,
+            lateralFriction=friction,
+            spinningFriction=0.002,
+            rollingFriction=0.0005 if geom == "sphere" else 0.0,
+        )
         ib = ItemBody(item, body, geom, (L, W, H))
         self.items[item.id] = ib
         return ib
@@ -93,11 +104,13 @@ class SimWorld:
         L, W, H = c.dims
         ox, oy = centre[0] - L / 2, centre[1] - W / 2
         t = WALL / 2
-        parts = [((centre[0], centre[1], -t), (L / 2 + WALL, W / 2 + WALL, t)),
-                 ((ox - t, centre[1], H / 2), (t, W / 2 + WALL, H / 2)),
-                 ((ox + L + t, centre[1], H / 2), (t, W / 2 + WALL, H / 2)),
-                 ((centre[0], oy - t, H / 2), (L / 2, t, H / 2)),
-                 ((centre[0], oy + W + t, H / 2), (L / 2, t, H / 2))]
+        parts = [
+            ((centre[0], centre[1], -t), (L / 2 + WALL, W / 2 + WALL, t)),
+            ((ox - t, centre[1], H / 2), (t, W / 2 + WALL, H / 2)),
+            ((ox + L + t, centre[1], H / 2), (t, W / 2 + WALL, H / 2)),
+            ((centre[0], oy - t, H / 2), (L / 2, t, H / 2)),
+            ((centre[0], oy + W + t, H / 2), (L / 2, t, H / 2)),
+        ]
         bodies = []
         for pos, half in parts[1:]:
             col = p.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
@@ -136,17 +149,21 @@ class SimWorld:
         out = [Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1))]
         for cid, parts in self.walls.items():
             for k, (pos, half) in enumerate(parts):
-                out.append(Shape(f"{cid}:wall{k}", "box", tuple(2 * h for h in half), pos,
-                                 (0, 0, 0, 1)))
+                out.append(Shape(f"{cid}:wall{k}", "box", tuple(2 * h for h in half), pos, (0, 0, 0, 1)))
         for iid, ib in self.items.items():
             pos, quat = self.pose(iid)
             out.append(Shape(iid, ib.geom, ib.dims, tuple(pos), tuple(quat)))
         return out
 
     # -- camera -------------------------------------------------------------------------
-    def camera(self, width: int = 640, height: int = 480, fov_deg: float = 60.0,
-               eye: tuple[float, float, float] = (0.45, 0.0, 1.05),
-               target: tuple[float, float, float] = (0.45, 0.0, 0.0)) -> Camera:
+    def camera(
+        self,
+        width: int = 640,
+        height: int = 480,
+        fov_deg: float = 60.0,
+        eye: tuple[float, float, float] = (0.45, 0.0, 1.05),
+        target: tuple[float, float, float] = (0.45, 0.0, 0.0),
+    ) -> Camera:
         """A pinhole camera looking down at the table (OpenCV frame; T_world_camera set)."""
         f = height / 2 / np.tan(np.radians(fov_deg) / 2)
         K = np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1.0]])
@@ -167,8 +184,9 @@ class SimWorld:
         near, far = 0.05, 3.0
         view = self.p.computeViewMatrix(eye, target, list(up))
         proj = self.p.computeProjectionMatrixFOV(fov, width / height, near, far)
-        _, _, rgba, zbuf, seg = self.p.getCameraImage(width, height, view, proj,
-                                                      renderer=self.pb.ER_TINY_RENDERER)
+        _, _, rgba, zbuf, seg = self.p.getCameraImage(
+            width, height, view, proj, renderer=self.pb.ER_TINY_RENDERER
+        )
         rgba = np.reshape(rgba, (height, width, 4)).astype(np.uint8)
         zbuf = np.reshape(zbuf, (height, width))
         depth = far * near / (far - (far - near) * zbuf)

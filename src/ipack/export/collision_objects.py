@@ -21,29 +21,37 @@ def _xyzw(q: tuple[float, float, float, float]) -> dict[str, float]:
     return {"x": x, "y": y, "z": z, "w": w}
 
 
-def to_collision_objects(plan: Plan, scene: Scene, frame_id: str = "ipack_container",
-                         origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-                         ) -> list[dict[str, Any]]:
+def to_collision_objects(
+    plan: Plan,
+    scene: Scene,
+    frame_id: str = "ipack_container",
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> list[dict[str, Any]]:
     """One CollisionObject dict per placed item (order = placement order)."""
     ox, oy, oz = origin
     out = []
     for p in sorted(plan.placements, key=lambda q: q.order):
         it = scene.item(p.item_id)
-        out.append({
-            "header": {"frame_id": frame_id},
-            "id": it.id,
-            "primitives": [{"type": BOX, "dimensions": list(it.dims)}],
-            "primitive_poses": [{"position": {"x": ox + p.center[0], "y": oy + p.center[1],
-                                              "z": oz + p.center[2]},
-                                 "orientation": _xyzw(p.quat_wxyz)}],
-            "operation": ADD,
-        })
+        out.append(
+            {
+                "header": {"frame_id": frame_id},
+                "id": it.id,
+                "primitives": [{"type": BOX, "dimensions": list(it.dims)}],
+                "primitive_poses": [
+                    {
+                        "position": {"x": ox + p.center[0], "y": oy + p.center[1], "z": oz + p.center[2]},
+                        "orientation": _xyzw(p.quat_wxyz),
+                    }
+                ],
+                "operation": ADD,
+            }
+        )
     return out
 
 
-def from_collision_objects(objs: list[dict[str, Any]]
-                           ) -> list[tuple[str, tuple[float, ...], tuple[float, ...],
-                                           tuple[float, ...]]]:
+def from_collision_objects(
+    objs: list[dict[str, Any]],
+) -> list[tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]]:
     """(id, dims, centre, quat_wxyz) per object; the inverse of ``to_collision_objects``."""
     rows = []
     for o in objs:
@@ -51,15 +59,20 @@ def from_collision_objects(objs: list[dict[str, Any]]
         if prim["type"] != BOX:
             raise ValueError(f"collision object {o.get('id')!r}: only BOX primitives")
         q = pose["orientation"]
-        rows.append((o["id"], tuple(prim["dimensions"]),
-                     (pose["position"]["x"], pose["position"]["y"], pose["position"]["z"]),
-                     (q["w"], q["x"], q["y"], q["z"])))
+        rows.append(
+            (
+                o["id"],
+                tuple(prim["dimensions"]),
+                (pose["position"]["x"], pose["position"]["y"], pose["position"]["z"]),
+                (q["w"], q["x"], q["y"], q["z"]),
+            )
+        )
     return rows
 
 
-def to_pybullet_primitives(plan: Plan, scene: Scene,
-                           origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
-                           ) -> list[dict[str, Any]]:
+def to_pybullet_primitives(
+    plan: Plan, scene: Scene, origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+) -> list[dict[str, Any]]:
     """Arguments for ``createCollisionShape(GEOM_BOX, halfExtents=...)`` and
     ``createMultiBody(baseMass, basePosition, baseOrientation)`` (orientation x, y, z, w)."""
     ox, oy, oz = origin
@@ -67,9 +80,15 @@ def to_pybullet_primitives(plan: Plan, scene: Scene,
     for p in sorted(plan.placements, key=lambda q: q.order):
         it = scene.item(p.item_id)
         w, x, y, z = p.quat_wxyz
-        out.append({"id": it.id, "shape": "GEOM_BOX",
-                    "halfExtents": [d / 2 for d in it.dims],
-                    "baseMass": it.mass if it.mass is not None else 0.2,
-                    "basePosition": [ox + p.center[0], oy + p.center[1], oz + p.center[2]],
-                    "baseOrientation": [x, y, z, w], "order": p.order})
+        out.append(
+            {
+                "id": it.id,
+                "shape": "GEOM_BOX",
+                "halfExtents": [d / 2 for d in it.dims],
+                "baseMass": it.mass if it.mass is not None else 0.2,
+                "basePosition": [ox + p.center[0], oy + p.center[1], oz + p.center[2]],
+                "baseOrientation": [x, y, z, w],
+                "order": p.order,
+            }
+        )
     return out

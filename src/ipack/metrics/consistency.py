@@ -42,8 +42,7 @@ def load_preferences(path: str | Path | None = None) -> PreferenceTable:
     """Read a table in the format of BoxED's ``preferences_dev.csv`` (``class_a, class_b,
     p_a_below_b, n, ...``). Default: the bundled BoxED dev table."""
     if path is None:
-        text = resources.files("ipack.data").joinpath("boxed_preferences_dev.csv").read_text(
-            "utf-8")
+        text = resources.files("ipack.data").joinpath("boxed_preferences_dev.csv").read_text("utf-8")
         origin = "bundled BoxED dev preferences"
     else:
         try:
@@ -82,17 +81,16 @@ def overlap_pairs(plan: Plan, tol: float = GEOM_TOL, z_tol: float = 2e-3) -> lis
         for b in ps:
             if a is b:
                 continue
-            ox = min(a.position[0] + a.dims[0], b.position[0] + b.dims[0]) - max(a.position[0],
-                                                                                   b.position[0])
-            oy = min(a.position[1] + a.dims[1], b.position[1] + b.dims[1]) - max(a.position[1],
-                                                                                   b.position[1])
+            ox = min(a.position[0] + a.dims[0], b.position[0] + b.dims[0]) - max(a.position[0], b.position[0])
+            oy = min(a.position[1] + a.dims[1], b.position[1] + b.dims[1]) - max(a.position[1], b.position[1])
             if ox > tol and oy > tol and b.position[2] >= a.top - z_tol:
                 out.append((a.item_id, b.item_id))
     return out
 
 
-def item_classes(scene: Scene, mapping: dict[str, str] | None = None,
-                 strict: bool = True) -> dict[str, str | None]:
+def item_classes(
+    scene: Scene, mapping: dict[str, str] | None = None, strict: bool = True
+) -> dict[str, str | None]:
     """Preference class of every item: ``mapping`` first, else the item's ``category``.
     An item with neither is an error (never guessed) unless ``strict`` is False, when its
     pairs are reported as unscored."""
@@ -100,15 +98,21 @@ def item_classes(scene: Scene, mapping: dict[str, str] | None = None,
     for it in scene.items:
         cls = (mapping or {}).get(it.id) or it.category
         if not cls and strict:
-            raise SceneError(f"item '{it.id}' has no preference class: set its 'category' or "
-                             "give a class mapping")
+            raise SceneError(
+                f"item '{it.id}' has no preference class: set its 'category' or give a class mapping"
+            )
         out[it.id] = cls or None
     return out
 
 
-def consistency(scene: Scene, plan: Plan, prefs: PreferenceTable | None = None,
-                mapping: dict[str, str] | None = None, theta: float = DEFAULT_THETA,
-                strict: bool = True) -> ConsistencyReport:
+def consistency(
+    scene: Scene,
+    plan: Plan,
+    prefs: PreferenceTable | None = None,
+    mapping: dict[str, str] | None = None,
+    theta: float = DEFAULT_THETA,
+    strict: bool = True,
+) -> ConsistencyReport:
     """C and N_o of one plan (``strict=False``: items without a class are unscored)."""
     prefs = prefs or load_preferences()
     classes = item_classes(scene, mapping, strict)

@@ -70,8 +70,7 @@ class PreferBelow(BaseModel):
     def describe(self) -> str:
         """One-line human description."""
         why = f" ({self.reason})" if self.reason else ""
-        return (f"prefer_below: '{self.lower}' rather below '{self.upper}'{why} "
-                f"[{self.source}, soft]")
+        return f"prefer_below: '{self.lower}' rather below '{self.upper}'{why} [{self.source}, soft]"
 
 
 Constraint = NoStackOn | NoContact
@@ -85,7 +84,8 @@ class Constraints(BaseModel):
     no_stack_on: tuple[NoStackOn, ...] = ()
     no_contact: tuple[NoContact, ...] = ()
     prefer_below: tuple[PreferBelow, ...] = Field(
-        (), description="Soft stacking preferences (not constraints: never enforced).")
+        (), description="Soft stacking preferences (not constraints: never enforced)."
+    )
 
     def all(self) -> list[Constraint]:
         """Every hard constraint, no_stack_on first (soft preferences are not included)."""
@@ -99,8 +99,7 @@ class Constraints(BaseModel):
         stack = list(dict.fromkeys([*self.no_stack_on, *other.no_stack_on]))
         contact = list(dict.fromkeys([*self.no_contact, *other.no_contact]))
         soft = list(dict.fromkeys([*self.prefer_below, *other.prefer_below]))
-        return Constraints(no_stack_on=tuple(stack), no_contact=tuple(contact),
-                           prefer_below=tuple(soft))
+        return Constraints(no_stack_on=tuple(stack), no_contact=tuple(contact), prefer_below=tuple(soft))
 
     def subset(self, keep: list[Constraint]) -> Constraints:
         """The constraints in ``keep`` (by identity of value)."""

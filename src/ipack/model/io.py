@@ -39,8 +39,12 @@ def read_data(path: str | Path) -> Any:
         raise SceneError(f"{p}:{where}: malformed YAML: {problem}") from None
 
 
-_LISTS = {"items": "item", "containers": "container", "no_stack_on": "no_stack_on constraint",
-          "no_contact": "no_contact constraint"}
+_LISTS = {
+    "items": "item",
+    "containers": "container",
+    "no_stack_on": "no_stack_on constraint",
+    "no_contact": "no_contact constraint",
+}
 
 
 def _child(node: Any, key: Any) -> Any:

@@ -27,15 +27,20 @@ class Observation(BaseModel):
     detector: str = Field(description="Detector backend, e.g. 'depth'.")
     pose: tuple[float, float, float] = Field(
         description="On the table: x, y (m) of the footprint centre and yaw (rad) of its long "
-                    "side, in the world frame (table plane z = 0, z up).")
+        "side, in the world frame (table plane z = 0, z up)."
+    )
     box: tuple[int, int, int, int] = Field(description="Pixel box x0, y0, x1, y1.")
-    mask_rle: list[int] = Field(default_factory=list, description=(
-        "Mask run lengths over the row-major flattened image, starting with a run of 0s."))
+    mask_rle: list[int] = Field(
+        default_factory=list,
+        description=("Mask run lengths over the row-major flattened image, starting with a run of 0s."),
+    )
     image_size: tuple[int, int] = Field((0, 0), description="Width, height in pixels.")
     label_number: int | None = Field(None, description="Number drawn for the VLM.")
     sources: dict[str, list[float] | float | str] = Field(
-        default_factory=dict, description="Each source's estimate, e.g. depth_dims, vlm_dims, "
-                                          "kb_dims, vlm_mass, kb_mass, and what was used.")
+        default_factory=dict,
+        description="Each source's estimate, e.g. depth_dims, vlm_dims, "
+        "kb_dims, vlm_mass, kb_mass, and what was used.",
+    )
     confidence: float = Field(1.0, ge=0.0, le=1.0)
 
 

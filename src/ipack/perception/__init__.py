@@ -11,6 +11,18 @@ from ipack.perception.grasp import Grasp, top_down_grasp
 from ipack.perception.pipeline import Perception, perceive
 from ipack.perception.tracking import left_its_place, mask_iou, match
 
-__all__ = ["Camera", "Grasp", "Perception", "get_detector", "left_its_place", "mask_iou",
-           "match", "perceive", "read_depth", "read_rgb", "register_detector", "top_down_grasp",
-           "write_depth"]
+__all__ = [
+    "Camera",
+    "Grasp",
+    "Perception",
+    "get_detector",
+    "left_its_place",
+    "mask_iou",
+    "match",
+    "perceive",
+    "read_depth",
+    "read_rgb",
+    "register_detector",
+    "top_down_grasp",
+    "write_depth",
+]

@@ -6,13 +6,27 @@ import io
 
 import numpy as np
 
-PALETTE = [(230, 25, 75), (60, 180, 75), (0, 130, 200), (245, 130, 48), (145, 30, 180),
-           (70, 240, 240), (240, 50, 230), (210, 245, 60), (250, 190, 212), (0, 128, 128)]
+PALETTE = [
+    (230, 25, 75),
+    (60, 180, 75),
+    (0, 130, 200),
+    (245, 130, 48),
+    (145, 30, 180),
+    (70, 240, 240),
+    (240, 50, 230),
+    (210, 245, 60),
+    (250, 190, 212),
+    (0, 128, 128),
+]
 
 
-def annotate(rgb: np.ndarray, boxes: list[tuple[int, int, int, int]],
-             masks: list[np.ndarray] | None = None, numbers: list[int] | None = None,
-             names: list[str] | None = None) -> bytes:
+def annotate(
+    rgb: np.ndarray,
+    boxes: list[tuple[int, int, int, int]],
+    masks: list[np.ndarray] | None = None,
+    numbers: list[int] | None = None,
+    names: list[str] | None = None,
+) -> bytes:
     """PNG bytes of ``rgb`` with each box outlined, its mask tinted, and its number drawn in a
     white disc at the box centre (the image the VLM sees)."""
     from PIL import Image, ImageDraw, ImageFont

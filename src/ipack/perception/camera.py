@@ -50,22 +50,27 @@ class Camera:
         try:
             w, h, s = int(data["width"]), int(data["height"]), float(data["depth_scale"])
         except (TypeError, ValueError):
-            raise SceneError(f"{origin}: width/height must be integers and depth_scale a "
-                             "number") from None
+            raise SceneError(f"{origin}: width/height must be integers and depth_scale a number") from None
         if w <= 0 or h <= 0 or not s > 0:
             raise SceneError(f"{origin}: width, height and depth_scale must be positive")
         T = data.get("T_world_camera")
         if T is not None:
             T = np.asarray(T, dtype=float)
-            if T.shape != (4, 4) or not np.isfinite(T).all() or not np.allclose(
-                    T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-4):
-                raise SceneError(f"{origin}: field 'T_world_camera' must be a 4x4 rigid "
-                                 "transform")
+            if (
+                T.shape != (4, 4)
+                or not np.isfinite(T).all()
+                or not np.allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-4)
+            ):
+                raise SceneError(f"{origin}: field 'T_world_camera' must be a 4x4 rigid transform")
         return cls(K=K, width=w, height=h, depth_scale=s, T_world_camera=T)
 
     def to_dict(self) -> dict:
-        out = {"K": self.K.tolist(), "width": self.width, "height": self.height,
-               "depth_scale": self.depth_scale}
+        out = {
+            "K": self.K.tolist(),
+            "width": self.width,
+            "height": self.height,
+            "depth_scale": self.depth_scale,
+        }
         if self.T_world_camera is not None:
             out["T_world_camera"] = self.T_world_camera.tolist()
         return out
@@ -110,11 +115,14 @@ def read_depth(path: str | Path, camera: Camera) -> np.ndarray:
     except (OSError, ValueError) as e:
         raise SceneError(f"{path}: cannot read depth image: {e}") from None
     if raw.ndim != 2 or raw.dtype not in (np.uint16, np.int32, np.uint8):
-        raise SceneError(f"{path}: depth must be a single-channel 16-bit PNG, got "
-                         f"{raw.dtype} with shape {raw.shape}")
+        raise SceneError(
+            f"{path}: depth must be a single-channel 16-bit PNG, got {raw.dtype} with shape {raw.shape}"
+        )
     if raw.shape != (camera.height, camera.width):
-        raise SceneError(f"{path}: depth is {raw.shape[1]}x{raw.shape[0]} but the intrinsics "
-                         f"say {camera.width}x{camera.height}")
+        raise SceneError(
+            f"{path}: depth is {raw.shape[1]}x{raw.shape[0]} but the intrinsics "
+            f"say {camera.width}x{camera.height}"
+        )
     return raw.astype(float) * camera.depth_scale
 
 

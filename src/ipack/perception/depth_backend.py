@@ -34,8 +34,7 @@ class Detection:
     label: str = ""
 
 
-def fit_plane(points: np.ndarray, threshold: float = 0.005, iterations: int = 300,
-              seed: int = 0) -> Plane:
+def fit_plane(points: np.ndarray, threshold: float = 0.005, iterations: int = 300, seed: int = 0) -> Plane:
     """RANSAC plane through (N, 3) points, refined by least squares on its inliers."""
     pts = points[np.isfinite(points).all(axis=1)]
     if len(pts) < 100:
@@ -80,9 +79,14 @@ def table_frame(plane: Plane) -> np.ndarray:
     return T
 
 
-def detect(depth_m: np.ndarray, camera: Camera, min_height: float = 0.008,
-           min_pixels: int = 150, plane: Plane | None = None, max_height: float | None = None
-           ) -> tuple[list[Detection], Plane]:
+def detect(
+    depth_m: np.ndarray,
+    camera: Camera,
+    min_height: float = 0.008,
+    min_pixels: int = 150,
+    plane: Plane | None = None,
+    max_height: float | None = None,
+) -> tuple[list[Detection], Plane]:
     """Instance masks of everything standing more than ``min_height`` (or 4 sigma of the
     table's depth noise, if larger) above the table."""
     from scipy import ndimage
@@ -114,6 +118,7 @@ def detect(depth_m: np.ndarray, camera: Camera, min_height: float = 0.008,
         if m.sum() < min_pixels:
             continue
         ys, xs = np.nonzero(m)
-        out.append(Detection(mask=m, box=(int(xs.min()), int(ys.min()), int(xs.max()) + 1,
-                                          int(ys.max()) + 1)))
+        out.append(
+            Detection(mask=m, box=(int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1))
+        )
     return out, plane

@@ -15,8 +15,9 @@ from ipack.perception.depth_backend import Detection, Plane, detect
 class Detector(Protocol):
     name: str
 
-    def detect(self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera,
-               plane: Plane | None) -> list[Detection]: ...
+    def detect(
+        self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, plane: Plane | None
+    ) -> list[Detection]: ...
 
 
 class DepthDetector:
@@ -27,8 +28,9 @@ class DepthDetector:
     def __init__(self, min_height: float = 0.008, min_pixels: int = 150):
         self.min_height, self.min_pixels = min_height, min_pixels
 
-    def detect(self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera,
-               plane: Plane | None) -> list[Detection]:
+    def detect(
+        self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, plane: Plane | None
+    ) -> list[Detection]:
         dets, _ = detect(depth_m, camera, self.min_height, self.min_pixels, plane)
         return dets
 
@@ -39,8 +41,7 @@ def _grounding_dino(**kw: Any) -> Detector:
     return GroundedSegmenter(**kw)
 
 
-_DETECTORS: dict[str, Callable[..., Detector]] = {"depth": DepthDetector,
-                                                 "grounding-dino": _grounding_dino}
+_DETECTORS: dict[str, Callable[..., Detector]] = {"depth": DepthDetector, "grounding-dino": _grounding_dino}
 
 
 def register_detector(name: str, factory: Callable[..., Detector]) -> None:

@@ -20,8 +20,9 @@ class Measured:
     points: int
 
 
-def world_points(depth_m: np.ndarray, mask: np.ndarray, camera: Camera,
-                 T_world_camera: np.ndarray) -> np.ndarray:
+def world_points(
+    depth_m: np.ndarray, mask: np.ndarray, camera: Camera, T_world_camera: np.ndarray
+) -> np.ndarray:
     """(N, 3) world points of the mask's valid depth pixels."""
     pts = camera.backproject(depth_m)[mask]
     pts = pts[np.isfinite(pts).all(axis=1)]

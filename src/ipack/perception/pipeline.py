@@ -24,9 +24,20 @@ log = logging.getLogger("ipack.perception")
 SizeLookup = Callable[[str, tuple[float, float, float]], tuple[float, float, float] | None]
 
 #: Knowledge-base families whose typical dims are standard package sizes.
-STANDARD_FAMILIES = {"canned", "drink_can", "carton", "chilled_carton", "glass_bottle",
-                     "glass_jar", "plastic_bottle", "dairy_cup", "dairy_block", "eggs", "dry_box",
-                     "cleaning_box"}
+STANDARD_FAMILIES = {
+    "canned",
+    "drink_can",
+    "carton",
+    "chilled_carton",
+    "glass_bottle",
+    "glass_jar",
+    "plastic_bottle",
+    "dairy_cup",
+    "dairy_block",
+    "eggs",
+    "dry_box",
+    "cleaning_box",
+}
 STANDARD_TOLERANCE = 0.15  # relative per-side difference to snap to a standard size
 DEFAULT_DENSITY = 400.0  # kg/m^3, the last resort for a mass estimate
 
@@ -56,21 +67,30 @@ def _kb_estimate(name: str) -> tuple[tuple[float, float, float] | None, float | 
     return tuple(cls.dims), cls.typical_mass, cls.family  # type: ignore[return-value]
 
 
-def _snap(measured: tuple[float, float, float], standard: tuple[float, float, float]
-          ) -> bool:
+def _snap(measured: tuple[float, float, float], standard: tuple[float, float, float]) -> bool:
     a = sorted(measured[:2], reverse=True) + [measured[2]]
     b = sorted(standard[:2], reverse=True) + [standard[2]]
     return all(abs(x - y) <= STANDARD_TOLERANCE * y for x, y in zip(a, b))
 
 
-def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str = "depth",
-             vlm: str | None = None, containers: list[Container] | None = None,
-             size_lookup: SizeLookup | None = None, padding: float = 0.005,
-             name: str = "perceived", detector_options: dict | None = None) -> Perception:
+def perceive(
+    rgb: np.ndarray,
+    depth_m: np.ndarray,
+    camera: Camera,
+    detector: str = "depth",
+    vlm: str | None = None,
+    containers: list[Container] | None = None,
+    size_lookup: SizeLookup | None = None,
+    padding: float = 0.005,
+    name: str = "perceived",
+    detector_options: dict | None = None,
+) -> Perception:
     """Detect and measure the items of one frame; returns a plannable Scene."""
     if rgb.shape[:2] != depth_m.shape:
-        raise IpackError(f"colour image is {rgb.shape[1]}x{rgb.shape[0]} but depth is "
-                         f"{depth_m.shape[1]}x{depth_m.shape[0]}")
+        raise IpackError(
+            f"colour image is {rgb.shape[1]}x{rgb.shape[0]} but depth is "
+            f"{depth_m.shape[1]}x{depth_m.shape[0]}"
+        )
     plane = fit_plane(camera.backproject(depth_m).reshape(-1, 3))
     T = camera.T_world_camera if camera.T_world_camera is not None else table_frame(plane)
     dets = get_detector(detector, **(detector_options or {})).detect(rgb, depth_m, camera, plane)
@@ -97,8 +117,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str
             continue
         v = chosen.get(k)
         label = getattr(v, "name", "") or f"object {k}"
-        sources: dict[str, list[float] | float | str] = {
-            "depth_dims": [round(x, 4) for x in m.dims]}
+        sources: dict[str, list[float] | float | str] = {"depth_dims": [round(x, 4) for x in m.dims]}
         dims = m.dims
         kb_dims, kb_mass, family = _kb_estimate(label) if v is not None else (None, None, "")
         if v is not None:
@@ -121,26 +140,36 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, detector: str
             mass, msrc = float(np.prod(dims)) * DEFAULT_DENSITY, "volume_estimate"
         sources["mass_used"] = msrc
         conf = float(getattr(v, "confidence", 0.5 if not vlm else 1.0))
-        touches = d.box[0] <= 0 or d.box[1] <= 0 or d.box[2] >= camera.width or \
-            d.box[3] >= camera.height
+        touches = d.box[0] <= 0 or d.box[1] <= 0 or d.box[2] >= camera.width or d.box[3] >= camera.height
         if touches:
             conf *= 0.5
             warnings.append(f"item{k} ({label}) touches the image border: it may be cut off")
-        obs = Observation(detector=detector, pose=(m.centre[0], m.centre[1], m.yaw),
-                          box=d.box, mask_rle=encode(d.mask),
-                          image_size=(camera.width, camera.height), label_number=k,
-                          sources=sources, confidence=min(1.0, conf))
-        items.append(Item(id=f"item{k}", name=label if v is not None else "",
-                          dims=tuple(round(max(x, 0.005), 4) for x in dims),  # type: ignore[arg-type]
-                          mass=max(round(mass, 4), 0.001), observed=obs))
+        obs = Observation(
+            detector=detector,
+            pose=(m.centre[0], m.centre[1], m.yaw),
+            box=d.box,
+            mask_rle=encode(d.mask),
+            image_size=(camera.width, camera.height),
+            label_number=k,
+            sources=sources,
+            confidence=min(1.0, conf),
+        )
+        items.append(
+            Item(
+                id=f"item{k}",
+                name=label if v is not None else "",
+                dims=tuple(round(max(x, 0.005), 4) for x in dims),  # type: ignore[arg-type]
+                mass=max(round(mass, 4), 0.001),
+                observed=obs,
+            )
+        )
     if not items:
-        raise IpackError("no items found in the frame" + (" (the VLM selected none)"
-                                                          if vlm else ""))
+        raise IpackError("no items found in the frame" + (" (the VLM selected none)" if vlm else ""))
     if containers is None:
         from ipack.model.io import demo_scene
 
         containers = list(demo_scene().containers)
     scene = Scene(name=name, items=items, containers=containers).with_settings(
-        padding=padding, orientation="stable")
-    return Perception(scene=scene, detections=dets, annotated_png=png, warnings=warnings,
-                      vlm_stats=stats)
+        padding=padding, orientation="stable"
+    )
+    return Perception(scene=scene, detections=dets, annotated_png=png, warnings=warnings, vlm_stats=stats)

@@ -19,7 +19,7 @@ def decode(runs: list[int], width: int, height: int) -> np.ndarray:
     pos, val = 0, False
     for r in runs:
         if val:
-            flat[pos:pos + r] = True
+            flat[pos : pos + r] = True
         pos += r
         val = not val
     return flat.reshape(height, width)

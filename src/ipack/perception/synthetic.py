@@ -23,9 +23,15 @@ class Solid:
     colour: tuple[int, int, int] = (200, 60, 60)
 
 
-def look_down_camera(width: int = 640, height: int = 480, f: float = 600.0,
-                     z: float = 0.9, x: float = 0.0, y: float = 0.0, tilt_deg: float = 0.0
-                     ) -> Camera:
+def look_down_camera(
+    width: int = 640,
+    height: int = 480,
+    f: float = 600.0,
+    z: float = 0.9,
+    x: float = 0.0,
+    y: float = 0.0,
+    tilt_deg: float = 0.0,
+) -> Camera:
     """A camera at height ``z`` above (x, y) looking down (optionally tilted about x)."""
     K = np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1.0]])
     t = np.radians(tilt_deg)
@@ -38,8 +44,9 @@ def look_down_camera(width: int = 640, height: int = 480, f: float = 600.0,
     return Camera(K=K, width=width, height=height, depth_scale=0.0001, T_world_camera=T)
 
 
-def render(camera: Camera, solids: list[Solid], table_half: float = 0.6,
-           noise_m: float = 0.0, seed: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def render(
+    camera: Camera, solids: list[Solid], table_half: float = 0.6, noise_m: float = 0.0, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rgb uint8 HxWx3, depth metres HxW, segmentation int HxW: -1 table/none, k = solid k)."""
     assert camera.T_world_camera is not None
     R, o = camera.T_world_camera[:3, :3], camera.T_world_camera[:3, 3]
@@ -56,14 +63,12 @@ def render(camera: Camera, solids: list[Solid], table_half: float = 0.6,
     px, py = o[0] + t_table * d[..., 0], o[1] + t_table * d[..., 1]
     hit &= (np.abs(px) <= table_half) & (np.abs(py) <= table_half)
     best[hit] = t_table[hit]
-    checker = ((np.floor(px * 20) + np.floor(py * 20)) % 2 == 0)
+    checker = (np.floor(px * 20) + np.floor(py * 20)) % 2 == 0
     rgb[hit] = np.where(checker[hit, None], 175.0, 160.0)
     for k, s in enumerate(solids):
         c, sn = np.cos(-s.yaw), np.sin(-s.yaw)
-        ol = np.array([c * (o[0] - s.x) - sn * (o[1] - s.y), sn * (o[0] - s.x) + c * (o[1] - s.y),
-                       o[2]])
-        dl = np.stack([c * d[..., 0] - sn * d[..., 1], sn * d[..., 0] + c * d[..., 1], d[..., 2]],
-                      axis=-1)
+        ol = np.array([c * (o[0] - s.x) - sn * (o[1] - s.y), sn * (o[0] - s.x) + c * (o[1] - s.y), o[2]])
+        dl = np.stack([c * d[..., 0] - sn * d[..., 1], sn * d[..., 0] + c * d[..., 1], d[..., 2]], axis=-1)
         L, Wd, Hh = s.dims
         if s.shape == "cylinder":
             r = L / 2
@@ -77,7 +82,7 @@ def render(camera: Camera, solids: list[Solid], table_half: float = 0.6,
             z_side = ol[2] + t_side * dl[..., 2]
             side_ok = (disc >= 0) & (t_side > 0) & (z_side >= 0) & (z_side <= Hh)
             tx, ty = ol[0] + t_top * dl[..., 0], ol[1] + t_top * dl[..., 1]
-            top_ok = (t_top > 0) & (tx ** 2 + ty ** 2 <= r * r)
+            top_ok = (t_top > 0) & (tx**2 + ty**2 <= r * r)
             t = np.where(top_ok, t_top, np.where(side_ok, t_side, np.inf))
             shade = np.where(top_ok, 1.0, 0.75)
         else:

@@ -18,9 +18,11 @@ from ipack.perception.depth_backend import Detection, Plane
 DEFAULT_DETECTOR = "IDEA-Research/grounding-dino-tiny"
 DEFAULT_SEGMENTERS = {"sam": "facebook/sam-vit-base", "sam2": "facebook/sam2.1-hiera-tiny"}
 DEFAULT_PROMPT = "grocery item . food package . bottle . can . carton . fruit . vegetable ."
-FILES = ("config.json, model.safetensors (or pytorch_model.bin), preprocessor_config.json and, "
-         "for GroundingDINO, the tokenizer files (tokenizer.json or vocab.txt, "
-         "tokenizer_config.json, special_tokens_map.json)")
+FILES = (
+    "config.json, model.safetensors (or pytorch_model.bin), preprocessor_config.json and, "
+    "for GroundingDINO, the tokenizer files (tokenizer.json or vocab.txt, "
+    "tokenizer_config.json, special_tokens_map.json)"
+)
 
 
 def _transformers() -> Any:
@@ -28,22 +30,25 @@ def _transformers() -> Any:
         import torch  # noqa: F401
         import transformers
     except ImportError as e:
-        raise MissingDependencyError(e.name or "transformers", "vision",
-                                     "the grounding-dino / sam detectors") from None
+        raise MissingDependencyError(
+            e.name or "transformers", "vision", "the grounding-dino / sam detectors"
+        ) from None
     return transformers
 
 
 def _load(kind: str, cls: Any, source: str) -> Any:
     try:
-        return cls.from_pretrained(source, local_files_only=Path(source).is_dir() or
-                                   os.environ.get("HF_HUB_OFFLINE") == "1")
+        return cls.from_pretrained(
+            source, local_files_only=Path(source).is_dir() or os.environ.get("HF_HUB_OFFLINE") == "1"
+        )
     except (OSError, ValueError) as e:
         raise IpackError(
             f"cannot load the {kind} model from '{source}': {str(e).splitlines()[0][:200]}. "
             f"Put {FILES} in a local folder (e.g. `huggingface-cli download {source} "
             f"--local-dir DIR` on a machine with network) and pass that folder "
             "(--detector-model / --segmenter-model, or IPACK_GROUNDING_DINO / IPACK_SAM); or "
-            "use the weight-free '--detector depth'") from None
+            "use the weight-free '--detector depth'"
+        ) from None
 
 
 class GroundedSegmenter:
@@ -51,10 +56,17 @@ class GroundedSegmenter:
 
     name = "grounding-dino"
 
-    def __init__(self, detector_model: str | None = None, segmenter: str = "sam",
-                 segmenter_model: str | None = None, prompt: str = DEFAULT_PROMPT,
-                 box_threshold: float = 0.3, text_threshold: float = 0.25,
-                 max_detections: int = 30, min_pixels: int = 50):
+    def __init__(
+        self,
+        detector_model: str | None = None,
+        segmenter: str = "sam",
+        segmenter_model: str | None = None,
+        prompt: str = DEFAULT_PROMPT,
+        box_threshold: float = 0.3,
+        text_threshold: float = 0.25,
+        max_detections: int = 30,
+        min_pixels: int = 50,
+    ):
         tf = _transformers()
         if segmenter not in DEFAULT_SEGMENTERS:
             raise IpackError(f"unknown segmenter '{segmenter}'; choose sam or sam2")
@@ -66,17 +78,18 @@ class GroundedSegmenter:
             try:
                 import torchvision  # noqa: F401
             except ImportError:
-                raise IpackError("the sam2 segmenter needs torchvision (transformers' SAM 2 "
-                                 "image processor uses it); install a torchvision that "
-                                 "matches your torch, or use --segmenter sam") from None
+                raise IpackError(
+                    "the sam2 segmenter needs torchvision (transformers' SAM 2 "
+                    "image processor uses it); install a torchvision that "
+                    "matches your torch, or use --segmenter sam"
+                ) from None
             self.seg_proc = _load("SAM 2", tf.Sam2Processor, seg_src)
             self.seg = _load("SAM 2", tf.Sam2Model, seg_src).eval()
         else:
             self.seg_proc = _load("SAM", tf.SamProcessor, seg_src)
             self.seg = _load("SAM", tf.SamModel, seg_src).eval()
         self.segmenter = segmenter
-        self.prompt, self.box_threshold, self.text_threshold = prompt, box_threshold, \
-            text_threshold
+        self.prompt, self.box_threshold, self.text_threshold = prompt, box_threshold, text_threshold
         self.max_detections, self.min_pixels = max_detections, min_pixels
 
     def boxes(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str]]:
@@ -89,8 +102,12 @@ class GroundedSegmenter:
         with torch.no_grad():
             out = self.det(**inp)
         res = self.det_proc.post_process_grounded_object_detection(
-            out, inp.input_ids, threshold=self.box_threshold, text_threshold=self.text_threshold,
-            target_sizes=[rgb.shape[:2]])[0]
+            out,
+            inp.input_ids,
+            threshold=self.box_threshold,
+            text_threshold=self.text_threshold,
+            target_sizes=[rgb.shape[:2]],
+        )[0]
         boxes = res["boxes"].cpu().numpy().reshape(-1, 4)
         scores = res["scores"].cpu().numpy().reshape(-1)
         # text_labels in current transformers (reading "labels" there warns: ids soon)
@@ -114,11 +131,13 @@ class GroundedSegmenter:
             m = self.seg_proc.post_process_masks(out.pred_masks, inp["original_sizes"])[0]
         else:
             m = self.seg_proc.image_processor.post_process_masks(
-                out.pred_masks, inp["original_sizes"], inp["reshaped_input_sizes"])[0]
+                out.pred_masks, inp["original_sizes"], inp["reshaped_input_sizes"]
+            )[0]
         return m[:, 0].cpu().numpy().astype(bool)
 
-    def detect(self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera,
-               plane: Plane | None) -> list[Detection]:
+    def detect(
+        self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, plane: Plane | None
+    ) -> list[Detection]:
         H, W = rgb.shape[:2]
         boxes, scores, labels = self.boxes(rgb)
         boxes = np.clip(boxes, 0, [W, H, W, H])
@@ -127,6 +146,7 @@ class GroundedSegmenter:
             if m.sum() < self.min_pixels:
                 continue
             x0, y0, x1, y1 = (int(round(v)) for v in b)
-            out.append(Detection(mask=m, box=(x0, y0, max(x1, x0 + 1), max(y1, y0 + 1)),
-                                 score=float(s), label=lab))
+            out.append(
+                Detection(mask=m, box=(x0, y0, max(x1, x0 + 1), max(y1, y0 + 1)), score=float(s), label=lab)
+            )
         return out

@@ -57,8 +57,9 @@ class KnowledgeGenerator:
 
     name = "knowledge"
 
-    def __init__(self, matcher: Matcher | None = None, hardware: bool | None = None,
-                 preferences: bool = True):
+    def __init__(
+        self, matcher: Matcher | None = None, hardware: bool | None = None, preferences: bool = True
+    ):
         self.matcher = matcher or default_matcher()
         self.hardware = hardware
         self.preferences = preferences
@@ -71,13 +72,17 @@ class KnowledgeGenerator:
         hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
         stacks, contacts = derive(profs, hardware=hardware)
         soft = derive_preferences(profs) if self.preferences else []
-        d = Derivation(Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts),
-                                   prefer_below=tuple(soft)), source=self.name)
+        d = Derivation(
+            Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts), prefer_below=tuple(soft)),
+            source=self.name,
+        )
         for p in profs:
             d.matches[p.item.id] = p.match
             if p.match.class_id is None:
-                msg = (f"item '{p.item.id}' ({p.label!r}) is not in the knowledge base: "
-                       "treated as moderately fragile with a poor stacking base")
+                msg = (
+                    f"item '{p.item.id}' ({p.label!r}) is not in the knowledge base: "
+                    "treated as moderately fragile with a poor stacking base"
+                )
                 d.warnings.append(msg)
                 log.warning(msg)
             elif p.props.upright:
@@ -128,8 +133,10 @@ def get_generator(spec: str) -> ConstraintGenerator:
         raise IpackError("empty constraint generator name")
     head = parts[0].split(":", 1)[0]
     if head not in _FACTORIES:
-        raise IpackError(f"unknown constraint generator '{parts[0]}'; choose one of "
-                         f"{sorted(_FACTORIES)} (or a comma-separated fallback chain)")
+        raise IpackError(
+            f"unknown constraint generator '{parts[0]}'; choose one of "
+            f"{sorted(_FACTORIES)} (or a comma-separated fallback chain)"
+        )
     return _FACTORIES[head](parts[0])
 
 
@@ -151,17 +158,16 @@ class FallbackChain:
         raise ProviderError("every constraint generator failed: " + "; ".join(errors))
 
 
-def apply_generator(scene: Scene, spec: str | ConstraintGenerator = "knowledge"
-                    ) -> tuple[Scene, Derivation]:
+def apply_generator(scene: Scene, spec: str | ConstraintGenerator = "knowledge") -> tuple[Scene, Derivation]:
     """The scene with generated constraints merged into its own (the user's are kept) and
     upright set on items the generator knows must stay upright (unless the scene says)."""
     gen = get_generator(spec) if isinstance(spec, str) else spec
     d = gen.generate(scene)
     items = tuple(
         it.model_copy(update={"upright": True})
-        if it.id in d.upright and it.allowed_orientations is None and not it.upright else it
+        if it.id in d.upright and it.allowed_orientations is None and not it.upright
+        else it
         for it in scene.items
     )
-    out = scene.model_copy(update={"items": items,
-                                   "constraints": scene.constraints.merged(d.constraints)})
+    out = scene.model_copy(update={"items": items, "constraints": scene.constraints.merged(d.constraints)})
     return out, d

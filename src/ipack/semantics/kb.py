@@ -80,10 +80,20 @@ class ItemClass(BaseModel):
 
 #: Properties assumed for items the knowledge base does not recognise: treat them as
 #: moderately fragile food with a poor stacking base, so nothing heavy lands on them.
-UNKNOWN = Properties(shape=Shape.IRREGULAR, rigidity=Rigidity.FIRM, crush_kg=0.25, breakable=False,
-                     stack_base="poor", temperature=Temperature.AMBIENT, wet=False,
-                     moisture_sensitive=False, contamination=Contamination.NONE, food=True,
-                     ready_to_eat=True, upright=False)
+UNKNOWN = Properties(
+    shape=Shape.IRREGULAR,
+    rigidity=Rigidity.FIRM,
+    crush_kg=0.25,
+    breakable=False,
+    stack_base="poor",
+    temperature=Temperature.AMBIENT,
+    wet=False,
+    moisture_sensitive=False,
+    contamination=Contamination.NONE,
+    food=True,
+    ready_to_eat=True,
+    upright=False,
+)
 
 
 class KnowledgeBase(BaseModel):

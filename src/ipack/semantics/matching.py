@@ -17,26 +17,76 @@ from rapidfuzz import fuzz, process
 
 from ipack.semantics.kb import KnowledgeBase, default_kb
 
-_UMLAUTS = str.maketrans({"ä": "ae", "ö": "oe", "ü": "ue", "ß": "ss", "Ä": "ae", "Ö": "oe",
-                          "Ü": "ue"})
+_UMLAUTS = str.maketrans({"ä": "ae", "ö": "oe", "ü": "ue", "ß": "ss", "Ä": "ae", "Ö": "oe", "Ü": "ue"})
 _QTY = re.compile(
     r"\b\d+(?:[.,]\d+)?\s*(?:x\s*\d+(?:[.,]\d+)?\s*)?"
     r"(?:kg|mg|g|gr|grams?|ml|cl|dl|l|ltr|liters?|litres?|oz|lbs?|pcs|pc|stk|st|pack|er)?\b"
 )
 _STOP = {
-    "a", "an", "the", "of", "in", "with", "and", "for", "de", "du", "des", "la", "le", "les",
-    "d", "l", "au", "aux", "et", "en", "von", "mit", "und", "der", "die", "das", "im", "x",
-    "bio", "organic", "premium", "classic", "original", "family", "value", "extra", "light",
-    "lite", "zero", "fresh", "frisch", "frais", "fraiche", "natural", "natur", "new",
-    "pack", "piece", "pieces", "stueck",
+    "a",
+    "an",
+    "the",
+    "of",
+    "in",
+    "with",
+    "and",
+    "for",
+    "de",
+    "du",
+    "des",
+    "la",
+    "le",
+    "les",
+    "d",
+    "l",
+    "au",
+    "aux",
+    "et",
+    "en",
+    "von",
+    "mit",
+    "und",
+    "der",
+    "die",
+    "das",
+    "im",
+    "x",
+    "bio",
+    "organic",
+    "premium",
+    "classic",
+    "original",
+    "family",
+    "value",
+    "extra",
+    "light",
+    "lite",
+    "zero",
+    "fresh",
+    "frisch",
+    "frais",
+    "fraiche",
+    "natural",
+    "natur",
+    "new",
+    "pack",
+    "piece",
+    "pieces",
+    "stueck",
 }
 
 
 def _singular(tok: str) -> str:
     if len(tok) <= 3:
         return tok
-    for suf, rep in (("ies", "y"), ("oes", "o"), ("ches", "ch"), ("shes", "sh"), ("sses", "ss"),
-                     ("xes", "x")):
+    for suf, rep in (
+        ("ies", "y"),
+        ("oes", "o"),
+        ("ches", "ch"),
+        ("shes", "sh"),
+        ("sses", "ss"),
+        ("xes", "x"),
+    ):
         if tok.endswith(suf):
             return tok[: -len(suf)] + rep
     if tok.endswith("s") and not tok.endswith(("ss", "us", "is")):
@@ -79,8 +129,9 @@ class Match:
 class Matcher:
     """Matches names against the aliases of a knowledge base."""
 
-    def __init__(self, kb: KnowledgeBase | None = None, threshold: float = 0.6,
-                 fuzzy_threshold: float = 0.75):
+    def __init__(
+        self, kb: KnowledgeBase | None = None, threshold: float = 0.6, fuzzy_threshold: float = 0.75
+    ):
         self.kb = kb or default_kb()
         self.threshold = threshold
         self.fuzzy_threshold = max(threshold, fuzzy_threshold)
@@ -96,8 +147,9 @@ class Matcher:
         self.alias_tokens = [(set(na.split()), na, cid) for na, cid in self.aliases]
         self.choices = [na for na, _ in self.aliases]
         #: one-word aliases long enough to be the head of a German compound ('...brot')
-        self.heads = sorted({na for na, _ in self.aliases if " " not in na and len(na) >= 4},
-                            key=len, reverse=True)
+        self.heads = sorted(
+            {na for na, _ in self.aliases if " " not in na and len(na) >= 4}, key=len, reverse=True
+        )
 
     def match(self, name: str) -> Match:
         """Best class for ``name`` with a confidence."""
@@ -124,8 +176,7 @@ class Matcher:
             # specific class over a packaging fallback, then the later (head) noun
             last = max(order.index(t) for t in atoks)
             in_head = bool(atoks & head)
-            key = (len(atoks), len(covered[cid]), not self.kb.classes[cid].generic, in_head, last,
-                   len(na))
+            key = (len(atoks), len(covered[cid]), not self.kb.classes[cid].generic, in_head, last, len(na))
             if best is None or key > best[0]:
                 best = (key, na, cid)
         if best is not None:

@@ -45,8 +45,9 @@ def profile(item: Item, matcher: Matcher | None = None, kb: KnowledgeBase | None
         props, typical, src = cls.props, cls.typical_mass, "knowledge"
     toks = set(normalize(item.name or item.id).split())
     if toks & FROZEN_WORDS and props.temperature is not Temperature.FROZEN:
-        props = props.model_copy(update={"temperature": Temperature.FROZEN, "wet": True,
-                                         "rigidity": props.rigidity.RIGID})
+        props = props.model_copy(
+            update={"temperature": Temperature.FROZEN, "wet": True, "rigidity": props.rigidity.RIGID}
+        )
     if item.mass is not None:
         return Profile(item, m, props, item.mass, "scene")
     return Profile(item, m, props, typical, src)

@@ -38,8 +38,7 @@ def poor_base(b: Profile, t: Profile) -> str | None:
     wider than them slides or tips off (small, light items may rest among them, as loose
     fruit does in a bag)."""
     if b.props.stack_base == "poor" and (t.mass > b.mass or t.footprint > b.footprint):
-        return (f"{b.label} ({b.props.shape.value}) gives no stable base for the heavier or "
-                f"wider {t.label}")
+        return f"{b.label} ({b.props.shape.value}) gives no stable base for the heavier or wider {t.label}"
     return None
 
 
@@ -75,8 +74,11 @@ def chemical_near_food(a: Profile, b: Profile) -> str | None:
 
 def raw_meat_near_ready(a: Profile, b: Profile) -> str | None:
     """Raw meat or fish juices must not reach ready-to-eat food."""
-    if (a.props.contamination is Contamination.RAW_MEAT and b.props.ready_to_eat
-            and b.props.contamination is not Contamination.RAW_MEAT):
+    if (
+        a.props.contamination is Contamination.RAW_MEAT
+        and b.props.ready_to_eat
+        and b.props.contamination is not Contamination.RAW_MEAT
+    ):
         return f"raw {a.label} could contaminate ready-to-eat {b.label}"
     return None
 
@@ -115,15 +117,27 @@ def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
                 continue
             d = base_quality(lo) - base_quality(up)
             if d >= PREFER_MARGIN:
-                out.append(PreferBelow(
-                    lower=lo.item.id, upper=up.item.id, weight=max(1, round(2 * d)),
-                    reason=f"{lo.label} makes a sturdier, more level base than {up.label}",
-                    source=SOURCE, rule="sturdy_below"))
+                out.append(
+                    PreferBelow(
+                        lower=lo.item.id,
+                        upper=up.item.id,
+                        weight=max(1, round(2 * d)),
+                        reason=f"{lo.label} makes a sturdier, more level base than {up.label}",
+                        source=SOURCE,
+                        rule="sturdy_below",
+                    )
+                )
             elif d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
-                out.append(PreferBelow(
-                    lower=lo.item.id, upper=up.item.id, weight=1,
-                    reason=f"the larger {lo.label} is a wider base; {up.label} would not "
-                           "overhang it", source=SOURCE, rule="large_below"))
+                out.append(
+                    PreferBelow(
+                        lower=lo.item.id,
+                        upper=up.item.id,
+                        weight=1,
+                        reason=f"the larger {lo.label} is a wider base; {up.label} would not overhang it",
+                        source=SOURCE,
+                        rule="large_below",
+                    )
+                )
     return out
 
 
@@ -132,8 +146,9 @@ HARDWARE_STACK_RULES: tuple[StackRule, ...] = (round_on_round, large_on_small)
 CONTACT_RULES: tuple[ContactRule, ...] = (condensation, chemical_near_food, raw_meat_near_ready)
 
 
-def derive(profiles: list[Profile], hardware: bool = False,
-           gap: float = DEFAULT_CONTACT_GAP) -> tuple[list[NoStackOn], list[NoContact]]:
+def derive(
+    profiles: list[Profile], hardware: bool = False, gap: float = DEFAULT_CONTACT_GAP
+) -> tuple[list[NoStackOn], list[NoContact]]:
     """Apply every rule to every pair; the first rule that fires gives the reason."""
     stack_rules = STACK_RULES + (HARDWARE_STACK_RULES if hardware else ())
     stacks: list[NoStackOn] = []
@@ -145,15 +160,21 @@ def derive(profiles: list[Profile], hardware: bool = False,
             for rule in stack_rules:
                 why = rule(b, t)
                 if why:
-                    stacks.append(NoStackOn(bottom=b.item.id, top=t.item.id, reason=why,
-                                            source=SOURCE, rule=rule.__name__))
+                    stacks.append(
+                        NoStackOn(
+                            bottom=b.item.id, top=t.item.id, reason=why, source=SOURCE, rule=rule.__name__
+                        )
+                    )
                     break
     for i, a in enumerate(profiles):
-        for b in profiles[i + 1:]:
+        for b in profiles[i + 1 :]:
             for rule in CONTACT_RULES:
                 why = rule(a, b) or rule(b, a)
                 if why:
-                    contacts.append(NoContact(a=a.item.id, b=b.item.id, gap=gap, reason=why,
-                                              source=SOURCE, rule=rule.__name__))
+                    contacts.append(
+                        NoContact(
+                            a=a.item.id, b=b.item.id, gap=gap, reason=why, source=SOURCE, rule=rule.__name__
+                        )
+                    )
                     break
     return stacks, contacts

@@ -19,11 +19,12 @@ class VoteGenerator:
         if mode not in ("majority", "union"):
             raise ProviderError(f"unknown vote mode '{mode}'; choose majority or union")
         if len(members) < 2:
-            raise ProviderError("a vote needs at least two generators, e.g. "
-                                "'vote:llm:openai/gpt-5,llm:anthropic/claude-sonnet-4-5,knowledge'")
+            raise ProviderError(
+                "a vote needs at least two generators, e.g. "
+                "'vote:llm:openai/gpt-5,llm:anthropic/claude-sonnet-4-5,knowledge'"
+            )
         self.members, self.mode = members, mode
-        self.name = ("vote" if mode == "majority" else "vote-union") + ":" + ",".join(
-            m.name for m in members)
+        self.name = ("vote" if mode == "majority" else "vote-union") + ":" + ",".join(m.name for m in members)
 
     def generate(self, scene: Scene) -> Derivation:
         results: list[tuple[str, Derivation]] = []
@@ -53,26 +54,39 @@ class VoteGenerator:
         for (bottom, top), votes in stack_votes.items():
             if len(votes) >= need:
                 first = votes[0][1]
-                stacks.append(NoStackOn(
-                    bottom=bottom, top=top, reason=first.reason, rule=first.rule,
-                    source=f"vote {len(votes)}/{n}: " + "+".join(v[0] for v in votes)))
+                stacks.append(
+                    NoStackOn(
+                        bottom=bottom,
+                        top=top,
+                        reason=first.reason,
+                        rule=first.rule,
+                        source=f"vote {len(votes)}/{n}: " + "+".join(v[0] for v in votes),
+                    )
+                )
         contacts = []
         for _, votes2 in contact_votes.items():
             if len(votes2) >= need:
                 first2 = votes2[0][1]
-                contacts.append(NoContact(
-                    a=first2.a, b=first2.b, gap=max(v[1].gap for v in votes2),
-                    reason=first2.reason, rule=first2.rule,
-                    source=f"vote {len(votes2)}/{n}: " + "+".join(v[0] for v in votes2)))
+                contacts.append(
+                    NoContact(
+                        a=first2.a,
+                        b=first2.b,
+                        gap=max(v[1].gap for v in votes2),
+                        reason=first2.reason,
+                        rule=first2.rule,
+                        source=f"vote {len(votes2)}/{n}: " + "+".join(v[0] for v in votes2),
+                    )
+                )
         upright_votes: dict[str, int] = {}
         for _, d in results:
             for iid in d.upright:
                 upright_votes[iid] = upright_votes.get(iid, 0) + 1
-        out = Derivation(Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts)),
-                         upright={i for i, k in upright_votes.items() if k >= need},
-                         warnings=warnings + [w for _, d in results for w in d.warnings],
-                         source=self.name)
+        out = Derivation(
+            Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts)),
+            upright={i for i, k in upright_votes.items() if k >= need},
+            warnings=warnings + [w for _, d in results for w in d.warnings],
+            source=self.name,
+        )
         out.matches = {k: v for _, d in results for k, v in d.matches.items()}
-        out.stats = {"members": {name: d.stats for name, d in results}, "answered": n,
-                     "needed": need}
+        out.stats = {"members": {name: d.stats for name, d in results}, "answered": n, "needed": need}
         return out

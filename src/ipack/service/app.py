@@ -115,17 +115,23 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     slots = asyncio.Semaphore(cfg.workers + cfg.queue)
     state: dict[str, Any] = {"in_flight": 0}
     errors: dict[int | str, dict[str, Any]] = {
-        c: {"model": ErrorBody} for c in (401, 413, 422, 502, 503, 504)}
+        c: {"model": ErrorBody} for c in (401, 413, 422, 502, 503, 504)
+    }
 
     @contextlib.asynccontextmanager
     async def lifespan(_: Any) -> Any:
         yield
         pool.shutdown(wait=False, cancel_futures=True)
 
-    app = FastAPI(title="ipack", lifespan=lifespan, max_body_size=cfg.max_body_bytes, version=__version__,
-                  description="Constraint-aware packing of groceries into boxes. Units: metres,"
-                              " kilograms; container frame: origin at the inner floor's min "
-                              "corner, z up; quaternions (w, x, y, z).")
+    app = FastAPI(
+        title="ipack",
+        lifespan=lifespan,
+        max_body_size=cfg.max_body_bytes,
+        version=__version__,
+        description="Constraint-aware packing of groceries into boxes. Units: metres,"
+        " kilograms; container frame: origin at the inner floor's min "
+        "corner, z up; quaternions (w, x, y, z).",
+    )
 
     def auth(x_api_key: str | None = Header(None)) -> None:
         if cfg.api_key is None:
@@ -136,18 +142,29 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     def limit_scene(scene: Scene, field: str = "") -> Scene:
         loc = f"{field}." if field else ""
         if len(scene.items) > cfg.max_items:
-            raise HTTPException(422, [{"loc": ["body", *([field] if field else []), "items"],
-                                       "msg": f"{loc}items: {len(scene.items)} items exceed the "
-                                              f"limit of {cfg.max_items}",
-                                       "type": "too_long"}])
+            raise HTTPException(
+                422,
+                [
+                    {
+                        "loc": ["body", *([field] if field else []), "items"],
+                        "msg": f"{loc}items: {len(scene.items)} items exceed the limit of {cfg.max_items}",
+                        "type": "too_long",
+                    }
+                ],
+            )
         if len(scene.containers) > cfg.max_containers:
-            raise HTTPException(422, [{"loc": ["body", *([field] if field else []),
-                                               "containers"],
-                                       "msg": f"{loc}containers: {len(scene.containers)} "
-                                              f"exceed the limit of {cfg.max_containers}",
-                                       "type": "too_long"}])
-        return scene.with_settings(time_limit=min(scene.settings.time_limit,
-                                                  cfg.max_time_limit), threads=1)
+            raise HTTPException(
+                422,
+                [
+                    {
+                        "loc": ["body", *([field] if field else []), "containers"],
+                        "msg": f"{loc}containers: {len(scene.containers)} "
+                        f"exceed the limit of {cfg.max_containers}",
+                        "type": "too_long",
+                    }
+                ],
+            )
+        return scene.with_settings(time_limit=min(scene.settings.time_limit, cfg.max_time_limit), threads=1)
 
     async def run(fn: Callable[..., T], *args: Any) -> T:
         if slots.locked():
@@ -158,8 +175,9 @@ def create_app(config: ServiceConfig | None = None) -> Any:
                 fut = asyncio.get_running_loop().run_in_executor(pool, fn, *args)
                 return await asyncio.wait_for(fut, cfg.request_deadline)
             except TimeoutError:
-                raise HTTPException(504, f"request exceeded the {cfg.request_deadline:.0f} s "
-                                         "deadline") from None
+                raise HTTPException(
+                    504, f"request exceeded the {cfg.request_deadline:.0f} s deadline"
+                ) from None
             finally:
                 state["in_flight"] -= 1
 
@@ -188,45 +206,57 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     def _minbox(req: MinboxRequest, scene: Scene) -> MinBoxResult:
         from ipack.solve.minbox import minbox
 
-        return minbox(_generate(scene, req.constraints), shape=req.shape,
-                      protocol=req.protocol, tol=req.tol, max_calls=cfg.max_minbox_calls)
+        return minbox(
+            _generate(scene, req.constraints),
+            shape=req.shape,
+            protocol=req.protocol,
+            tol=req.tol,
+            max_calls=cfg.max_minbox_calls,
+        )
 
     @app.get("/v1/health", response_model=Health)
     async def health() -> Health:
         return Health(status="ok", workers=cfg.workers, in_flight=state["in_flight"])
 
-    @app.get("/v1/version", response_model=Version, dependencies=[Depends(auth)],
-             responses={401: errors[401]})
+    @app.get(
+        "/v1/version", response_model=Version, dependencies=[Depends(auth)], responses={401: errors[401]}
+    )
     async def version() -> Version:
         return Version(ipack=__version__, solvers=available())
 
     @app.post("/v1/plan", response_model=Plan, dependencies=[Depends(auth)], responses=errors)
-    async def plan_endpoint(scene: Scene, constraints: str = Query(
-            "knowledge", max_length=500,
-            description="Constraint generator (none, knowledge, llm:..., vote:...).")) -> Plan:
+    async def plan_endpoint(
+        scene: Scene,
+        constraints: str = Query(
+            "knowledge",
+            max_length=500,
+            description="Constraint generator (none, knowledge, llm:..., vote:...).",
+        ),
+    ) -> Plan:
         """Pack the scene into its cheapest feasible container; the plan is validated."""
         return await run(_plan, limit_scene(scene), constraints)
 
-    @app.post("/v1/minbox", response_model=MinBoxResult, dependencies=[Depends(auth)],
-              responses=errors)
+    @app.post("/v1/minbox", response_model=MinBoxResult, dependencies=[Depends(auth)], responses=errors)
     async def minbox_endpoint(req: MinboxRequest) -> MinBoxResult:
         """Search the smallest box of a family that holds every item."""
         return await run(_minbox, req, limit_scene(req.scene, "scene"))
 
-    @app.post("/v1/constraints", response_model=ConstraintsResponse,
-              dependencies=[Depends(auth)], responses=errors)
-    async def constraints_endpoint(scene: Scene, generator: str = Query(
-            "knowledge", max_length=500)) -> ConstraintsResponse:
+    @app.post(
+        "/v1/constraints", response_model=ConstraintsResponse, dependencies=[Depends(auth)], responses=errors
+    )
+    async def constraints_endpoint(
+        scene: Scene, generator: str = Query("knowledge", max_length=500)
+    ) -> ConstraintsResponse:
         """The constraints a generator derives, each with its reason and source."""
         from ipack.semantics import get_generator
 
         limit_scene(scene)
         d = await run(lambda: get_generator(generator).generate(scene))
-        return ConstraintsResponse(constraints=d.constraints, upright=sorted(d.upright),
-                                   warnings=d.warnings, source=d.source)
+        return ConstraintsResponse(
+            constraints=d.constraints, upright=sorted(d.upright), warnings=d.warnings, source=d.source
+        )
 
-    @app.post("/v1/score", response_model=ScoreResponse, dependencies=[Depends(auth)],
-              responses=errors)
+    @app.post("/v1/score", response_model=ScoreResponse, dependencies=[Depends(auth)], responses=errors)
     async def score_endpoint(req: ScoreRequest) -> ScoreResponse:
         """C and N_o of a plan (BoxED preference table) and the validator's verdict."""
         from ipack.metrics import consistency, density, load_preferences
@@ -241,14 +271,19 @@ def create_app(config: ServiceConfig | None = None) -> Any:
             if "prefs" not in state:  # the table is read once per server
                 state["prefs"] = load_preferences()
             try:
-                c = consistency(req.scene, req.plan, state["prefs"], theta=req.theta,
-                                strict=False)
+                c = consistency(req.scene, req.plan, state["prefs"], theta=req.theta, strict=False)
             except (KeyError, ValueError) as e:
                 raise SceneError(f"plan does not match the scene: {e}") from None
             dens = density(req.scene, req.plan) if req.plan.container_dims else None
-            return ScoreResponse(C=c.c, N_o=c.n_o, density=dens, violations=c.violations,
-                                 unscored=c.unscored, valid=rep.ok,
-                                 problems=[str(v) for v in rep.violations][:100])
+            return ScoreResponse(
+                C=c.c,
+                N_o=c.n_o,
+                density=dens,
+                violations=c.violations,
+                unscored=c.unscored,
+                valid=rep.ok,
+                problems=[str(v) for v in rep.violations][:100],
+            )
 
         return await run(work)
 

@@ -20,8 +20,7 @@ def free_port() -> int:
 
 
 @contextmanager
-def running_server(config: ServiceConfig | None = None, port: int | None = None
-                   ) -> Iterator[str]:
+def running_server(config: ServiceConfig | None = None, port: int | None = None) -> Iterator[str]:
     """Serve ``create_app(config)`` with uvicorn; yields the base URL."""
     with serve_app(create_app(config), port) as url:
         yield url
@@ -35,8 +34,9 @@ def serve_app(app: Any, port: int | None = None) -> Iterator[str]:
     except ImportError:
         raise MissingDependencyError("uvicorn", "service", "serving over HTTP") from None
     port = port or free_port()
-    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port,
-                                           log_level="warning", backlog=2048))
+    server = uvicorn.Server(
+        uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", backlog=2048)
+    )
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     t0 = time.monotonic()

@@ -32,18 +32,29 @@ def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str)
     rows.sort(key=lambda r: (r[1][2], r[1][1], r[1][0]))
     placements = tuple(
         Placement(
-            item_id=iid, container_id=box.id, position=pos, dims=dims, orientation=k,
+            item_id=iid,
+            container_id=box.id,
+            position=pos,
+            dims=dims,
+            orientation=k,
             center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),  # type: ignore[arg-type]
-            quat_wxyz=quat_wxyz(k), order=step,
+            quat_wxyz=quat_wxyz(k),
+            order=step,
         )
         for step, (iid, pos, dims, k) in enumerate(rows)
     )
     return Plan(
-        scene_name=scene.name, status=res.status, solver=solver, container_id=box.id,
-        container_dims=box.dims, placements=placements,
-        objective=Objective(container_cost=box.effective_cost,
-                            sum_z=_r(sum(p.position[2] for p in placements))),
-        constraints=scene.constraints, message=res.message,
+        scene_name=scene.name,
+        status=res.status,
+        solver=solver,
+        container_id=box.id,
+        container_dims=box.dims,
+        placements=placements,
+        objective=Objective(
+            container_cost=box.effective_cost, sum_z=_r(sum(p.position[2] for p in placements))
+        ),
+        constraints=scene.constraints,
+        message=res.message,
     )
 
 
@@ -59,8 +70,11 @@ def explain_infeasible(scene: Scene, prob: Problem, seconds: float) -> tuple[lis
     if keys is None:
         return [], "conflict analysis did not finish within the time limit"
     if not keys:
-        return [], (f"the items do not fit into '{box.id}' even without constraints"
-                    if len(scene.constraints) else "the items do not fit together")
+        return [], (
+            f"the items do not fit into '{box.id}' even without constraints"
+            if len(scene.constraints)
+            else "the items do not fit together"
+        )
     stack_pairs = {prob.no_stack[k] for kind, k in keys if kind == "stack"}
     contact_pairs = {prob.no_contact[k][:2] for kind, k in keys if kind == "contact"}
     idx = {it.id: n for n, it in enumerate(prob.items)}
@@ -68,14 +82,20 @@ def explain_infeasible(scene: Scene, prob: Problem, seconds: float) -> tuple[lis
         c for c in scene.constraints.no_stack_on if (idx[c.bottom], idx[c.top]) in stack_pairs
     ]
     found += [
-        c for c in scene.constraints.no_contact
+        c
+        for c in scene.constraints.no_contact
         if (min(idx[c.a], idx[c.b]), max(idx[c.a], idx[c.b])) in contact_pairs
     ]
     return found, f"these constraints cannot all hold in '{box.id}' (the largest container)"
 
 
-def plan(scene: Scene, solver: str | None = None, time_limit: float | None = None,
-         hint: Solution | None = None, explain: bool = True) -> Plan:
+def plan(
+    scene: Scene,
+    solver: str | None = None,
+    time_limit: float | None = None,
+    hint: Solution | None = None,
+    explain: bool = True,
+) -> Plan:
     """Plan ``scene`` with backend ``solver`` (default: the scene's setting).
 
     Every returned plan with a solution has passed ``ipack.verify``; infeasible plans list a
@@ -98,17 +118,26 @@ def plan(scene: Scene, solver: str | None = None, time_limit: float | None = Non
         out = solution_to_plan(scene, prob, res, name)
     else:
         conflict: list[Constraint] = []
-        msg = res.message or ("no packing exists" if res.status is Status.INFEASIBLE
-                              else "no packing found within the time limit")
+        msg = res.message or (
+            "no packing exists"
+            if res.status is Status.INFEASIBLE
+            else "no packing found within the time limit"
+        )
         if res.status is Status.INFEASIBLE and explain:
             conflict, why = explain_infeasible(scene, prob, max(1.0, limit))
             msg = f"{msg}; {why}"
-        out = Plan(scene_name=scene.name, status=res.status, solver=name,
-                   constraints=scene.constraints, message=msg,
-                   conflict=tuple(c.describe() for c in conflict))
+        out = Plan(
+            scene_name=scene.name,
+            status=res.status,
+            solver=name,
+            constraints=scene.constraints,
+            message=msg,
+            conflict=tuple(c.describe() for c in conflict),
+        )
     tv = time.perf_counter()
     out = check(scene, out)
     validate_s = time.perf_counter() - tv
-    out.timings = Timings(total_s=time.perf_counter() - t0, heuristic_s=heuristic_s,
-                          solve_s=solve_s, validate_s=validate_s)
+    out.timings = Timings(
+        total_s=time.perf_counter() - t0, heuristic_s=heuristic_s, solve_s=solve_s, validate_s=validate_s
+    )
     return out

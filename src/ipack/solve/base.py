@@ -72,8 +72,9 @@ class SolverBackend(ABC):
         try:
             return importlib.import_module(cls.requires)
         except ImportError:
-            raise MissingDependencyError(cls.requires, cls.extra or cls.name,
-                                         f"solver backend '{cls.name}'") from None
+            raise MissingDependencyError(
+                cls.requires, cls.extra or cls.name, f"solver backend '{cls.name}'"
+            ) from None
 
     @abstractmethod
     def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:

@@ -31,8 +31,9 @@ class _Builder:
     an infeasible model yields a core of constraints (conflict analysis).
     """
 
-    def __init__(self, cp: Any, prob: Problem, box: GridBox, assume: bool = False,
-                 objective: str | None = None):
+    def __init__(
+        self, cp: Any, prob: Problem, box: GridBox, assume: bool = False, objective: str | None = None
+    ):
         self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
         m = self.m = cp.CpModel()
         L, W, H = box.dims
@@ -119,9 +120,12 @@ class _Builder:
         """Six literals: i left/right/behind/in front of/below/above j (with clearances)."""
         m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
         spec = (
-            (x[i] + d[i][0] + side, x[j]), (x[j] + d[j][0] + side, x[i]),
-            (y[i] + d[i][1] + side, y[j]), (y[j] + d[j][1] + side, y[i]),
-            (z[i] + d[i][2] + zgap, z[j]), (z[j] + d[j][2] + zgap, z[i]),
+            (x[i] + d[i][0] + side, x[j]),
+            (x[j] + d[j][0] + side, x[i]),
+            (y[i] + d[i][1] + side, y[j]),
+            (y[j] + d[j][1] + side, y[i]),
+            (z[i] + d[i][2] + zgap, z[j]),
+            (z[j] + d[j][2] + zgap, z[i]),
         )
         lits = []
         for s, (lhs, rhs) in enumerate(spec):
@@ -142,8 +146,9 @@ class _Builder:
             for j in range(n):
                 if j == i:
                     continue
-                blocked = (j, i) in stack_idx or any(g > 0 for _, g in
-                                                     contact.get((min(i, j), max(i, j)), []))
+                blocked = (j, i) in stack_idx or any(
+                    g > 0 for _, g in contact.get((min(i, j), max(i, j)), [])
+                )
                 if blocked and not self.assume:
                     continue
                 s = m.NewBoolVar(f"sup{i}_{j}")
@@ -219,8 +224,14 @@ class _Builder:
         for (i, j), lits in self.rel.items():
             xi, yi, zi, di, _ = pos[i]
             xj, yj, zj, dj, _ = pos[j]
-            vals = (xi + di[0] + p2 <= xj, xj + dj[0] + p2 <= xi, yi + di[1] + p2 <= yj,
-                    yj + dj[1] + p2 <= yi, zi + di[2] <= zj, zj + dj[2] <= zi)
+            vals = (
+                xi + di[0] + p2 <= xj,
+                xj + dj[0] + p2 <= xi,
+                yi + di[1] + p2 <= yj,
+                yj + dj[1] + p2 <= yi,
+                zi + di[2] <= zj,
+                zj + dj[2] <= zi,
+            )
             for lit, v in zip(lits, vals):
                 m.AddHint(lit, int(v))
         if self.prob.support:
@@ -230,17 +241,27 @@ class _Builder:
                 xi, yi, zi, di, ni = pos[i]
                 xj, yj, zj, dj, nj = pos[j]
                 mg = 2 * self.prob.margin
-                v = (zi == zj + dj[2] and 2 * xj + mg <= 2 * xi + ni[0]
-                     and 2 * xi + di[0] <= 2 * (xj + nj[0]) - mg
-                     and 2 * yj + mg <= 2 * yi + ni[1] and 2 * yi + di[1] <= 2 * (yj + nj[1]) - mg)
+                v = (
+                    zi == zj + dj[2]
+                    and 2 * xj + mg <= 2 * xi + ni[0]
+                    and 2 * xi + di[0] <= 2 * (xj + nj[0]) - mg
+                    and 2 * yj + mg <= 2 * yi + ni[1]
+                    and 2 * yi + di[1] <= 2 * (yj + nj[1]) - mg
+                )
                 m.AddHint(s, int(v))
 
     def solution(self, solver: Any) -> Solution:
         layout = {}
         for i, (bools, _ors) in enumerate(self.obool):
             k = next(kk for kk, b in bools if b is None or solver.BooleanValue(b))
-            layout[i] = (k, (float(solver.Value(self.x[i])), float(solver.Value(self.y[i])),
-                             float(solver.Value(self.z[i]))))
+            layout[i] = (
+                k,
+                (
+                    float(solver.Value(self.x[i])),
+                    float(solver.Value(self.y[i])),
+                    float(solver.Value(self.z[i])),
+                ),
+            )
         return Solution(self.box.id, layout)
 
 
@@ -255,8 +276,12 @@ class CpSatBackend(SolverBackend):
     extra = "cpsat"
 
     def _status_map(self, cp: Any) -> dict[int, Status]:
-        return {cp.OPTIMAL: Status.OPTIMAL, cp.FEASIBLE: Status.FEASIBLE,
-                cp.INFEASIBLE: Status.INFEASIBLE, cp.UNKNOWN: Status.UNKNOWN}
+        return {
+            cp.OPTIMAL: Status.OPTIMAL,
+            cp.FEASIBLE: Status.FEASIBLE,
+            cp.INFEASIBLE: Status.INFEASIBLE,
+            cp.UNKNOWN: Status.UNKNOWN,
+        }
 
     def _solver(self, cp: Any, prob: Problem, seconds: float, workers: int | None = None) -> Any:
         solver = cp.CpSolver()
@@ -269,8 +294,9 @@ class CpSatBackend(SolverBackend):
         solver.parameters.random_seed = prob.scene.settings.seed
         return solver
 
-    def solve_box(self, prob: Problem, box: GridBox, seconds: float,
-                  hint: Solution | None = None) -> tuple[Status, Solution | None]:
+    def solve_box(
+        self, prob: Problem, box: GridBox, seconds: float, hint: Solution | None = None
+    ) -> tuple[Status, Solution | None]:
         """Solve in one container."""
         from ortools.sat.python import cp_model as cp
 
@@ -285,8 +311,9 @@ class CpSatBackend(SolverBackend):
         status, solver = self._run(cp, prob, b, seconds, t0)
         return status, (b.solution(solver) if status.has_solution else None)
 
-    def _run(self, cp: Any, prob: Problem, b: _Builder, seconds: float,
-             built_from: float) -> tuple[Status, Any]:
+    def _run(
+        self, cp: Any, prob: Problem, b: _Builder, seconds: float, built_from: float
+    ) -> tuple[Status, Any]:
         """Solve a built model; building it (since ``built_from``) counts against ``seconds``
         unless solves are deterministic."""
         if not prob.scene.settings.deterministic:
@@ -297,10 +324,15 @@ class CpSatBackend(SolverBackend):
             raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
         return self._status_map(cp)[code], solver
 
-    def min_volume(self, prob: Problem, box: GridBox, seconds: float,
-                   hint: Solution | None = None, max_volume: int | None = None,
-                   keep_preferences: bool = False
-                   ) -> tuple[Status, Solution | None, tuple[int, int, int] | None]:
+    def min_volume(
+        self,
+        prob: Problem,
+        box: GridBox,
+        seconds: float,
+        hint: Solution | None = None,
+        max_volume: int | None = None,
+        keep_preferences: bool = False,
+    ) -> tuple[Status, Solution | None, tuple[int, int, int] | None]:
         """Smallest-volume box inside ``box`` (every side may shrink on its own) that holds
         every item: (status, a packing, the box's sides in grid units). The volume is the
         product of the three extents (CP-SAT multiplication constraints); ``optimal`` proves
@@ -361,8 +393,9 @@ class CpSatBackend(SolverBackend):
                     best = (status, sol)
             if best is not None:
                 optimal = all_cheaper_proven and group_proven
-                return SolveResult(Status.OPTIMAL if optimal else Status.FEASIBLE, best[1],
-                                   "", per_box, calls)
+                return SolveResult(
+                    Status.OPTIMAL if optimal else Status.FEASIBLE, best[1], "", per_box, calls
+                )
             all_cheaper_proven = all_cheaper_proven and group_proven
         status = Status.INFEASIBLE if all_cheaper_proven else Status.UNKNOWN
         return SolveResult(status, None, "", per_box, calls)
@@ -386,15 +419,18 @@ class CpSatBackend(SolverBackend):
         if code != cp.INFEASIBLE:
             return None
         core_idx = {v.Index() for v in lits}
-        core = [k for k, lit in zip(keys, lits)
-                if lit.Index() in set(solver.SufficientAssumptionsForInfeasibility()) & core_idx]
+        core = [
+            k
+            for k, lit in zip(keys, lits)
+            if lit.Index() in set(solver.SufficientAssumptionsForInfeasibility()) & core_idx
+        ]
         # deletion filter: drop every constraint whose removal keeps the core infeasible
         i = 0
         while i < len(core):
             left = deadline - time.perf_counter()
             if left <= 0:
                 break
-            trial = core[:i] + core[i + 1:]
+            trial = core[:i] + core[i + 1 :]
             b.m.ClearAssumptions()
             b.m.AddAssumptions([b.assumption[k] for k in trial])
             if self._solver(cp, prob, left, workers=1).Solve(b.m) == cp.INFEASIBLE:

@@ -31,8 +31,7 @@ class _Packer:
             self.gmax[a] = max(self.gmax.get(a, 0), g)
             self.gmax[b] = max(self.gmax.get(b, 0), g)
 
-    def ok(self, i: int, x: int, y: int, z: int, d: tuple[int, int, int],
-           placed: Sequence[_Placed]) -> bool:
+    def ok(self, i: int, x: int, y: int, z: int, d: tuple[int, int, int], placed: Sequence[_Placed]) -> bool:
         dx, dy, dz = d
         p, p2 = self.pad, 2 * self.pad
         if x < p or y < p or z < 0 or x + dx > self.L - p or y + dy > self.W - p or z + dz > self.H:
@@ -51,21 +50,33 @@ class _Packer:
                     return False
                 if (i, k) in self.stack and zk >= z + dz:
                     return False
-                if not supported and z == zk + dzk and self.holds(i, k, x, y, d, xk, yk,
-                                                                  (dxk, dyk, dzk)):
+                if not supported and z == zk + dzk and self.holds(i, k, x, y, d, xk, yk, (dxk, dyk, dzk)):
                     supported = True
         return supported
 
-    def holds(self, i: int, k: int, x: int, y: int, d: tuple[int, int, int], xk: int, yk: int,
-              dk: tuple[int, int, int]) -> bool:
+    def holds(
+        self,
+        i: int,
+        k: int,
+        x: int,
+        y: int,
+        d: tuple[int, int, int],
+        xk: int,
+        yk: int,
+        dk: tuple[int, int, int],
+    ) -> bool:
         """Whether item k at (xk, yk) holds the real centre of item i: the centre lies between
         the rounded-down and rounded-up half extents, the real footprint of k beyond its
         rounded-down extent."""
         lo = self.down[i][d]
         hi = self.down[k][dk]
         mg = 2 * self.prob.margin
-        return (2 * xk + mg <= 2 * x + lo[0] and 2 * x + d[0] <= 2 * (xk + hi[0]) - mg
-                and 2 * yk + mg <= 2 * y + lo[1] and 2 * y + d[1] <= 2 * (yk + hi[1]) - mg)
+        return (
+            2 * xk + mg <= 2 * x + lo[0]
+            and 2 * x + d[0] <= 2 * (xk + hi[0]) - mg
+            and 2 * yk + mg <= 2 * y + lo[1]
+            and 2 * y + d[1] <= 2 * (yk + hi[1]) - mg
+        )
 
     def pack(self, order: Sequence[int]) -> Layout | None:
         placed: list[_Placed] = []
@@ -157,6 +168,10 @@ class GreedyBackend(SolverBackend):
         sol, per_box = greedy_solution(prob)
         if sol is None:
             infeasible = all(s is Status.INFEASIBLE for s in per_box.values())
-            return SolveResult(Status.INFEASIBLE if infeasible else Status.UNKNOWN, None,
-                               "heuristic found no packing", per_box)
+            return SolveResult(
+                Status.INFEASIBLE if infeasible else Status.UNKNOWN,
+                None,
+                "heuristic found no packing",
+                per_box,
+            )
         return SolveResult(Status.FEASIBLE, sol, "heuristic packing", per_box)

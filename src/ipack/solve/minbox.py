@@ -63,13 +63,15 @@ def parse_search(shape: BoxShape | str, protocol: Protocol | str) -> tuple[BoxSh
     try:
         shp = BoxShape(shape)
     except ValueError:
-        raise IpackError(f"unknown box shape '{shape}'; choose "
-                         + ", ".join(s.value for s in BoxShape)) from None
+        raise IpackError(
+            f"unknown box shape '{shape}'; choose " + ", ".join(s.value for s in BoxShape)
+        ) from None
     try:
         proto = Protocol(protocol)
     except ValueError:
-        raise IpackError(f"unknown protocol '{protocol}'; choose "
-                         + ", ".join(p.value for p in Protocol)) from None
+        raise IpackError(
+            f"unknown protocol '{protocol}'; choose " + ", ".join(p.value for p in Protocol)
+        ) from None
     return shp, proto
 
 
@@ -138,8 +140,10 @@ def _fits_alone(scene: Scene, dims: Vec3) -> bool:
 def _side_floor(scene: Scene, axis: int) -> float:
     """No box side can be shorter than what every item needs along ``axis`` alone."""
     pad = 2 * scene.settings.padding if axis < 2 else 0.0
-    return max(min(placed_dims(it.dims, k)[axis] for k in scene.allowed_orientations(it))
-               for it in scene.items) + pad
+    return (
+        max(min(placed_dims(it.dims, k)[axis] for k in scene.allowed_orientations(it)) for it in scene.items)
+        + pad
+    )
 
 
 class _Budget:
@@ -159,9 +163,16 @@ class _Budget:
         return self.deadline is not None and time.perf_counter() >= self.deadline - 0.01
 
 
-def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, budget: _Budget,
-                  tol: float, max_calls: int, check: Callable[[Scene], Plan] | None,
-                  feasibility: bool) -> None:
+def _shrink_sides(
+    scene: Scene,
+    res: MinBoxResult,
+    name: str,
+    budget: _Budget,
+    tol: float,
+    max_calls: int,
+    check: Callable[[Scene], Plan] | None,
+    feasibility: bool,
+) -> None:
     """Coordinate descent on the box found: bisect each side alone, tallest side first."""
     assert res.dims is not None
     for axis in sorted(range(3), key=lambda a: -res.dims[a]):  # type: ignore[index]
@@ -178,10 +189,10 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, budget: _Budget,
                 lo = mid
                 continue
             tc = time.perf_counter()
-            p = _plan_box(scene, dims, name, budget.limit(), check=check,
-                          feasibility=feasibility)
-            res.calls.append(MinBoxCall(dims=dims, status=p.status,
-                                        seconds=time.perf_counter() - tc, solved=True))
+            p = _plan_box(scene, dims, name, budget.limit(), check=check, feasibility=feasibility)
+            res.calls.append(
+                MinBoxCall(dims=dims, status=p.status, seconds=time.perf_counter() - tc, solved=True)
+            )
             if p.status.has_solution:
                 hi = mid
                 res.dims, res.plan = dims, p
@@ -190,9 +201,15 @@ def _shrink_sides(scene: Scene, res: MinBoxResult, name: str, budget: _Budget,
                 lo = mid
 
 
-def _plan_box(scene: Scene, dims: Vec3, name: str, time_limit: float | None,
-              hint: Solution | None = None, check: Callable[[Scene], Plan] | None = None,
-              feasibility: bool = True) -> Plan:
+def _plan_box(
+    scene: Scene,
+    dims: Vec3,
+    name: str,
+    time_limit: float | None,
+    hint: Solution | None = None,
+    check: Callable[[Scene], Plan] | None = None,
+    feasibility: bool = True,
+) -> Plan:
     """One feasibility check in a box of ``dims``. An item that fits no box on the solver's
     grid (float and grid rounding can disagree by a hair) is an infeasible box, not an error.
     With ``feasibility`` the solver stops at the first packing (no objective)."""
@@ -211,8 +228,9 @@ def _as_hint(scene: Scene, p: Plan) -> Solution:
     """A feasible layout as a solver hint for the next (smaller) box, on the grid."""
     g = scene.settings.grid
     idx = {it.id: k for k, it in enumerate(scene.items)}
-    layout = {idx[q.item_id]: (q.orientation, tuple(round(v / g) * 1.0 for v in q.position))
-              for q in p.placements}
+    layout = {
+        idx[q.item_id]: (q.orientation, tuple(round(v / g) * 1.0 for v in q.position)) for q in p.placements
+    }
     return Solution("minbox", layout)  # type: ignore[arg-type]
 
 
@@ -233,8 +251,7 @@ def _grid_problem(scene: Scene, dims: Vec3) -> Problem | None:
         return None
 
 
-def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
-                    sol: Solution) -> Plan:
+def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status, sol: Solution) -> Plan:
     """A solver layout (on ``prob``'s grid) as a validated plan in a box of ``dims``."""
     boxed = scene.with_containers([Container(id="minbox", dims=dims)])
     return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), "cpsat"))
@@ -246,8 +263,14 @@ def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status,
 VOLUME_CAP = 2.0
 
 
-def _volume_round(scene: Scene, res: MinBoxResult, caps: Vec3, growth: float, budget: _Budget,
-                  keep_preferences: bool = False) -> tuple[Status, Vec3, Plan, bool] | None:
+def _volume_round(
+    scene: Scene,
+    res: MinBoxResult,
+    caps: Vec3,
+    growth: float,
+    budget: _Budget,
+    keep_preferences: bool = False,
+) -> tuple[Status, Vec3, Plan, bool] | None:
     """One CP-SAT min-volume solve (records the call): every side within ``caps`` (metres), at
     most ``growth`` times the volume of the box found, seeded with its layout. Returns the
     status, the box, its validated plan and whether a side reached its cap (None: no packing)."""
@@ -261,17 +284,20 @@ def _volume_round(scene: Scene, res: MinBoxResult, caps: Vec3, growth: float, bu
     g = scene.settings.grid
     current = [to_grid_down(v, g) for v in res.dims]
     allowed = int(current[0] * current[1] * current[2] * growth)
-    status, sol, sides = CpSatBackend().min_volume(prob, prob.boxes[0], budget.limit(),
-                                                   _as_hint(scene, res.plan), allowed,
-                                                   keep_preferences=keep_preferences)
+    status, sol, sides = CpSatBackend().min_volume(
+        prob,
+        prob.boxes[0],
+        budget.limit(),
+        _as_hint(scene, res.plan),
+        allowed,
+        keep_preferences=keep_preferences,
+    )
     if sol is None or sides is None:
-        res.calls.append(MinBoxCall(dims=caps, status=status, seconds=time.perf_counter() - tc,
-                                    solved=True))
+        res.calls.append(MinBoxCall(dims=caps, status=status, seconds=time.perf_counter() - tc, solved=True))
         return None
     dims: Vec3 = (sides[0] * g, sides[1] * g, sides[2] * g)
     p = _validated_plan(scene, dims, prob, status, sol)
-    res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc,
-                                solved=True))
+    res.calls.append(MinBoxCall(dims=dims, status=status, seconds=time.perf_counter() - tc, solved=True))
     return status, dims, p, any(sides[a] >= prob.boxes[0].dims[a] for a in range(3))
 
 
@@ -280,13 +306,11 @@ def _volume_caps(scene: Scene, dims: Vec3, factor: float, growth: float = 1.0) -
     ``growth`` times the volume allows when the other two sides are at their floors."""
     vol = _volume(dims) * growth
     floor = [_side_floor(scene, a) for a in range(3)]
-    caps = [min(dims[a] * factor, vol / (floor[(a + 1) % 3] * floor[(a + 2) % 3]))
-            for a in range(3)]
+    caps = [min(dims[a] * factor, vol / (floor[(a + 1) % 3] * floor[(a + 2) % 3])) for a in range(3)]
     return (max(caps[0], dims[0]), max(caps[1], dims[1]), max(caps[2], dims[2]))
 
 
-def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int,
-                   rounds: int = 4) -> None:
+def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: int, rounds: int = 4) -> None:
     """Minimise the box volume directly (CP-SAT only): every side free within ``VOLUME_CAP``
     times the box found, seeded with its layout. A round whose optimum reaches a cap starts
     another round around the new box; a proven optimum inside the caps, a round that shrinks
@@ -295,8 +319,7 @@ def _shrink_volume(scene: Scene, res: MinBoxResult, budget: _Budget, max_calls: 
     for _ in range(rounds):
         if budget.spent or len(res.calls) >= max_calls:
             return
-        found = _volume_round(scene, res, _volume_caps(scene, res.dims, VOLUME_CAP), 1.0,
-                              budget)
+        found = _volume_round(scene, res, _volume_caps(scene, res.dims, VOLUME_CAP), 1.0, budget)
         if found is None:
             return
         status, dims, p, at_cap = found
@@ -314,12 +337,10 @@ def reversed_preferences(scene: Scene, plan: Plan) -> int:
     from ipack.metrics.consistency import overlap_pairs
 
     stacked = set(overlap_pairs(plan))
-    return sum(c.weight for c in scene.constraints.prefer_below
-               if (c.upper, c.lower) in stacked)
+    return sum(c.weight for c in scene.constraints.prefer_below if (c.upper, c.lower) in stacked)
 
 
-def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
-                        growth: float, free: bool) -> None:
+def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth: float, free: bool) -> None:
     """If the plan reverses soft preferences, look for the smallest box of at most
     ``1 + growth`` times the volume in which none is reversed (one CP-SAT min-volume solve with
     the preferences hard; each side may grow by ``1 + growth``, or by ``VOLUME_CAP`` for the
@@ -328,8 +349,9 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget,
     if growth <= 0 or budget.spent or reversed_preferences(scene, res.plan) == 0:
         return
     side = max(1 + growth, VOLUME_CAP) if free else 1 + growth
-    found = _volume_round(scene, res, _volume_caps(scene, res.dims, side, 1 + growth),
-                          1 + growth, budget, keep_preferences=True)
+    found = _volume_round(
+        scene, res, _volume_caps(scene, res.dims, side, 1 + growth), 1 + growth, budget, keep_preferences=True
+    )
     if found is None:
         return
     _, dims, p, _ = found
@@ -373,12 +395,20 @@ def lower_bound(scene: Scene, fam: _Family) -> float:
 MAX_SIDE = 64.0
 
 
-def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxShape.PAPER,
-           protocol: Protocol | str = Protocol.IPACK, tol: float = 0.002,
-           ref: Vec3 | None = None, time_limit: float | None = None,
-           max_calls: int = 80, check: Callable[[Scene], Plan] | None = None,
-           hints: bool = True, prefer_growth: float = 0.0,
-           budget: float | None = None) -> MinBoxResult:
+def minbox(
+    scene: Scene,
+    solver: str | None = None,
+    shape: BoxShape | str = BoxShape.PAPER,
+    protocol: Protocol | str = Protocol.IPACK,
+    tol: float = 0.002,
+    ref: Vec3 | None = None,
+    time_limit: float | None = None,
+    max_calls: int = 80,
+    check: Callable[[Scene], Plan] | None = None,
+    hints: bool = True,
+    prefer_growth: float = 0.0,
+    budget: float | None = None,
+) -> MinBoxResult:
     """Search the smallest box of a family that holds every item (see module docstring).
 
     ``check`` replaces the planner as the feasibility oracle (e.g. an external packer); it
@@ -394,8 +424,10 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     shape, protocol = parse_search(shape, protocol)
     for it in scene.items:
         if max(it.dims) > MAX_SIDE:
-            raise SceneError(f"item '{it.id}': dims {list(it.dims)} m exceed the largest box the "
-                             f"search considers ({MAX_SIDE:g} m per side); check the units")
+            raise SceneError(
+                f"item '{it.id}': dims {list(it.dims)} m exceed the largest box the "
+                f"search considers ({MAX_SIDE:g} m per side); check the units"
+            )
     if shape is BoxShape.PROPORTIONAL and ref is None:
         ref = scene.containers[0].dims
     free = shape is BoxShape.FREE
@@ -403,8 +435,13 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
     fam = _Family(scene, BoxShape.PAPER if free else shape, ref)
     name = solver or scene.settings.solver
     lb = lower_bound(scene, fam)
-    res = MinBoxResult(shape=shape, protocol=protocol, solver=name,
-                       lower_bound_dims=fam.dims(lb), lower_bound_volume=_volume(fam.dims(lb)))
+    res = MinBoxResult(
+        shape=shape,
+        protocol=protocol,
+        solver=name,
+        lower_bound_dims=fam.dims(lb),
+        lower_bound_volume=_volume(fam.dims(lb)),
+    )
     hi: float | None = None  # smallest feasible a
     lo: float | None = None  # largest infeasible a
     lo_proven = False
@@ -427,15 +464,17 @@ def minbox(scene: Scene, solver: str | None = None, shape: BoxShape | str = BoxS
             status, solved = p.status, True
             if status.has_solution and check is None:
                 hint = _as_hint(scene, p)
-        res.calls.append(MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc,
-                                    solved=solved))
+        res.calls.append(MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc, solved=solved))
         stop = False
         if status.has_solution:
             dens = scene.item_volume / _volume(d)
             if hi is None or a < hi:
                 hi, res.plan, res.dims, res.density = a, p, d, dens
-            if protocol is Protocol.PAPER and prev_density is not None \
-                    and abs(dens - prev_density) < PAPER_DENSITY_STOP:
+            if (
+                protocol is Protocol.PAPER
+                and prev_density is not None
+                and abs(dens - prev_density) < PAPER_DENSITY_STOP
+            ):
                 stop = True
             prev_density = dens
         elif lo is None or a > lo:

@@ -112,9 +112,11 @@ MAX_GRID_UNITS = 10**9
 
 def _check_range(what: str, dims: tuple[float, ...], g: float) -> None:
     if max(dims) / g > MAX_GRID_UNITS:
-        raise SceneError(f"{what}: dims {list(dims)} m are too large for the grid of {g} m "
-                         f"(at most {MAX_GRID_UNITS * g:g} m); check the units (metres) or use "
-                         "a coarser settings.grid")
+        raise SceneError(
+            f"{what}: dims {list(dims)} m are too large for the grid of {g} m "
+            f"(at most {MAX_GRID_UNITS * g:g} m); check the units (metres) or use "
+            "a coarser settings.grid"
+        )
 
 
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
@@ -123,11 +125,12 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     g = s.grid
     for it in scene.items:
         _check_range(f"item '{it.id}'", it.dims, g)
-    for c in (containers if containers is not None else scene.containers):
+    for c in containers if containers is not None else scene.containers:
         _check_range(f"container '{c.id}'", c.dims, g)
-    for what, v in (("settings.padding", s.padding),
-                    *((f"no_contact '{c.a}'/'{c.b}' gap", c.gap)
-                      for c in scene.constraints.no_contact)):
+    for what, v in (
+        ("settings.padding", s.padding),
+        *((f"no_contact '{c.a}'/'{c.b}' gap", c.gap) for c in scene.constraints.no_contact),
+    ):
         if v / g > MAX_GRID_UNITS:
             raise SceneError(f"{what} of {v} m is too large (at most {MAX_GRID_UNITS * g:g} m)")
     conts = containers if containers is not None else scene.containers
@@ -135,8 +138,10 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     for c in conts:
         if c.max_mass is not None and total_mass is None:
             unknown = [it.id for it in scene.items if it.mass is None]
-            raise SceneError(f"container '{c.id}' has max_mass but item(s) {unknown} have no "
-                             "mass: give every item a mass or drop max_mass")
+            raise SceneError(
+                f"container '{c.id}' has max_mass but item(s) {unknown} have no "
+                "mass: give every item a mass or drop max_mass"
+            )
     items = []
     for it in scene.items:
         seen: dict[tuple[int, int, int], int] = {}
@@ -146,15 +151,18 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
                 raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
             seen.setdefault(d, k)  # type: ignore[arg-type]
         orients = tuple((k, d) for d, k in seen.items())
-        down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k))
-                     for k, _ in orients)
+        down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
         vol = min(d[0] * d[1] * d[2] for _, d in orients)
         items.append(GridItem(it.id, orients, it.mass, vol, down))  # type: ignore[arg-type]
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(
-        GridBox(c.id, tuple(to_grid_down(v, g) for v in c.dims), c.effective_cost,  # type: ignore
-                ranks[c.effective_cost])
+        GridBox(
+            c.id,
+            tuple(to_grid_down(v, g) for v in c.dims),
+            c.effective_cost,  # type: ignore
+            ranks[c.effective_cost],
+        )
         for c in ordered
         if c.max_mass is None or (total_mass is not None and total_mass <= c.max_mass + 1e-9)
     )
@@ -162,9 +170,7 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
         raise SceneError(f"total item mass {total_mass:.3f} kg exceeds max_mass of every container")
     pad = to_grid_up(s.padding, g)
     idx = {it.id: k for k, it in enumerate(items)}
-    no_stack = tuple(
-        dict.fromkeys((idx[c.bottom], idx[c.top]) for c in scene.constraints.no_stack_on)
-    )
+    no_stack = tuple(dict.fromkeys((idx[c.bottom], idx[c.top]) for c in scene.constraints.no_stack_on))
     no_contact = tuple(
         dict.fromkeys(
             (min(idx[c.a], idx[c.b]), max(idx[c.a], idx[c.b]), to_grid_up(c.gap, g))
@@ -177,9 +183,18 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
         lo, up = idx[c.lower], idx[c.upper]
         if (lo, up) not in prefer and (lo, up) not in hard and (up, lo) not in hard:
             prefer[(lo, up)] = c.weight  # a hard rule on the pair makes the preference moot
-    prob = Problem(scene, g, tuple(items), boxes, pad, s.support, no_stack, no_contact,
-                   to_grid_up(s.support_margin, g),
-                   tuple((lo, up, w) for (lo, up), w in prefer.items()))
+    prob = Problem(
+        scene,
+        g,
+        tuple(items),
+        boxes,
+        pad,
+        s.support,
+        no_stack,
+        no_contact,
+        to_grid_up(s.support_margin, g),
+        tuple((lo, up, w) for (lo, up), w in prefer.items()),
+    )
     _check_fit(prob, conts)
     return prob
 

@@ -40,8 +40,7 @@ class ScipBackend(SolverBackend):
         boxes = [b for b in prob.boxes if prob.plausible(b)]
         per_box = {b.id: Status.INFEASIBLE for b in prob.boxes if b not in boxes}
         if not boxes:
-            return SolveResult(Status.INFEASIBLE, None, "no container can hold the items",
-                               per_box, 0)
+            return SolveResult(Status.INFEASIBLE, None, "no container can hold the items", per_box, 0)
         m = Model("ipack")
         m.hideOutput()
         m.setParam("limits/time", max(0.01, time_limit))
@@ -53,9 +52,13 @@ class ScipBackend(SolverBackend):
         m.addCons(quicksum(u.values()) == 1)
         x, y, z, d, dn, obin = [], [], [], [], [], []
         for i, it in enumerate(prob.items):
-            ors = [(k, dd) for k, dd in it.orients
-                   if any(dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1]
-                          and dd[2] <= b.dims[2] for b in boxes)]
+            ors = [
+                (k, dd)
+                for k, dd in it.orients
+                if any(
+                    dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1] and dd[2] <= b.dims[2] for b in boxes
+                )
+            ]
             ob = [(k, m.addVar(vtype="B", name=f"o{i}_{k}")) for k, _ in ors]
             m.addCons(quicksum(v for _, v in ob) == 1)
             dims = [quicksum(v * dd[a] for (_, v), (_, dd) in zip(ob, ors)) for a in range(3)]
@@ -81,9 +84,14 @@ class ScipBackend(SolverBackend):
         rel: dict[tuple[int, int], list[Any]] = {}
 
         def relations(i: int, j: int, side: int, zg: int, forbid: tuple[bool, ...]) -> list[Any]:
-            spec = ((x[i] + d[i][0] + side - x[j], Lm + side), (x[j] + d[j][0] + side - x[i], Lm + side),
-                    (y[i] + d[i][1] + side - y[j], Wm + side), (y[j] + d[j][1] + side - y[i], Wm + side),
-                    (z[i] + d[i][2] + zg - z[j], Hm + zg), (z[j] + d[j][2] + zg - z[i], Hm + zg))
+            spec = (
+                (x[i] + d[i][0] + side - x[j], Lm + side),
+                (x[j] + d[j][0] + side - x[i], Lm + side),
+                (y[i] + d[i][1] + side - y[j], Wm + side),
+                (y[j] + d[j][1] + side - y[i], Wm + side),
+                (z[i] + d[i][2] + zg - z[j], Hm + zg),
+                (z[j] + d[j][2] + zg - z[i], Hm + zg),
+            )
             lits = []
             for s, ((expr, big), off) in enumerate(zip(spec, forbid)):
                 if off:
@@ -124,8 +132,9 @@ class ScipBackend(SolverBackend):
                 m.addCons(quicksum(lits) >= 1)
         weight = n * Hm + 1
         low = prob.scene.settings.objective == "sum_z"
-        m.setObjective(weight * quicksum(b.rank * u[b.id] for b in boxes)
-                       + (quicksum(z) if low else 0), "minimize")
+        m.setObjective(
+            weight * quicksum(b.rank * u[b.id] for b in boxes) + (quicksum(z) if low else 0), "minimize"
+        )
         if not low and len({b.rank for b in boxes}) == 1:
             m.setParam("limits/solutions", 1)  # feasibility only: the first packing will do
         if hint is not None and hint.box_id in u:
@@ -153,7 +162,13 @@ class ScipBackend(SolverBackend):
         layout = {}
         for i, (ob, _) in enumerate(obin):
             k = max(ob, key=lambda kv: m.getSolVal(best, kv[1]))[0]
-            layout[i] = (k, (_snap(m.getSolVal(best, x[i])), _snap(m.getSolVal(best, y[i])),
-                             _snap(m.getSolVal(best, z[i]))))
+            layout[i] = (
+                k,
+                (
+                    _snap(m.getSolVal(best, x[i])),
+                    _snap(m.getSolVal(best, y[i])),
+                    _snap(m.getSolVal(best, z[i])),
+                ),
+            )
         per_box[box.id] = status
         return SolveResult(status, Solution(box.id, layout), f"SCIP status '{raw}'", per_box, 1)

@@ -80,8 +80,9 @@ class Submission(BaseModel):
     model_config = ConfigDict(extra="forbid")
     session_id: str = Field(pattern=_HEX32)
     participant: str = Field(pattern=_HEX32)
-    order: list[str] = Field(min_length=1, max_length=200,
-                             description="Item ids in packing order, first = bottom.")
+    order: list[str] = Field(
+        min_length=1, max_length=200, description="Item ids in packing order, first = bottom."
+    )
 
 
 class Receipt(BaseModel):
@@ -90,10 +91,17 @@ class Receipt(BaseModel):
     duplicate: bool
 
 
-def create_survey_app(db: str | Path, items: list[SurveyItem], subset: int = 6,
-                      consent: str | None = None, admin_token: str | None = None,
-                      min_seconds: float = 2.0, max_seconds: float = 3600.0,
-                      seed: int | None = None, max_body_bytes: int = 65_536) -> Any:
+def create_survey_app(
+    db: str | Path,
+    items: list[SurveyItem],
+    subset: int = 6,
+    consent: str | None = None,
+    admin_token: str | None = None,
+    min_seconds: float = 2.0,
+    max_seconds: float = 3600.0,
+    seed: int | None = None,
+    max_body_bytes: int = 65_536,
+) -> Any:
     """The app; ``admin_token`` None generates one (read it from ``app.state.admin_token``)."""
     try:
         from fastapi import FastAPI, Header, HTTPException, Query
@@ -114,8 +122,7 @@ def create_survey_app(db: str | Path, items: list[SurveyItem], subset: int = 6,
     def admin(x_admin_token: str | None, q: str | None) -> None:
         given = x_admin_token or q
         if given is None or not hmac.compare_digest(given, token):
-            raise HTTPException(401, "admin token missing or wrong (header X-Admin-Token or "
-                                     "?token=)")
+            raise HTTPException(401, "admin token missing or wrong (header X-Admin-Token or ?token=)")
 
     @app.exception_handler(Rejected)
     async def _rejected(request: Any, exc: Rejected) -> JSONResponse:
@@ -135,14 +142,17 @@ def create_survey_app(db: str | Path, items: list[SurveyItem], subset: int = 6,
     def session(req: SessionRequest) -> SessionResponse:
         sid = secrets.token_hex(16)
         chosen = store.new_session(sid, req.participant, subset, rng)
-        return SessionResponse(session_id=sid, items=[
-            SessionItem(id=it.id, name=it.name,
-                        image=f"images/{it.id}" if it.image else None) for it in chosen])
+        return SessionResponse(
+            session_id=sid,
+            items=[
+                SessionItem(id=it.id, name=it.name, image=f"images/{it.id}" if it.image else None)
+                for it in chosen
+            ],
+        )
 
     @app.post("/api/submit", response_model=Receipt)
     def submit(sub: Submission) -> Receipt:
-        return Receipt(**store.submit(sub.session_id, sub.participant, sub.order,
-                                      min_seconds, max_seconds))
+        return Receipt(**store.submit(sub.session_id, sub.participant, sub.order, min_seconds, max_seconds))
 
     @app.get("/images/{item_id}")
     def image(item_id: str) -> Any:
@@ -151,21 +161,25 @@ def create_survey_app(db: str | Path, items: list[SurveyItem], subset: int = 6,
         return FileResponse(images[item_id])
 
     @app.get("/admin/", response_class=HTMLResponse)
-    def admin_view(x_admin_token: str | None = Header(None),
-                   token_q: str | None = Query(None, alias="token")) -> str:
+    def admin_view(
+        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
+    ) -> str:
         admin(x_admin_token, token_q)
-        return admin_page(store.stats(), store.counts(), [it.id for it in store.items()],
-                          x_admin_token or token_q or "")
+        return admin_page(
+            store.stats(), store.counts(), [it.id for it in store.items()], x_admin_token or token_q or ""
+        )
 
     @app.get("/admin/stats")
-    def admin_stats(x_admin_token: str | None = Header(None),
-                    token_q: str | None = Query(None, alias="token")) -> dict:
+    def admin_stats(
+        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
+    ) -> dict:
         admin(x_admin_token, token_q)
         return store.stats()
 
     @app.get("/admin/export.csv", response_class=PlainTextResponse)
-    def export(x_admin_token: str | None = Header(None),
-               token_q: str | None = Query(None, alias="token")) -> PlainTextResponse:
+    def export(
+        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
+    ) -> PlainTextResponse:
         admin(x_admin_token, token_q)
         return PlainTextResponse(store.counts().to_csv(), media_type="text/csv")
 

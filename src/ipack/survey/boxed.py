@@ -48,8 +48,7 @@ def scene_order(path: Path) -> list[str]:
     for k, ev in enumerate(_events(path)):
         oid = next((ev[key] for key in OBJECT_KEYS if isinstance(ev.get(key), str)), None)
         if oid is None:
-            raise SceneError(f"{path}: event {k} has no object id (looked for "
-                             f"{', '.join(OBJECT_KEYS)})")
+            raise SceneError(f"{path}: event {k} has no object id (looked for {', '.join(OBJECT_KEYS)})")
         seen.setdefault(oid, class_of(oid))
     return list(seen.values())
 
@@ -73,6 +72,7 @@ def import_boxed(dataset_dir: str | Path, split: str = "dev") -> tuple[PairCount
         counts.add_order(scene_order(f))
         scenes += 1
     if scenes == 0:
-        raise SceneError(f"{root}: no p<participant>_s<scene>/PickPlace_dataset.json found for "
-                         f"split '{split}'")
+        raise SceneError(
+            f"{root}: no p<participant>_s<scene>/PickPlace_dataset.json found for split '{split}'"
+        )
     return counts, scenes

@@ -110,22 +110,30 @@ def heatmap_svg(counts: PairCounts, classes: list[str], cell: int = 28) -> str:
     """P(row below column) as an SVG heatmap with n in each cell's tooltip."""
     pad = 170
     n = len(classes)
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{pad + n * cell + 10}" '
-             f'height="{pad + n * cell + 10}" font-size="11" font-family="sans-serif">']
+    parts = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{pad + n * cell + 10}" '
+        f'height="{pad + n * cell + 10}" font-size="11" font-family="sans-serif">'
+    ]
     for i, a in enumerate(classes):
         y = pad + i * cell
-        parts.append(f'<text x="{pad - 4}" y="{y + cell * 0.65}" text-anchor="end">'
-                     f'{html.escape(a)}</text>')
-        parts.append(f'<text transform="translate({pad + i * cell + cell * 0.65},{pad - 4}) '
-                     f'rotate(-60)">{html.escape(a)}</text>')
+        parts.append(f'<text x="{pad - 4}" y="{y + cell * 0.65}" text-anchor="end">{html.escape(a)}</text>')
+        parts.append(
+            f'<text transform="translate({pad + i * cell + cell * 0.65},{pad - 4}) '
+            f'rotate(-60)">{html.escape(a)}</text>'
+        )
         for j, b in enumerate(classes):
             p = counts.p(a, b)
             fill = "#eee" if p is None else _colour(p)
-            tip = (f"P({a} below {b}) = {p:.2f}, n = {counts.n[(a, b)]}" if p is not None
-                   else f"{a} / {b}: no data")
-            parts.append(f'<rect class="cell" x="{pad + j * cell}" y="{y}" width="{cell - 1}" '
-                         f'height="{cell - 1}" fill="{fill}"><title>{html.escape(tip)}</title>'
-                         "</rect>")
+            tip = (
+                f"P({a} below {b}) = {p:.2f}, n = {counts.n[(a, b)]}"
+                if p is not None
+                else f"{a} / {b}: no data"
+            )
+            parts.append(
+                f'<rect class="cell" x="{pad + j * cell}" y="{y}" width="{cell - 1}" '
+                f'height="{cell - 1}" fill="{fill}"><title>{html.escape(tip)}</title>'
+                "</rect>"
+            )
     parts.append("</svg>")
     return "".join(parts)
 
@@ -134,7 +142,8 @@ def admin_page(stats: dict, counts: PairCounts, classes: list[str], token: str) 
     rows = "".join(
         f"<tr><td>{html.escape(k.split('|')[0])}</td><td>{html.escape(k.split('|')[1])}</td>"
         f"<td>{v}</td><td>{counts.n[tuple(k.split('|'))]}</td></tr>"  # type: ignore[index]
-        for k, v in stats["pairs_shown"].items())
+        for k, v in stats["pairs_shown"].items()
+    )
     from urllib.parse import quote
 
     return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
@@ -142,8 +151,8 @@ def admin_page(stats: dict, counts: PairCounts, classes: list[str], token: str) 
 <style>body {{ font-family: system-ui, sans-serif; margin: 2rem; }}
 td, th {{ padding: 2px 8px; border-bottom: 1px solid #ddd; }}</style></head><body>
 <h1>Survey responses</h1>
-<p id="counts">{stats['responses']} responses from {stats['participants']} participants;
-{stats['sessions']} sessions started; {stats['items']} items.</p>
+<p id="counts">{stats["responses"]} responses from {stats["participants"]} participants;
+{stats["sessions"]} sessions started; {stats["items"]} items.</p>
 <p><a id="export" href="export.csv?token={quote(token)}">Download the preference table (CSV)</a>
  &mdash; the format of BoxED's preferences_dev.csv, usable by <code>ipack score --prefs</code>.</p>
 <h2>P(row placed below column)</h2>

@@ -78,17 +78,19 @@ class SurveyStore:
     def set_items(self, items: list[SurveyItem]) -> None:
         with self.write() as db:
             for it in items:
-                db.execute("INSERT INTO items VALUES (?, ?, ?) ON CONFLICT(id) DO UPDATE SET "
-                           "name = excluded.name, image = excluded.image",
-                           (it.id, it.name, it.image))
+                db.execute(
+                    "INSERT INTO items VALUES (?, ?, ?) ON CONFLICT(id) DO UPDATE SET "
+                    "name = excluded.name, image = excluded.image",
+                    (it.id, it.name, it.image),
+                )
 
     def items(self) -> list[SurveyItem]:
         with self.connect() as db:
-            return [SurveyItem(*r) for r in db.execute("SELECT id, name, image FROM items "
-                                                       "ORDER BY id")]
+            return [SurveyItem(*r) for r in db.execute("SELECT id, name, image FROM items ORDER BY id")]
 
-    def new_session(self, session_id: str, participant: str, size: int,
-                    rng: random.Random) -> list[SurveyItem]:
+    def new_session(
+        self, session_id: str, participant: str, size: int, rng: random.Random
+    ) -> list[SurveyItem]:
         """A balanced subset: greedily the items whose pairs with the chosen ones were shown
         least often (ties at random); its pair counts are updated in the same transaction."""
         with self.write() as db:
@@ -105,30 +107,37 @@ class SurveyStore:
             chosen = [first]
             while len(chosen) < k:
                 rest = [i for i in pool if i not in chosen]
-                chosen.append(min(rest, key=lambda i: (sum(seen(i, c) for c in chosen),
-                                                       appear[i], rng.random())))
+                chosen.append(
+                    min(rest, key=lambda i: (sum(seen(i, c) for c in chosen), appear[i], rng.random()))
+                )
             rng.shuffle(chosen)
             for a, b in combinations(sorted(chosen), 2):
-                db.execute("INSERT INTO shown VALUES (?, ?, 1) ON CONFLICT(a, b) DO UPDATE SET "
-                           "n = n + 1", (a, b))
-            db.execute("INSERT INTO sessions VALUES (?, ?, ?, ?)",
-                       (session_id, participant, json.dumps(chosen), time.time()))
+                db.execute(
+                    "INSERT INTO shown VALUES (?, ?, 1) ON CONFLICT(a, b) DO UPDATE SET n = n + 1", (a, b)
+                )
+            db.execute(
+                "INSERT INTO sessions VALUES (?, ?, ?, ?)",
+                (session_id, participant, json.dumps(chosen), time.time()),
+            )
             return [pool[i] for i in chosen]
 
-    def submit(self, session_id: str, participant: str, ranking: list[str],
-               min_seconds: float, max_seconds: float) -> dict[str, Any]:
+    def submit(
+        self, session_id: str, participant: str, ranking: list[str], min_seconds: float, max_seconds: float
+    ) -> dict[str, Any]:
         """Store one ranking; the same ranking again is idempotent, a different one is 409."""
         digest = hashlib.sha256(json.dumps(ranking).encode()).hexdigest()
         with self.write() as db:
-            row = db.execute("SELECT participant, items, created FROM sessions WHERE id = ?",
-                             (session_id,)).fetchone()
+            row = db.execute(
+                "SELECT participant, items, created FROM sessions WHERE id = ?", (session_id,)
+            ).fetchone()
             if row is None:
                 raise Rejected(404, f"unknown session '{session_id}'; start a new one")
             owner, items_json, created = row
             if owner != participant:
                 raise Rejected(403, "this session belongs to another participant")
-            prev = db.execute("SELECT digest, submitted FROM responses WHERE session_id = ?",
-                              (session_id,)).fetchone()
+            prev = db.execute(
+                "SELECT digest, submitted FROM responses WHERE session_id = ?", (session_id,)
+            ).fetchone()
             if prev is not None:
                 if prev[0] == digest:
                     return {"session_id": session_id, "stored": False, "duplicate": True}
@@ -145,19 +154,20 @@ class SurveyStore:
                 raise Rejected(422, f"order: items {missing} are missing; rank every card")
             elapsed = time.time() - created
             if elapsed < min_seconds:
-                raise Rejected(422, f"submitted {elapsed:.1f} s after the start; at least "
-                                    f"{min_seconds:g} s are expected")
+                raise Rejected(
+                    422, f"submitted {elapsed:.1f} s after the start; at least {min_seconds:g} s are expected"
+                )
             if elapsed > max_seconds:
                 raise Rejected(422, f"the session expired after {max_seconds:g} s; start a new one")
-            db.execute("INSERT INTO responses VALUES (?, ?, ?, ?, ?, ?)",
-                       (session_id, participant, json.dumps(ranking), digest, time.time(),
-                        elapsed))
+            db.execute(
+                "INSERT INTO responses VALUES (?, ?, ?, ?, ?, ?)",
+                (session_id, participant, json.dumps(ranking), digest, time.time(), elapsed),
+            )
         return {"session_id": session_id, "stored": True, "duplicate": False}
 
     def rankings(self) -> list[list[str]]:
         with self.connect() as db:
-            return [json.loads(r[0]) for r in db.execute(
-                "SELECT ranking FROM responses ORDER BY submitted")]
+            return [json.loads(r[0]) for r in db.execute("SELECT ranking FROM responses ORDER BY submitted")]
 
     def counts(self) -> PairCounts:
         pc = PairCounts()
@@ -167,10 +177,13 @@ class SurveyStore:
 
     def stats(self) -> dict[str, Any]:
         with self.connect() as db:
-            one = (lambda q: db.execute(q).fetchone()[0])
-            return {"items": one("SELECT COUNT(*) FROM items"),
-                    "sessions": one("SELECT COUNT(*) FROM sessions"),
-                    "responses": one("SELECT COUNT(*) FROM responses"),
-                    "participants": one("SELECT COUNT(DISTINCT participant) FROM responses"),
-                    "pairs_shown": {f"{a}|{b}": n for a, b, n in
-                                    db.execute("SELECT a, b, n FROM shown ORDER BY a, b")}}
+            one = lambda q: db.execute(q).fetchone()[0]
+            return {
+                "items": one("SELECT COUNT(*) FROM items"),
+                "sessions": one("SELECT COUNT(*) FROM sessions"),
+                "responses": one("SELECT COUNT(*) FROM responses"),
+                "participants": one("SELECT COUNT(DISTINCT participant) FROM responses"),
+                "pairs_shown": {
+                    f"{a}|{b}": n for a, b, n in db.execute("SELECT a, b, n FROM shown ORDER BY a, b")
+                },
+            }

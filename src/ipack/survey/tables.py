@@ -31,7 +31,7 @@ class PairCounts:
     def add_order(self, classes: Sequence[str]) -> None:
         """Count one packing order (every instance pair of different classes once)."""
         for i, a in enumerate(classes):
-            for b in classes[i + 1:]:
+            for b in classes[i + 1 :]:
                 if a == b:
                     continue
                 self.first[(a, b)] += 1
@@ -51,9 +51,16 @@ class PairCounts:
         out = []
         for (a, b), k in sorted(self.n.items()):
             if k:
-                out.append({"class_a": a, "class_b": b,
-                            "p_a_below_b": f"{self.first.get((a, b), 0) / k:.4f}", "n": str(k),
-                            "p_geo_a_below_b": "", "n_geo": "0"})
+                out.append(
+                    {
+                        "class_a": a,
+                        "class_b": b,
+                        "p_a_below_b": f"{self.first.get((a, b), 0) / k:.4f}",
+                        "n": str(k),
+                        "p_geo_a_below_b": "",
+                        "n_geo": "0",
+                    }
+                )
         return out
 
     def to_csv(self) -> str:
@@ -89,8 +96,10 @@ def read_counts(path: str | Path) -> PairCounts:
         pc.n[(a, b)] = k
     for (a, b), k in pc.n.items():
         if pc.n.get((b, a)) != k:
-            raise SceneError(f"{path}: pair ({a}, {b}) has n={k} but ({b}, {a}) has "
-                             f"n={pc.n.get((b, a))}; rows must come in complementary pairs")
+            raise SceneError(
+                f"{path}: pair ({a}, {b}) has n={k} but ({b}, {a}) has "
+                f"n={pc.n.get((b, a))}; rows must come in complementary pairs"
+            )
     return pc
 
 

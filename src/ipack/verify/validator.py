@@ -100,15 +100,21 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
     for i in placed:
         it, p = scene.item(i), by_id[i]
         if p.container_id != box.id:
-            rep.add("container", (i,), f"item '{i}' is in container '{p.container_id}', plan "
-                    f"chose '{box.id}'")
+            rep.add(
+                "container", (i,), f"item '{i}' is in container '{p.container_id}', plan chose '{box.id}'"
+            )
         if p.orientation not in scene.allowed_orientations(it):
-            rep.add("orientation", (i,), f"item '{i}' uses orientation {p.orientation}, allowed "
-                    f"{list(scene.allowed_orientations(it))}")
+            rep.add(
+                "orientation",
+                (i,),
+                f"item '{i}' uses orientation {p.orientation}, allowed "
+                f"{list(scene.allowed_orientations(it))}",
+            )
         expect = placed_dims(it.dims, p.orientation)
         if not np.allclose(p.dims, expect, atol=tol):
-            rep.add("dims", (i,), f"item '{i}' placed dims {p.dims} != {expect} for orientation "
-                    f"{p.orientation}")
+            rep.add(
+                "dims", (i,), f"item '{i}' placed dims {p.dims} != {expect} for orientation {p.orientation}"
+            )
         rot = matrix_from_quat_wxyz(p.quat_wxyz)
         if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6):
             rep.add("pose", (i,), f"item '{i}' quaternion is not a unit rotation")
@@ -119,24 +125,38 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
             rep.add("pose", (i,), f"item '{i}' centre {p.center} != position + dims/2")
         x, y, z = p.position
         dx, dy, dz = p.dims
-        if (x < pad - tol or y < pad - tol or z < -tol or x + dx > L - pad + tol
-                or y + dy > W - pad + tol or z + dz > H + tol):
-            rep.add("containment", (i,), f"item '{i}' at {p.position} size {p.dims} sticks out of "
-                    f"container '{box.id}' {box.dims} (padding {pad} m)")
+        if (
+            x < pad - tol
+            or y < pad - tol
+            or z < -tol
+            or x + dx > L - pad + tol
+            or y + dy > W - pad + tol
+            or z + dz > H + tol
+        ):
+            rep.add(
+                "containment",
+                (i,),
+                f"item '{i}' at {p.position} size {p.dims} sticks out of "
+                f"container '{box.id}' {box.dims} (padding {pad} m)",
+            )
 
     def seps(a: str, b: str) -> tuple[float, float, float]:
         pa, pb = by_id[a], by_id[b]
         return tuple(  # type: ignore[return-value]
-            _sep(pa.position[k], pa.position[k] + pa.dims[k], pb.position[k],
-                 pb.position[k] + pb.dims[k]) for k in range(3)
+            _sep(pa.position[k], pa.position[k] + pa.dims[k], pb.position[k], pb.position[k] + pb.dims[k])
+            for k in range(3)
         )
 
     for ai, a in enumerate(placed):
-        for b in placed[ai + 1:]:
+        for b in placed[ai + 1 :]:
             sx, sy, sz = seps(a, b)
             if not (sx >= 2 * pad - tol or sy >= 2 * pad - tol or sz >= -tol):
-                rep.add("overlap", (a, b), f"items '{a}' and '{b}' overlap (or are closer than "
-                        f"2 x padding = {2 * pad} m side by side)")
+                rep.add(
+                    "overlap",
+                    (a, b),
+                    f"items '{a}' and '{b}' overlap (or are closer than "
+                    f"2 x padding = {2 * pad} m side by side)",
+                )
 
     for c in constraints.no_contact:
         if c.a not in by_id or c.b not in by_id:
@@ -165,25 +185,34 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
                 abs(p.position[2] - by_id[j].top) <= stol
                 and by_id[j].position[0] + mg <= cx <= by_id[j].position[0] + by_id[j].dims[0] - mg
                 and by_id[j].position[1] + mg <= cy <= by_id[j].position[1] + by_id[j].dims[1] - mg
-                for j in placed if j != i
+                for j in placed
+                if j != i
             )
             if not held:
-                rep.add("support", (i,), f"item '{i}' at z = {p.position[2]:.4f} m floats: no item "
-                        "below holds the centre of its footprint")
+                rep.add(
+                    "support",
+                    (i,),
+                    f"item '{i}' at z = {p.position[2]:.4f} m floats: no item "
+                    "below holds the centre of its footprint",
+                )
 
     masses = [scene.item(i).mass for i in placed]
     if box.max_mass is not None:
         if any(m is None for m in masses):
             rep.add("mass", (), f"container '{box.id}' has max_mass but some item masses are unknown")
         elif sum(masses) > box.max_mass + 1e-9:  # type: ignore[arg-type]
-            rep.add("mass", (), f"total mass {sum(masses):.3f} kg exceeds max_mass "  # type: ignore
-                    f"{box.max_mass} kg of '{box.id}'")
+            rep.add(
+                "mass",
+                (),
+                f"total mass {sum(masses):.3f} kg exceeds max_mass "  # type: ignore
+                f"{box.max_mass} kg of '{box.id}'",
+            )
 
     orders = sorted(by_id[i].order for i in placed)
     if orders != list(range(len(placed))):
         rep.add("order", (), f"placement orders are not 0..{len(placed) - 1}: {orders}")
     for ai, a in enumerate(placed):
-        for b in placed[ai + 1:]:
+        for b in placed[ai + 1 :]:
             sx, sy, _ = seps(a, b)
             if sx < -tol and sy < -tol:
                 lo, hi = (a, b) if by_id[a].position[2] < by_id[b].position[2] else (b, a)
@@ -196,7 +225,5 @@ def check(scene: Scene, plan: Plan) -> Plan:
     """Validate and return the plan marked ``validated``; raise PlanInvalidError otherwise."""
     rep = validate(scene, plan)
     if not rep.ok:
-        raise PlanInvalidError(f"plan from '{plan.solver}' is invalid: {rep.summary()}",
-                               rep.violations)
+        raise PlanInvalidError(f"plan from '{plan.solver}' is invalid: {rep.summary()}", rep.violations)
     return plan.model_copy(update={"validated": True})
-

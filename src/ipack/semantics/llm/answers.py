@@ -106,8 +106,7 @@ def _schema_errors(e: ValidationError) -> list[str]:
     return out
 
 
-def parse_constraints(text: str, ids: list[str], source: str, hardware: bool,
-                      gap: float) -> Parsed:
+def parse_constraints(text: str, ids: list[str], source: str, hardware: bool, gap: float) -> Parsed:
     """Validate a constraint answer against the scene's item ``ids``.
 
     Rejected (AnswerInvalid): invalid JSON, schema mismatch, unknown ids, self-pairs,
@@ -126,8 +125,9 @@ def parse_constraints(text: str, ids: list[str], source: str, hardware: bool,
         ok = True
         for f, v in ((fx, x), (fy, y)):
             if v not in known:
-                errors.append(f"{kind}[{k}].{f}: unknown item id {v!r} (known ids: "
-                              f"{', '.join(sorted(known)[:40])})")
+                errors.append(
+                    f"{kind}[{k}].{f}: unknown item id {v!r} (known ids: {', '.join(sorted(known)[:40])})"
+                )
                 ok = False
         if ok and x == y:
             errors.append(f"{kind}[{k}]: pairs an item with itself ({x!r})")
@@ -135,22 +135,23 @@ def parse_constraints(text: str, ids: list[str], source: str, hardware: bool,
         return ok
 
     stacks: dict[tuple[str, str], NoStackOn] = {}
-    for kind, rows in (("no_stack_on", ans.no_stack_on), ("unstable_stacking",
-                                                         ans.unstable_stacking)):
+    for kind, rows in (("no_stack_on", ans.no_stack_on), ("unstable_stacking", ans.unstable_stacking)):
         for k, p in enumerate(rows):
             if not check(kind, k, p.bottom, p.top, "bottom", "top"):
                 continue
             if kind == "unstable_stacking" and not hardware:
-                warnings.append(f"{source}: unstable_stacking[{k}] ({p.top!r} on {p.bottom!r}) "
-                                "ignored: not in hardware mode")
+                warnings.append(
+                    f"{source}: unstable_stacking[{k}] ({p.top!r} on {p.bottom!r}) "
+                    "ignored: not in hardware mode"
+                )
                 continue
             key = (p.bottom, p.top)
             if key in stacks:
-                warnings.append(f"{source}: {kind}[{k}] repeats '{p.top}' on '{p.bottom}'; "
-                                "kept once")
+                warnings.append(f"{source}: {kind}[{k}] repeats '{p.top}' on '{p.bottom}'; kept once")
                 continue
-            stacks[key] = NoStackOn(bottom=p.bottom, top=p.top, reason=p.reason[:300],
-                                    source=source, rule=kind)
+            stacks[key] = NoStackOn(
+                bottom=p.bottom, top=p.top, reason=p.reason[:300], source=source, rule=kind
+            )
     contacts: dict[frozenset[str], NoContact] = {}
     for k, c in enumerate(ans.no_contact):
         if not check("no_contact", k, c.a, c.b, "a", "b"):
@@ -159,12 +160,15 @@ def parse_constraints(text: str, ids: list[str], source: str, hardware: bool,
         if key in contacts:
             warnings.append(f"{source}: no_contact[{k}] repeats '{c.a}'/'{c.b}'; kept once")
             continue
-        contacts[key] = NoContact(a=c.a, b=c.b, gap=gap, reason=c.reason[:300], source=source,
-                                  rule="no_contact")
+        contacts[key] = NoContact(
+            a=c.a, b=c.b, gap=gap, reason=c.reason[:300], source=source, rule="no_contact"
+        )
     if errors:
         raise AnswerInvalid(errors)
-    return Parsed(Constraints(no_stack_on=tuple(stacks.values()),
-                              no_contact=tuple(contacts.values())), warnings=warnings)
+    return Parsed(
+        Constraints(no_stack_on=tuple(stacks.values()), no_contact=tuple(contacts.values())),
+        warnings=warnings,
+    )
 
 
 #: Plausibility bounds for VLM estimates (metres, kilograms).
@@ -182,8 +186,9 @@ def parse_selection(text: str, numbers: list[int]) -> Parsed:
     errors, seen = [], set()
     for k, it in enumerate(ans.items):
         if it.number not in known:
-            errors.append(f"items[{k}].number: {it.number} is not a label on the image "
-                          f"(labels: {sorted(known)})")
+            errors.append(
+                f"items[{k}].number: {it.number} is not a label on the image (labels: {sorted(known)})"
+            )
         elif it.number in seen:
             errors.append(f"items[{k}].number: {it.number} is listed twice")
         seen.add(it.number)

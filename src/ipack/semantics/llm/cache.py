@@ -47,8 +47,10 @@ class AnswerCache:
         self.path = path or cache_dir() / "llm.sqlite"
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with self._db() as db:
-            db.execute("CREATE TABLE IF NOT EXISTS answers (key TEXT PRIMARY KEY, created REAL,"
-                       " label TEXT, text TEXT, meta TEXT)")
+            db.execute(
+                "CREATE TABLE IF NOT EXISTS answers (key TEXT PRIMARY KEY, created REAL,"
+                " label TEXT, text TEXT, meta TEXT)"
+            )
 
     @contextmanager
     def _db(self) -> Iterator[sqlite3.Connection]:
@@ -62,13 +64,14 @@ class AnswerCache:
 
     def get(self, key: str, ttl: float) -> tuple[str, dict[str, Any]] | None:
         with self._db() as db:
-            row = db.execute("SELECT created, text, meta FROM answers WHERE key = ?",
-                             (key,)).fetchone()
+            row = db.execute("SELECT created, text, meta FROM answers WHERE key = ?", (key,)).fetchone()
         if row is None or time.time() - row[0] > ttl:
             return None
         return row[1], json.loads(row[2])
 
     def put(self, key: str, label: str, text: str, meta: dict[str, Any]) -> None:
         with self._db() as db:
-            db.execute("INSERT OR REPLACE INTO answers VALUES (?, ?, ?, ?, ?)",
-                       (key, time.time(), label, text, json.dumps(meta)))
+            db.execute(
+                "INSERT OR REPLACE INTO answers VALUES (?, ?, ?, ?, ?)",
+                (key, time.time(), label, text, json.dumps(meta)),
+            )

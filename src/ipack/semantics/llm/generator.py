@@ -45,51 +45,69 @@ def schema_of(model: type) -> dict[str, Any]:
     return model.model_json_schema()  # type: ignore[attr-defined, no-any-return]
 
 
-def ask(provider: ChatProvider, template: dict[str, str], system: str, first: Message,
-        answer_model: type, parse: Callable[[str], Parsed], key_parts: dict[str, Any]
-        ) -> tuple[Parsed, dict[str, Any]]:
+def ask(
+    provider: ChatProvider,
+    template: dict[str, str],
+    system: str,
+    first: Message,
+    answer_model: type,
+    parse: Callable[[str], Parsed],
+    key_parts: dict[str, Any],
+) -> tuple[Parsed, dict[str, Any]]:
     """Ask, validate, re-ask with the validation errors (at most ``spec.reasks`` times).
 
     Returns the parsed answer and stats (latency, tokens, requests, cached). Raises
     ProviderError on refusal, on transport failure, or when no valid answer came back."""
     spec = provider.spec
     schema = schema_of(answer_model)
-    stats: dict[str, Any] = {"model": spec.label, "latency_s": 0.0, "input_tokens": 0,
-                             "output_tokens": 0, "requests": 0, "reasks": 0, "cached": False}
+    stats: dict[str, Any] = {
+        "model": spec.label,
+        "latency_s": 0.0,
+        "input_tokens": 0,
+        "output_tokens": 0,
+        "requests": 0,
+        "reasks": 0,
+        "cached": False,
+    }
     use_cache = spec.cache and cache_enabled()
-    key = cache_key({**key_parts, "provider": spec.provider, "model": spec.model,
-                     "base_url": spec.base_url, "version": template["version"],
-                     "schema": schema, "temperature": spec.temperature,
-                     "json": spec.json_mode})
+    key = cache_key(
+        {
+            **key_parts,
+            "provider": spec.provider,
+            "model": spec.model,
+            "base_url": spec.base_url,
+            "version": template["version"],
+            "schema": schema,
+            "temperature": spec.temperature,
+            "json": spec.json_mode,
+        }
+    )
     cache = AnswerCache() if use_cache else None
     if cache is not None:
         hit = cache.get(key, spec.ttl)
         if hit is not None:
             try:
                 parsed = parse(hit[0])
-                stats |= {"cached": True, **{k: hit[1].get(k, 0) for k in
-                                             ("input_tokens", "output_tokens")}}
+                stats |= {"cached": True, **{k: hit[1].get(k, 0) for k in ("input_tokens", "output_tokens")}}
                 return parsed, stats
             except AnswerInvalid:
-                log.warning("llm:%s: ignoring a cached answer that no longer validates",
-                            spec.label)
+                log.warning("llm:%s: ignoring a cached answer that no longer validates", spec.label)
     deadline = time.monotonic() + spec.deadline
     messages = [first]
     max_tokens = spec.max_tokens
     errors: list[str] = []
     for attempt in range(spec.reasks + 1):
-        res = provider.chat(system, messages, schema, answer_model.__name__, max_tokens,
-                            deadline)
+        res = provider.chat(system, messages, schema, answer_model.__name__, max_tokens, deadline)
         stats["requests"] += res.http_attempts
         stats["latency_s"] += res.latency_s
         stats["input_tokens"] += res.input_tokens
         stats["output_tokens"] += res.output_tokens
         if res.finish == "refusal":
-            raise ProviderError(f"llm:{spec.label} refused to answer: "
-                                f"{(res.refusal or res.text)[:300]!r}")
+            raise ProviderError(f"llm:{spec.label} refused to answer: {(res.refusal or res.text)[:300]!r}")
         if res.finish == "length":
-            errors = [f"the answer was cut off at {max_tokens} tokens (finish_reason=length); "
-                      "answer more briefly"]
+            errors = [
+                f"the answer was cut off at {max_tokens} tokens (finish_reason=length); answer more briefly"
+            ]
             max_tokens = min(2 * max_tokens, MAX_TOKENS_CAP)
         else:
             try:
@@ -98,34 +116,49 @@ def ask(provider: ChatProvider, template: dict[str, str], system: str, first: Me
                 errors = e.errors
             else:
                 if cache is not None:
-                    cache.put(key, spec.label, res.text,
-                              {"input_tokens": stats["input_tokens"],
-                               "output_tokens": stats["output_tokens"]})
+                    cache.put(
+                        key,
+                        spec.label,
+                        res.text,
+                        {"input_tokens": stats["input_tokens"], "output_tokens": stats["output_tokens"]},
+                    )
                 return parsed, stats
-        log.warning("llm:%s: invalid answer (attempt %d): %s", spec.label, attempt + 1,
-                    "; ".join(errors))
+        log.warning("llm:%s: invalid answer (attempt %d): %s", spec.label, attempt + 1, "; ".join(errors))
         if attempt < spec.reasks:
             stats["reasks"] += 1
-            messages = [*messages, Message("assistant", res.text or "(empty)"),
-                        Message("user", Template(template["reask"]).safe_substitute(
-                            errors="\n".join(f"- {e}" for e in errors)))]
-    raise ProviderError(f"llm:{spec.label}: no valid answer after {spec.reasks + 1} "
-                        f"attempt(s): {'; '.join(errors)[:600]}")
+            messages = [
+                *messages,
+                Message("assistant", res.text or "(empty)"),
+                Message(
+                    "user",
+                    Template(template["reask"]).safe_substitute(errors="\n".join(f"- {e}" for e in errors)),
+                ),
+            ]
+    raise ProviderError(
+        f"llm:{spec.label}: no valid answer after {spec.reasks + 1} attempt(s): {'; '.join(errors)[:600]}"
+    )
 
 
 def items_payload(scene: Scene) -> list[dict[str, Any]]:
     """What the model is told about each item (no preference data, no constraints)."""
-    return [{"id": it.id, "name": it.name or it.id,
-             "dims": [round(d, 4) for d in it.dims],
-             "mass": None if it.mass is None else round(it.mass, 3),
-             **({"category": it.category} if it.category else {})} for it in scene.items]
+    return [
+        {
+            "id": it.id,
+            "name": it.name or it.id,
+            "dims": [round(d, 4) for d in it.dims],
+            "mass": None if it.mass is None else round(it.mass, 3),
+            **({"category": it.category} if it.category else {}),
+        }
+        for it in scene.items
+    ]
 
 
 class LLMGenerator:
     """``llm:provider/model``: constraints from a hosted or local model."""
 
-    def __init__(self, spec: LLMSpec | str, hardware: bool | None = None,
-                 provider: ChatProvider | None = None):
+    def __init__(
+        self, spec: LLMSpec | str, hardware: bool | None = None, provider: ChatProvider | None = None
+    ):
         self.spec = parse_spec(spec) if isinstance(spec, str) else spec
         self.hardware = hardware
         self.name = f"llm:{self.spec.label}"
@@ -143,16 +176,21 @@ class LLMGenerator:
         payload = items_payload(scene)
         user = Template(tpl["user"]).safe_substitute(
             items="\n".join(json.dumps(p) for p in payload),
-            hardware_note=tpl["hardware_on" if hardware else "hardware_off"])
+            hardware_note=tpl["hardware_on" if hardware else "hardware_off"],
+        )
         ids = [it.id for it in scene.items]
         parsed, stats = ask(
-            self.provider, tpl, tpl["system"], Message("user", user), ConstraintAnswer,
+            self.provider,
+            tpl,
+            tpl["system"],
+            Message("user", user),
+            ConstraintAnswer,
             lambda text: parse_constraints(text, ids, self.name, hardware, DEFAULT_CONTACT_GAP),
-            {"task": "constraints", "items": payload, "hardware": hardware})
+            {"task": "constraints", "items": payload, "hardware": hardware},
+        )
         for w in parsed.warnings:
             log.warning(w)
-        return Derivation(parsed.constraints, warnings=parsed.warnings, source=self.name,
-                          stats=stats)
+        return Derivation(parsed.constraints, warnings=parsed.warnings, source=self.name, stats=stats)
 
 
 def image_digest(png: bytes) -> str:

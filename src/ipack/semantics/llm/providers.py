@@ -50,8 +50,15 @@ class ChatProvider(Protocol):
 
     spec: LLMSpec
 
-    def chat(self, system: str, messages: list[Message], schema: dict[str, Any],
-             schema_name: str, max_tokens: int, deadline: float) -> ChatResult: ...
+    def chat(
+        self,
+        system: str,
+        messages: list[Message],
+        schema: dict[str, Any],
+        schema_name: str,
+        max_tokens: int,
+        deadline: float,
+    ) -> ChatResult: ...
 
 
 class _Retryable(Exception):
@@ -69,7 +76,8 @@ def _api_key(spec: LLMSpec) -> str:
         raise ProviderError(
             f"llm:{spec.label} needs an API key in the environment variable "
             f"{' or '.join(spec.api_key_env)}; or use the offline generator "
-            "'--constraints knowledge' (or a fallback chain 'llm:...,knowledge')")
+            "'--constraints knowledge' (or a fallback chain 'llm:...,knowledge')"
+        )
     return "not-needed"
 
 
@@ -87,8 +95,10 @@ def with_retries(spec: LLMSpec, deadline: float, send: Any, classify: Any) -> Ch
     while True:
         left = deadline - time.monotonic()
         if left <= 0:
-            raise ProviderError(f"llm:{spec.label}: total deadline of {spec.deadline:.0f} s "
-                                f"exceeded after {attempt} attempt(s)")
+            raise ProviderError(
+                f"llm:{spec.label}: total deadline of {spec.deadline:.0f} s "
+                f"exceeded after {attempt} attempt(s)"
+            )
         t0 = time.monotonic()
         try:
             res: ChatResult = send(min(spec.timeout, left))
@@ -101,13 +111,14 @@ def with_retries(spec: LLMSpec, deadline: float, send: Any, classify: Any) -> Ch
                 raise err from None
             attempt += 1
             if attempt > spec.retries:
-                raise ProviderError(f"llm:{spec.label}: gave up after {attempt} attempt(s): "
-                                    f"{err}") from None
+                raise ProviderError(f"llm:{spec.label}: gave up after {attempt} attempt(s): {err}") from None
             wait = err.retry_after if err.retry_after is not None else 0.5 * 2 ** (attempt - 1)
             wait = min(wait, 20.0) * (1 + 0.1 * random.random())
             if time.monotonic() + wait >= deadline:
-                raise ProviderError(f"llm:{spec.label}: {err}; no time left to retry within "
-                                    f"the {spec.deadline:.0f} s deadline") from None
+                raise ProviderError(
+                    f"llm:{spec.label}: {err}; no time left to retry within "
+                    f"the {spec.deadline:.0f} s deadline"
+                ) from None
             log.info("llm:%s: %s; retry %d in %.2f s", spec.label, err, attempt, wait)
             time.sleep(wait)
 
@@ -115,15 +126,15 @@ def with_retries(spec: LLMSpec, deadline: float, send: Any, classify: Any) -> Ch
 def _status_error(spec: LLMSpec, status: int, body: str, headers: Any) -> Exception:
     if status == 429 or status >= 500:
         return _Retryable(f"HTTP {status}", _retry_after(headers))
-    hint = {401: f" (check {' or '.join(spec.api_key_env)})",
-            403: " (the key lacks access to this model)",
-            404: f" (is '{spec.model}' served at {spec.base_url or 'the default URL'}?)"}
-    return ProviderError(f"llm:{spec.label}: HTTP {status}{hint.get(status, '')}: "
-                         f"{body[:300]}")
+    hint = {
+        401: f" (check {' or '.join(spec.api_key_env)})",
+        403: " (the key lacks access to this model)",
+        404: f" (is '{spec.model}' served at {spec.base_url or 'the default URL'}?)",
+    }
+    return ProviderError(f"llm:{spec.label}: HTTP {status}{hint.get(status, '')}: {body[:300]}")
 
 
-def classify_sdk_error(spec: LLMSpec, sdk: Any, base: type, host: str, e: Exception
-                       ) -> Exception:
+def classify_sdk_error(spec: LLMSpec, sdk: Any, base: type, host: str, e: Exception) -> Exception:
     """Map an SDK exception (both SDKs share the error names) to retryable or ProviderError."""
     if isinstance(e, sdk.APIStatusError):
         return _status_error(spec, e.status_code, e.response.text, e.response.headers)
@@ -151,27 +162,35 @@ class OpenAIChat:
         except ImportError:
             raise MissingDependencyError("openai", "llm", f"llm:{spec.label}") from None
         self.spec, self._openai = spec, openai
-        self.client = openai.OpenAI(api_key=_api_key(spec), base_url=spec.base_url,
-                                    max_retries=0, timeout=spec.timeout)
+        self.client = openai.OpenAI(
+            api_key=_api_key(spec), base_url=spec.base_url, max_retries=0, timeout=spec.timeout
+        )
 
-    def chat(self, system: str, messages: list[Message], schema: dict[str, Any],
-             schema_name: str, max_tokens: int, deadline: float) -> ChatResult:
+    def chat(
+        self,
+        system: str,
+        messages: list[Message],
+        schema: dict[str, Any],
+        schema_name: str,
+        max_tokens: int,
+        deadline: float,
+    ) -> ChatResult:
         msgs: list[dict[str, Any]] = [{"role": "system", "content": system}]
         for m in messages:
             if m.images:
                 parts: list[dict[str, Any]] = [{"type": "text", "text": m.text}]
-                parts += [{"type": "image_url", "image_url": {"url": _png_data_url(p)}}
-                          for p in m.images]
+                parts += [{"type": "image_url", "image_url": {"url": _png_data_url(p)}} for p in m.images]
                 msgs.append({"role": m.role, "content": parts})
             else:
                 msgs.append({"role": m.role, "content": m.text})
-        kw: dict[str, Any] = {"model": self.spec.model, "messages": msgs,
-                              "max_completion_tokens": max_tokens}
+        kw: dict[str, Any] = {"model": self.spec.model, "messages": msgs, "max_completion_tokens": max_tokens}
         if self.spec.temperature is not None:
             kw["temperature"] = self.spec.temperature
         if self.spec.json_mode == "schema":
-            kw["response_format"] = {"type": "json_schema", "json_schema": {
-                "name": schema_name, "schema": schema, "strict": True}}
+            kw["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": schema_name, "schema": schema, "strict": True},
+            }
         elif self.spec.json_mode == "object":
             kw["response_format"] = {"type": "json_object"}
 
@@ -181,20 +200,22 @@ class OpenAIChat:
                 raise ProviderError(f"llm:{self.spec.label}: the response has no choices")
             ch = r.choices[0]
             refusal = getattr(ch.message, "refusal", None) or ""
-            finish = {"length": "length", "content_filter": "refusal"}.get(
-                ch.finish_reason or "stop", "stop")
+            finish = {"length": "length", "content_filter": "refusal"}.get(ch.finish_reason or "stop", "stop")
             if refusal:
                 finish = "refusal"
             u = r.usage
-            return ChatResult(text=ch.message.content or "", finish=finish, refusal=refusal,
-                              input_tokens=getattr(u, "prompt_tokens", 0) or 0,
-                              output_tokens=getattr(u, "completion_tokens", 0) or 0)
+            return ChatResult(
+                text=ch.message.content or "",
+                finish=finish,
+                refusal=refusal,
+                input_tokens=getattr(u, "prompt_tokens", 0) or 0,
+                output_tokens=getattr(u, "completion_tokens", 0) or 0,
+            )
 
         return with_retries(self.spec, deadline, send, self._classify)
 
     def _classify(self, e: Exception) -> Exception:
-        return classify_sdk_error(self.spec, self._openai, self._openai.OpenAIError,
-                                  "api.openai.com", e)
+        return classify_sdk_error(self.spec, self._openai, self._openai.OpenAIError, "api.openai.com", e)
 
 
 class AnthropicChat:
@@ -206,26 +227,44 @@ class AnthropicChat:
         except ImportError:
             raise MissingDependencyError("anthropic", "llm", f"llm:{spec.label}") from None
         self.spec, self._anthropic = spec, anthropic
-        self.client = anthropic.Anthropic(api_key=_api_key(spec), base_url=spec.base_url,
-                                          max_retries=0, timeout=spec.timeout)
+        self.client = anthropic.Anthropic(
+            api_key=_api_key(spec), base_url=spec.base_url, max_retries=0, timeout=spec.timeout
+        )
 
-    def chat(self, system: str, messages: list[Message], schema: dict[str, Any],
-             schema_name: str, max_tokens: int, deadline: float) -> ChatResult:
+    def chat(
+        self,
+        system: str,
+        messages: list[Message],
+        schema: dict[str, Any],
+        schema_name: str,
+        max_tokens: int,
+        deadline: float,
+    ) -> ChatResult:
         msgs: list[dict[str, Any]] = []
         for m in messages:
             parts: list[dict[str, Any]] = [
-                {"type": "image", "source": {"type": "base64", "media_type": "image/png",
-                                             "data": base64.b64encode(p).decode()}}
-                for p in m.images]
+                {
+                    "type": "image",
+                    "source": {
+                        "type": "base64",
+                        "media_type": "image/png",
+                        "data": base64.b64encode(p).decode(),
+                    },
+                }
+                for p in m.images
+            ]
             parts.append({"type": "text", "text": m.text})
             msgs.append({"role": m.role, "content": parts})
-        kw: dict[str, Any] = {"model": self.spec.model, "system": system, "messages": msgs,
-                              "max_tokens": max_tokens}
+        kw: dict[str, Any] = {
+            "model": self.spec.model,
+            "system": system,
+            "messages": msgs,
+            "max_tokens": max_tokens,
+        }
         if self.spec.temperature is not None:
             kw["temperature"] = self.spec.temperature
         if self.spec.json_mode != "none":
-            kw["tools"] = [{"name": schema_name, "description": "Report the answer.",
-                            "input_schema": schema}]
+            kw["tools"] = [{"name": schema_name, "description": "Report the answer.", "input_schema": schema}]
             kw["tool_choice"] = {"type": "tool", "name": schema_name}
 
         def send(timeout: float) -> ChatResult:
@@ -239,18 +278,21 @@ class AnthropicChat:
                     break
                 if block.type == "text":
                     text += block.text
-            finish = {"max_tokens": "length", "refusal": "refusal"}.get(r.stop_reason or "",
-                                                                         "stop")
-            return ChatResult(text=text, finish=finish,
-                              refusal=text if finish == "refusal" else "",
-                              input_tokens=r.usage.input_tokens or 0,
-                              output_tokens=r.usage.output_tokens or 0)
+            finish = {"max_tokens": "length", "refusal": "refusal"}.get(r.stop_reason or "", "stop")
+            return ChatResult(
+                text=text,
+                finish=finish,
+                refusal=text if finish == "refusal" else "",
+                input_tokens=r.usage.input_tokens or 0,
+                output_tokens=r.usage.output_tokens or 0,
+            )
 
         return with_retries(self.spec, deadline, send, self._classify)
 
     def _classify(self, e: Exception) -> Exception:
-        return classify_sdk_error(self.spec, self._anthropic, self._anthropic.AnthropicError,
-                                  "api.anthropic.com", e)
+        return classify_sdk_error(
+            self.spec, self._anthropic, self._anthropic.AnthropicError, "api.anthropic.com", e
+        )
 
 
 def make_provider(spec: LLMSpec) -> ChatProvider:

@@ -19,16 +19,27 @@ from ipack.errors import ProviderError
 PROVIDERS: dict[str, tuple[str | None, tuple[str, ...], bool]] = {
     "openai": (None, ("OPENAI_API_KEY",), True),
     "anthropic": (None, ("ANTHROPIC_API_KEY",), True),
-    "gemini": ("https://generativelanguage.googleapis.com/v1beta/openai/",
-               ("GEMINI_API_KEY", "GOOGLE_API_KEY"), True),
+    "gemini": (
+        "https://generativelanguage.googleapis.com/v1beta/openai/",
+        ("GEMINI_API_KEY", "GOOGLE_API_KEY"),
+        True,
+    ),
     "ollama": ("http://localhost:11434/v1", ("OLLAMA_API_KEY",), False),
     "vllm": ("http://localhost:8000/v1", ("VLLM_API_KEY",), False),
     "lmstudio": ("http://localhost:1234/v1", ("LMSTUDIO_API_KEY",), False),
     "openai-compatible": (None, ("OPENAI_API_KEY",), False),
 }
 
-_NUMERIC = {"timeout": float, "deadline": float, "retries": int, "reasks": int,
-            "max_tokens": int, "temperature": float, "ttl": float, "cache": int}
+_NUMERIC = {
+    "timeout": float,
+    "deadline": float,
+    "retries": int,
+    "reasks": int,
+    "max_tokens": int,
+    "temperature": float,
+    "ttl": float,
+    "cache": int,
+}
 _TEXT = {"base_url", "json", "api_key_env"}
 
 
@@ -72,24 +83,27 @@ def parse_spec(text: str) -> LLMSpec:
     head, _, query = s.partition("?")
     provider, sep, model = head.partition("/")
     if not sep or not model:
-        raise ProviderError(f"LLM spec '{text}': expected 'provider/model', e.g. 'openai/gpt-5' "
-                            f"(providers: {', '.join(PROVIDERS)})")
+        raise ProviderError(
+            f"LLM spec '{text}': expected 'provider/model', e.g. 'openai/gpt-5' "
+            f"(providers: {', '.join(PROVIDERS)})"
+        )
     if provider not in PROVIDERS:
-        raise ProviderError(f"LLM spec '{text}': unknown provider '{provider}'; choose one of "
-                            f"{', '.join(PROVIDERS)}")
+        raise ProviderError(
+            f"LLM spec '{text}': unknown provider '{provider}'; choose one of {', '.join(PROVIDERS)}"
+        )
     opts: dict[str, object] = {}
     for k, v in parse_qsl(query, keep_blank_values=True):
         if k in _NUMERIC:
             try:
                 opts[k] = _NUMERIC[k](v)
             except ValueError:
-                raise ProviderError(f"LLM spec '{text}': option '{k}' must be a number, "
-                                    f"got '{v}'") from None
+                raise ProviderError(f"LLM spec '{text}': option '{k}' must be a number, got '{v}'") from None
         elif k in _TEXT:
             opts[k] = v
         else:
-            raise ProviderError(f"LLM spec '{text}': unknown option '{k}'; known: "
-                                f"{', '.join(sorted([*_NUMERIC, *_TEXT]))}")
+            raise ProviderError(
+                f"LLM spec '{text}': unknown option '{k}'; known: {', '.join(sorted([*_NUMERIC, *_TEXT]))}"
+            )
     base_url = opts.pop("base_url", None) or PROVIDERS[provider][0]
     if provider == "openai-compatible" and not base_url:
         raise ProviderError(f"LLM spec '{text}': openai-compatible needs ?base_url=http://host:port/v1")
@@ -104,7 +118,12 @@ def parse_spec(text: str) -> LLMSpec:
         if k in opts and int(opts[k]) < 0:  # type: ignore[call-overload]
             raise ProviderError(f"LLM spec '{text}': {k} must be >= 0")
     cache = bool(opts.pop("cache", 1))
-    return LLMSpec(provider=provider, model=model, base_url=str(base_url) if base_url else None,
-                   json_mode=json_mode, cache=cache,
-                   api_key_env=(str(env),) if env else PROVIDERS[provider][1],
-                   **opts)  # type: ignore[arg-type]
+    return LLMSpec(
+        provider=provider,
+        model=model,
+        base_url=str(base_url) if base_url else None,
+        json_mode=json_mode,
+        cache=cache,
+        api_key_env=(str(env),) if env else PROVIDERS[provider][1],
+        **opts,
+    )  # type: ignore[arg-type]

@@ -11,9 +11,9 @@ from ipack.semantics.llm.providers import ChatProvider, Message, make_provider
 from ipack.semantics.llm.spec import LLMSpec, parse_spec
 
 
-def select_items(png: bytes, numbers: list[int], spec: LLMSpec | str, hint: str = "",
-                 provider: ChatProvider | None = None
-                 ) -> tuple[list[SeenItem], dict[str, object]]:
+def select_items(
+    png: bytes, numbers: list[int], spec: LLMSpec | str, hint: str = "", provider: ChatProvider | None = None
+) -> tuple[list[SeenItem], dict[str, object]]:
     """Ask a VLM which numbered regions of ``png`` are items to pack.
 
     Answers are validated (numbers must be labels on the image, each once; dims and masses
@@ -21,10 +21,14 @@ def select_items(png: bytes, numbers: list[int], spec: LLMSpec | str, hint: str 
     sp = parse_spec(spec) if isinstance(spec, str) else spec
     prov = provider or make_provider(sp)
     tpl = prompt("perceive")
-    user = Template(tpl["user"]).safe_substitute(
-        numbers=", ".join(str(n) for n in numbers), hint=hint)
-    parsed, stats = ask(prov, tpl, tpl["system"], Message("user", user, images=[png]),
-                        SelectionAnswer, lambda text: parse_selection(text, numbers),
-                        {"task": "perceive", "image": image_digest(png), "numbers": numbers,
-                         "hint": hint})
+    user = Template(tpl["user"]).safe_substitute(numbers=", ".join(str(n) for n in numbers), hint=hint)
+    parsed, stats = ask(
+        prov,
+        tpl,
+        tpl["system"],
+        Message("user", user, images=[png]),
+        SelectionAnswer,
+        lambda text: parse_selection(text, numbers),
+        {"task": "perceive", "image": image_digest(png), "numbers": numbers, "hint": hint},
+    )
     return parsed.items, stats
