@@ -23,22 +23,27 @@
 #     food          edible (contamination rules protect food)
 #     ready_to_eat  eaten without cooking (raw-meat rule protects it)
 #     upright       must stay upright (open liquids, egg cartons, punnets)
+#     top           flat | lidded | deformable | round | uneven: what the upper face offers as a
+#                   base (lidded: film, foil or snap lid of a cup, tub, punnet or sealed tray --
+#                   not a base). Default: from shape, rigidity and stack_base (kb.py)
+#     packaging     loose | can | glass | bottle | carton | box | bag | tub | tray | punnet | tube
+#                   Default: from shape, rigidity and breakable (kb.py)
 version: 1
 families:
-  berries:      {shape: box, rigidity: soft, crush_kg: 0.0, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true}
-  soft_fruit:   {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
-  hard_fruit:   {shape: sphere, rigidity: firm, crush_kg: 0.3, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
-  vegetable:    {shape: irregular, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
-  leafy:        {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
+  berries:      {shape: box, rigidity: soft, crush_kg: 0.0, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, top: lidded, packaging: punnet}
+  soft_fruit:   {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, top: round, packaging: loose}
+  hard_fruit:   {shape: sphere, rigidity: firm, crush_kg: 0.3, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: loose}
+  vegetable:    {shape: irregular, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false, packaging: loose}
+  leafy:        {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: loose}
   produce_bag:  {shape: bag, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
-  bakery:       {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
-  eggs:         {shape: box, rigidity: firm, crush_kg: 0.3, breakable: true, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: true}
-  dairy_cup:    {shape: cylinder, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true}
+  bakery:       {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: bag}
+  eggs:         {shape: box, rigidity: firm, crush_kg: 0.3, breakable: true, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: true, packaging: carton}
+  dairy_cup:    {shape: cylinder, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, top: lidded, packaging: tub}
   dairy_block:  {shape: box, rigidity: firm, crush_kg: 3.0, breakable: false, stack_base: good, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
-  carton:       {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true}
-  chilled_carton: {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true}
-  raw_meat:     {shape: box, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: raw_meat, food: true, ready_to_eat: false, upright: true}
-  deli:         {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
+  carton:       {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton}
+  chilled_carton: {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton}
+  raw_meat:     {shape: box, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: raw_meat, food: true, ready_to_eat: false, upright: true, top: lidded, packaging: tray}
+  deli:         {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, top: lidded, packaging: tray}
   frozen:       {shape: box, rigidity: rigid, crush_kg: 5.0, breakable: false, stack_base: good, temperature: frozen, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
   frozen_bag:   {shape: bag, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: frozen, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
   canned:       {shape: cylinder, rigidity: rigid, crush_kg: 20.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
@@ -50,13 +55,13 @@ families:
   dry_bag:      {shape: bag, rigidity: firm, crush_kg: 8.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: false, upright: false}
   snack_bag:    {shape: bag, rigidity: soft, crush_kg: 0.2, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
   sweets:       {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
-  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false}
+  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false, packaging: bottle}
   cleaning_box: {shape: box, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: chemical, food: false, ready_to_eat: false, upright: false}
-  toiletry:     {shape: irregular, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
+  toiletry:     {shape: irregular, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: bottle}
   paper:        {shape: box, rigidity: soft, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: false, ready_to_eat: false, upright: false}
   household:    {shape: box, rigidity: rigid, crush_kg: 5.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
-  fragile_ware: {shape: irregular, rigidity: rigid, crush_kg: 1.0, breakable: true, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
-  ball:         {shape: sphere, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
+  fragile_ware: {shape: irregular, rigidity: rigid, crush_kg: 1.0, breakable: true, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: loose}
+  ball:         {shape: sphere, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: loose}
   pet:          {shape: bag, rigidity: firm, crush_kg: 10.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
 classes:
   # --- berries and soft fruit ---
@@ -66,7 +71,7 @@ classes:
   - {id: blackberries, family: berries, aliases: [blackberry, brombeeren, mures], dims: [0.12, 0.10, 0.05], mass: [0.12, 0.25]}
   - {id: cherries, family: berries, aliases: [cherry, fresh cherries, kirschen, cerises], dims: [0.15, 0.12, 0.07], mass: [0.25, 0.5]}
   - {id: grapes, family: berries, aliases: [grape, bunch of grapes, weintrauben, trauben, raisin frais], dims: [0.20, 0.14, 0.08], mass: [0.4, 1.0]}
-  - {id: banana, family: soft_fruit, aliases: [bananas, bunch of bananas, banane, bananen], dims: [0.20, 0.12, 0.05], mass: [0.12, 1.0], crush_kg: 0.1}
+  - {id: banana, family: soft_fruit, aliases: [bananas, bunch of bananas, banane, bananen], dims: [0.20, 0.12, 0.05], mass: [0.12, 1.0], crush_kg: 0.1, top: uneven}
   - {id: peach, family: soft_fruit, aliases: [peaches, nectarine, nectarines, pfirsich, pfirsiche, peche, peches], dims: [0.065, 0.065, 0.06], mass: [0.1, 0.2], shape: sphere}
   - {id: plum, family: soft_fruit, aliases: [plums, pflaume, pflaumen, prune, prunes, zwetschgen], dims: [0.05, 0.05, 0.05], mass: [0.03, 0.08], shape: sphere}
   - {id: apricot, family: soft_fruit, aliases: [apricots, aprikose, aprikosen, abricot, abricots], dims: [0.045, 0.045, 0.045], mass: [0.03, 0.06], shape: sphere}
@@ -76,6 +81,7 @@ classes:
   - {id: kiwi, family: soft_fruit, aliases: [kiwis, kiwifruit, kiwi fruit], dims: [0.07, 0.05, 0.05], mass: [0.07, 0.12]}
   - {id: fig, family: soft_fruit, aliases: [figs, feige, feigen, figue, figues], dims: [0.05, 0.05, 0.05], mass: [0.04, 0.07]}
   - {id: pear, family: soft_fruit, aliases: [pears, birne, birnen, poire, poires], dims: [0.07, 0.07, 0.10], mass: [0.15, 0.25], crush_kg: 0.2}
+  - {id: strawberry_loose, family: soft_fruit, aliases: [loose strawberry, single strawberry, one strawberry], dims: [0.044, 0.044, 0.055], mass: [0.012, 0.03], crush_kg: 0.05}
   # --- hard fruit ---
   - {id: apple, family: hard_fruit, aliases: [apples, bag of apples, apfel, aepfel, pomme, pommes], dims: [0.075, 0.075, 0.075], mass: [0.15, 0.25]}
   - {id: orange, family: hard_fruit, aliases: [oranges, orangen, apfelsine, mandarin, mandarins, clementine, clementines, tangerine], dims: [0.075, 0.075, 0.075], mass: [0.12, 0.25]}
@@ -98,24 +104,24 @@ classes:
   - {id: cauliflower, family: vegetable, aliases: [blumenkohl, chou-fleur, chou fleur], dims: [0.18, 0.18, 0.15], mass: [0.6, 1.2], crush_kg: 2.0}
   - {id: cabbage, family: vegetable, aliases: [white cabbage, red cabbage, kohl, weisskohl, rotkohl, chou], dims: [0.18, 0.18, 0.16], mass: [0.8, 2.0], crush_kg: 5.0}
   - {id: eggplant, family: vegetable, aliases: [aubergine, aubergines, eggplants], dims: [0.20, 0.08, 0.08], mass: [0.25, 0.4], crush_kg: 0.5}
-  - {id: mushrooms, family: leafy, aliases: [mushroom, fresh mushrooms, champignons, pilze], dims: [0.15, 0.10, 0.06], mass: [0.2, 0.5], shape: box, upright: true, ready_to_eat: false}
+  - {id: mushrooms, family: leafy, aliases: [mushroom, fresh mushrooms, champignons, pilze], dims: [0.15, 0.10, 0.06], mass: [0.2, 0.5], shape: box, upright: true, ready_to_eat: false, top: lidded, packaging: punnet}
   - {id: corn_cob, family: vegetable, aliases: [corn on the cob, sweetcorn cobs, maiskolben], dims: [0.20, 0.06, 0.06], mass: [0.2, 0.4], shape: cylinder}
   - {id: leek, family: vegetable, aliases: [leeks, lauch, poireau], dims: [0.40, 0.05, 0.05], mass: [0.2, 0.4], shape: cylinder}
   - {id: celery, family: vegetable, aliases: [celery sticks, sellerie, staudensellerie, celeri], dims: [0.35, 0.10, 0.08], mass: [0.4, 0.8]}
   - {id: asparagus, family: vegetable, aliases: [spargel, asperges], dims: [0.22, 0.08, 0.06], mass: [0.25, 0.5], crush_kg: 0.3}
   - {id: lettuce, family: leafy, aliases: [salad, iceberg lettuce, romaine, kopfsalat, salat, laitue], dims: [0.18, 0.18, 0.14], mass: [0.3, 0.6]}
-  - {id: salad_bag, family: leafy, aliases: [bagged salad, mixed salad, rocket, arugula, rucola, salade en sachet], dims: [0.25, 0.18, 0.08], mass: [0.1, 0.25], shape: bag}
-  - {id: fresh_spinach, family: leafy, aliases: [baby spinach, fresh spinach, spinat frisch, epinards frais], dims: [0.25, 0.18, 0.08], mass: [0.1, 0.3], shape: bag}
+  - {id: salad_bag, family: leafy, aliases: [bagged salad, mixed salad, rocket, arugula, rucola, salade en sachet], dims: [0.25, 0.18, 0.08], mass: [0.1, 0.25], shape: bag, packaging: bag}
+  - {id: fresh_spinach, family: leafy, aliases: [baby spinach, fresh spinach, spinat frisch, epinards frais], dims: [0.25, 0.18, 0.08], mass: [0.1, 0.3], shape: bag, packaging: bag}
   - {id: herbs, family: leafy, aliases: [fresh herbs, basil, parsley, coriander, cilantro, basilikum, petersilie, persil], dims: [0.15, 0.08, 0.04], mass: [0.02, 0.1]}
   # --- bakery ---
   - {id: bread, family: bakery, aliases: [bread loaf, loaf, sliced bread, toast, toastbrot, brot, pain, pain de mie, sourdough], dims: [0.26, 0.12, 0.12], mass: [0.4, 1.0]}
   - {id: baguette, family: bakery, aliases: [french bread, baguettes, stangenbrot], dims: [0.60, 0.07, 0.06], mass: [0.25, 0.3]}
   - {id: bread_rolls, family: bakery, aliases: [rolls, buns, bread rolls, broetchen, semmeln, petits pains], dims: [0.25, 0.18, 0.08], mass: [0.2, 0.5], shape: bag}
   - {id: croissants, family: bakery, aliases: [croissant, pastries, pastry, danish], dims: [0.25, 0.15, 0.07], mass: [0.15, 0.4], crush_kg: 0.0}
-  - {id: cake, family: bakery, aliases: [cakes, birthday cake, kuchen, torte, gateau], dims: [0.22, 0.22, 0.10], mass: [0.5, 1.5], shape: box, crush_kg: 0.0, upright: true}
-  - {id: muffins, family: bakery, aliases: [muffin, cupcakes, cupcake], dims: [0.20, 0.14, 0.08], mass: [0.25, 0.5], shape: box, crush_kg: 0.0, upright: true}
+  - {id: cake, family: bakery, aliases: [cakes, birthday cake, kuchen, torte, gateau], dims: [0.22, 0.22, 0.10], mass: [0.5, 1.5], shape: box, crush_kg: 0.0, upright: true, packaging: box}
+  - {id: muffins, family: bakery, aliases: [muffin, cupcakes, cupcake], dims: [0.20, 0.14, 0.08], mass: [0.25, 0.5], shape: box, crush_kg: 0.0, upright: true, packaging: box}
   - {id: tortillas, family: bakery, aliases: [tortilla wraps, wraps, flatbread, pita], dims: [0.26, 0.22, 0.03], mass: [0.3, 0.5], crush_kg: 2.0, shape: bag, stack_base: good}
-  - {id: donuts, family: bakery, aliases: [doughnut, doughnuts, donut, krapfen, berliner], dims: [0.25, 0.18, 0.07], mass: [0.2, 0.5], shape: box, crush_kg: 0.0}
+  - {id: donuts, family: bakery, aliases: [doughnut, doughnuts, donut, krapfen, berliner], dims: [0.25, 0.18, 0.07], mass: [0.2, 0.5], shape: box, crush_kg: 0.0, packaging: box}
   - {id: crispbread, family: dry_box, aliases: [knaeckebrot, rice cakes, reiswaffeln, crispbread, ryvita, wasa], dims: [0.25, 0.10, 0.05], mass: [0.1, 0.25], crush_kg: 0.5, breakable: true}
   # --- eggs and dairy ---
   - {id: egg_carton, family: eggs, aliases: [eggs, egg, egg box, 6 eggs, 10 eggs, dozen eggs, half egg carton, eier, eierkarton, oeufs, boite d oeufs], dims: [0.155, 0.105, 0.07], mass: [0.35, 0.8]}
@@ -151,7 +157,7 @@ classes:
   - {id: frozen_spinach, family: frozen, aliases: [frozen spinach, tiefkuehlspinat, rahmspinat, epinards surgeles, spinat], dims: [0.17, 0.12, 0.04], mass: [0.3, 0.5]}
   - {id: frozen_peas, family: frozen_bag, aliases: [frozen peas, frozen vegetables, frozen veg, tiefkuehlerbsen, erbsen tk, petits pois surgeles, frozen berries, frozen corn], dims: [0.25, 0.18, 0.05], mass: [0.4, 1.0]}
   - {id: frozen_pizza, family: frozen, aliases: [frozen pizza, pizza, tiefkuehlpizza, pizza surgelee], dims: [0.30, 0.30, 0.04], mass: [0.3, 0.5]}
-  - {id: ice_cream, family: frozen, aliases: [ice cream, ice cream tub, gelato, sorbet, eiscreme, speiseeis, glace, ben and jerrys, haagen dazs], dims: [0.16, 0.11, 0.09], mass: [0.4, 1.0], upright: true}
+  - {id: ice_cream, family: frozen, aliases: [ice cream, ice cream tub, gelato, sorbet, eiscreme, speiseeis, glace, ben and jerrys, haagen dazs], dims: [0.16, 0.11, 0.09], mass: [0.4, 1.0], upright: true, top: lidded, packaging: tub}
   - {id: frozen_fish, family: frozen, aliases: [fish fingers, fish sticks, fischstaebchen, frozen fish, frozen prawns, batonnets de poisson], dims: [0.20, 0.13, 0.05], mass: [0.3, 0.5]}
   - {id: frozen_fries, family: frozen_bag, aliases: [french fries, frozen fries, chips frozen, pommes frites, frites surgelees, potato wedges], dims: [0.30, 0.20, 0.06], mass: [0.75, 1.5]}
   - {id: frozen_meal, family: frozen, aliases: [frozen meal, frozen lasagne, tv dinner, frozen dumplings, tk gericht], dims: [0.20, 0.15, 0.05], mass: [0.3, 0.6]}
@@ -162,7 +168,7 @@ classes:
   - {id: vegetable_can, family: canned, aliases: [canned corn, corn, sweetcorn, peas and carrots, canned peas, canned vegetables, mais dose, canned mushrooms, mushrooms can, canned tomatoes, chopped tomatoes, tomato sauce can, tomato sauce, tomates pelees, dosentomaten], dims: [0.074, 0.074, 0.11], mass: [0.3, 0.45]}
   - {id: fruit_can, family: canned, aliases: [canned fruit, canned peaches, canned pineapple, pineapple slices, canned cherries, fruit cocktail, dosenobst, pfirsiche dose, ananas dose], dims: [0.074, 0.074, 0.11], mass: [0.4, 0.6]}
   - {id: tuna_can, family: canned, aliases: [tuna, canned tuna, tuna fish can, thunfisch, thon, sardines, mackerel can, sardinen], dims: [0.085, 0.085, 0.033], mass: [0.15, 0.2]}
-  - {id: meat_can, family: canned, aliases: [potted meat, spam, corned beef, canned meat, luncheon meat, fleischkonserve], dims: [0.097, 0.05, 0.082], mass: [0.3, 0.4], shape: box}
+  - {id: meat_can, family: canned, aliases: [potted meat, spam, corned beef, canned meat, luncheon meat, fleischkonserve], dims: [0.097, 0.05, 0.082], mass: [0.3, 0.4], shape: box, packaging: can}
   - {id: coffee_can, family: canned, aliases: [coffee tin, ground coffee can, master chef can, maxwell house, kaffeedose], dims: [0.102, 0.102, 0.139], mass: [0.35, 0.8]}
   - {id: condensed_milk, family: canned, aliases: [condensed milk, evaporated milk, kondensmilch, lait concentre, coconut milk, kokosmilch, lait de coco], dims: [0.073, 0.073, 0.08], mass: [0.35, 0.45]}
   - {id: pet_food_can, family: canned, aliases: [cat food, dog food can, katzenfutter, hundefutter dose, whiskas, pedigree], dims: [0.085, 0.085, 0.05], mass: [0.1, 0.4], food: false}
@@ -235,7 +241,7 @@ classes:
   - {id: spices, family: glass_jar, aliases: [spice jar, pepper grinder, cinnamon, paprika powder, oregano, gewuerz, epices, curry powder], dims: [0.05, 0.05, 0.10], mass: [0.05, 0.15]}
   # --- snacks ---
   - {id: chips_bag, family: snack_bag, aliases: [chips, crisps, potato chips, bag of chips, tortilla chips, nachos, doritos, lays, walkers, kartoffelchips, chips sachet], dims: [0.30, 0.22, 0.08], mass: [0.1, 0.3]}
-  - {id: chips_tube, family: sweets, aliases: [pringles, stacked chips, chips can, chips tube, pringles can], dims: [0.075, 0.075, 0.25], mass: [0.15, 0.2], shape: cylinder, breakable: true, crush_kg: 1.0, stack_base: poor}
+  - {id: chips_tube, family: sweets, aliases: [pringles, stacked chips, chips can, chips tube, pringles can], dims: [0.075, 0.075, 0.25], mass: [0.15, 0.2], shape: cylinder, breakable: true, crush_kg: 1.0, stack_base: poor, packaging: can}
   - {id: pretzels, family: snack_bag, aliases: [pretzel, pretzel sticks, salzstangen, brezeln, bretzels], dims: [0.25, 0.15, 0.06], mass: [0.1, 0.25]}
   - {id: popcorn_bag, family: snack_bag, aliases: [bag of popcorn, ready popcorn, sweet popcorn], dims: [0.30, 0.20, 0.08], mass: [0.08, 0.2]}
   # --- cleaning products and chemicals ---
@@ -252,8 +258,8 @@ classes:
   - {id: charcoal, family: pet, aliases: [charcoal, bbq charcoal, grillkohle, charbon de bois, briquettes], dims: [0.45, 0.30, 0.10], mass: [2.0, 5.0], contamination: chemical, moisture_sensitive: true}
   - {id: sponges, family: household, aliases: [sponge, sponges, scouring pads, schwamm, schwaemme, eponge, cleaning cloths, microfibre cloth], dims: [0.15, 0.10, 0.05], mass: [0.02, 0.1], rigidity: soft, crush_kg: 1.0}
   # --- toiletries ---
-  - {id: toothpaste, family: toiletry, aliases: [toothpaste, toothpaste tube, zahnpasta, zahncreme, dentifrice, colgate, signal, sensodyne], dims: [0.19, 0.05, 0.035], mass: [0.1, 0.15], rigidity: soft}
-  - {id: toothbrush, family: toiletry, aliases: [toothbrush, tooth brush, zahnbuerste, brosse a dents, oral b], dims: [0.19, 0.025, 0.02], mass: [0.015, 0.03], crush_kg: 0.5}
+  - {id: toothpaste, family: toiletry, aliases: [toothpaste, toothpaste tube, zahnpasta, zahncreme, dentifrice, colgate, signal, sensodyne], dims: [0.19, 0.05, 0.035], mass: [0.1, 0.15], rigidity: soft, packaging: tube}
+  - {id: toothbrush, family: toiletry, aliases: [toothbrush, tooth brush, zahnbuerste, brosse a dents, oral b], dims: [0.19, 0.025, 0.02], mass: [0.015, 0.03], crush_kg: 0.5, packaging: loose}
   - {id: shampoo, family: toiletry, aliases: [shampoo, conditioner, hair conditioner, shampooing, spuelung, head and shoulders, pantene], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical}
   - {id: shower_gel, family: toiletry, aliases: [shower gel, body wash, liquid soap, hand soap, duschgel, gel douche, savon liquide, dove body wash], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical}
   - {id: deodorant, family: toiletry, aliases: [deodorant, deo, antiperspirant, body spray, deodorant spray, axe, rexona, hairspray, haarspray], dims: [0.05, 0.05, 0.15], mass: [0.1, 0.25], shape: cylinder}

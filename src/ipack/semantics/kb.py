@@ -12,7 +12,7 @@ from importlib import resources
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ipack.errors import IpackError
 from ipack.model import Shape
@@ -36,10 +36,72 @@ class Contamination(str, Enum):
     RAW_MEAT = "raw_meat"
 
 
+class Top(str, Enum):
+    """What the item's upper face offers as a base for another item."""
+
+    FLAT = "flat"  # a flat face that carries load: box, can, carton, jar
+    LIDDED = "lidded"  # a film, foil or snap lid (cup, tub, punnet, sealed tray): not a base
+    DEFORMABLE = "deformable"  # gives way: bag, pouch, loaf, tube
+    ROUND = "round"  # curved: fruit, balls; things roll off
+    UNEVEN = "uneven"  # irregular: handles, caps, bunches, lying bottles
+
+
+class Packaging(str, Enum):
+    """The item's outer packaging."""
+
+    LOOSE = "loose"  # none: fruit, vegetables, balls, crockery, tools
+    CAN = "can"
+    GLASS = "glass"
+    BOTTLE = "bottle"  # plastic bottle
+    CARTON = "carton"  # drinks carton, egg carton
+    BOX = "box"  # cardboard box or hard plastic box
+    BAG = "bag"
+    TUB = "tub"  # cup or tub with a lid
+    TRAY = "tray"  # film-sealed tray
+    PUNNET = "punnet"
+    TUBE = "tube"
+
+
+def _default_top(v: dict[str, Any]) -> str:
+    shape, rigidity, base = v.get("shape"), v.get("rigidity"), v.get("stack_base")
+    if shape in ("sphere", Shape.SPHERE):
+        return "round"
+    if shape in ("bag", Shape.BAG) or rigidity in ("soft", Rigidity.SOFT):
+        return "deformable"
+    if base == "poor" or shape in ("irregular", Shape.IRREGULAR):
+        return "uneven"
+    return "flat"
+
+
+def _default_packaging(v: dict[str, Any]) -> str:
+    shape = Shape(v["shape"]).value if v.get("shape") is not None else "irregular"
+    if shape == "bag":
+        return "bag"
+    if shape == "box":
+        return "box"
+    if shape == "cylinder":
+        if v.get("breakable"):
+            return "glass"
+        return "can" if v.get("rigidity") in ("rigid", Rigidity.RIGID) else "bottle"
+    return "loose"
+
+
 class Properties(BaseModel):
-    """Packing-relevant properties of a product class (units: kg, m)."""
+    """Packing-relevant properties of a product class (units: kg, m). ``top`` and
+    ``packaging`` default to what shape, rigidity and stacking base imply."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _derive_defaults(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            data = dict(data)
+            if data.get("top") is None:
+                data["top"] = _default_top(data)
+            if data.get("packaging") is None:
+                data["packaging"] = _default_packaging(data)
+        return data
 
     shape: Shape
     rigidity: Rigidity
@@ -53,6 +115,8 @@ class Properties(BaseModel):
     food: bool
     ready_to_eat: bool
     upright: bool
+    top: Top
+    packaging: Packaging
 
 
 class ItemClass(BaseModel):
