@@ -11,10 +11,14 @@ import csv
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ipack.errors import SceneError
 from ipack.model import Plan, Scene
 from ipack.typed import GEOM_TOL
+
+if TYPE_CHECKING:
+    from ipack.metrics.classes import ClassMatch
 
 DEFAULT_THETA = 0.4
 
@@ -71,6 +75,8 @@ class ConsistencyReport:
     theta: float
     violations: list[tuple[str, str, float]] = field(default_factory=list)  # lower, upper, P
     unscored: list[tuple[str, str]] = field(default_factory=list)  # class pair not in table
+    matches: dict[str, ClassMatch] = field(default_factory=dict)  # item id -> how its class was found
+    unscored_items: list[tuple[str, str]] = field(default_factory=list)  # lower, upper ids behind unscored
 
 
 def overlap_pairs(plan: Plan, tol: float = GEOM_TOL, z_tol: float = 2e-3) -> list[tuple[str, str]]:
@@ -112,20 +118,34 @@ def consistency(
     mapping: dict[str, str] | None = None,
     theta: float = DEFAULT_THETA,
     strict: bool = True,
+    nearest: bool = False,
 ) -> ConsistencyReport:
-    """C and N_o of one plan (``strict=False``: items without a class are unscored)."""
+    """C and N_o of one plan (``strict=False``: items without a class are unscored).
+
+    ``nearest=True``: an item with no mapping and no category the table knows gets the nearest
+    table class through the knowledge base (``ipack.metrics.classes``; the report's ``matches``
+    say how); items that match nothing are unscored, never an error."""
     prefs = prefs or load_preferences()
-    classes = item_classes(scene, mapping, strict)
+    rep = ConsistencyReport(c=0, n_o=0, theta=theta)
+    if nearest:
+        from ipack.metrics.classes import match_classes
+
+        rep.matches = match_classes(scene, prefs.classes, mapping)
+        classes = {k: m.pref_class for k, m in rep.matches.items()}
+    else:
+        classes = item_classes(scene, mapping, strict)
     pairs = overlap_pairs(plan)
-    rep = ConsistencyReport(c=0, n_o=len(pairs), theta=theta)
+    rep.n_o = len(pairs)
     for lo, up in pairs:
         a, b = classes[lo], classes[up]
         if a is None or b is None:
             rep.unscored.append((a or f"<{lo}>", b or f"<{up}>"))
+            rep.unscored_items.append((lo, up))
             continue
         p = prefs.below(a, b)
         if p is None:
             rep.unscored.append((a, b))
+            rep.unscored_items.append((lo, up))
         elif p < theta:
             rep.c += 1
             rep.violations.append((lo, up, p))
