@@ -7,6 +7,7 @@ from enum import Enum
 from pydantic import BaseModel, ConfigDict, Field
 
 from ipack.model.constraints import Constraints
+from ipack.model.item import Container
 from ipack.typed import QuatWXYZ, Vec3
 
 FRAME_DOC = (
@@ -79,6 +80,11 @@ class Plan(BaseModel):
     solver: str
     container_id: str | None = None
     container_dims: Vec3 | None = None
+    container: Container | None = Field(
+        None,
+        description="The container itself when it is not one of the scene's candidates (the box "
+        "of a min-box search); the validator checks the plan against it.",
+    )
     placements: tuple[Placement, ...] = ()
     objective: Objective = Objective()
     timings: Timings = Timings()

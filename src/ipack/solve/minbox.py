@@ -518,4 +518,14 @@ def minbox(
         res.infeasible_below_proven = lo_proven
     if res.dims is not None:
         res.gap = _volume(res.dims) / res.lower_bound_volume - 1
+    _carry_container(scene, res)
     return res
+
+
+def _carry_container(scene: Scene, res: MinBoxResult) -> None:
+    """The plan of a box the scene does not list carries that box (so ``validate`` accepts it)."""
+    p = res.plan
+    if p is None or p.container_id is None or p.container_dims is None or p.container is not None:
+        return
+    if p.container_id not in {c.id for c in scene.containers}:
+        res.plan = p.model_copy(update={"container": Container(id=p.container_id, dims=p.container_dims)})

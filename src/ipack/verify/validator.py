@@ -74,8 +74,10 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
     try:
         box = scene.container(plan.container_id)
     except KeyError:
-        rep.add("container", (), f"plan uses unknown container '{plan.container_id}'")
-        return rep
+        if plan.container is None or plan.container.id != plan.container_id:
+            rep.add("container", (), f"plan uses unknown container '{plan.container_id}'")
+            return rep
+        box = plan.container  # the plan's own box (a min-box search's): checked like a candidate
     if plan.container_dims is not None and not np.allclose(plan.container_dims, box.dims, atol=tol):
         rep.add("container", (), f"plan's container dims {plan.container_dims} != scene {box.dims}")
 
