@@ -115,40 +115,35 @@ def test_api_key(demo):
 
 
 def test_busy_deadline_provider_errors_and_responsive_loop(demo, llm_server):
-    slow = f"llm:openai-compatible/slow?base_url={llm_server.url}/v1%26cache=0"
-    cfg = ServiceConfig(workers=1, queue=0, request_deadline=1.0, max_time_limit=2.0)
+    slow = f"llm:openai-compatible/slow?base_url={llm_server.url}/v1&cache=0"
+    gens = {"knowledge": "knowledge", "slow": slow}
+    cfg = ServiceConfig(workers=1, queue=0, request_deadline=3.0, max_time_limit=2.0, generators=gens)
     with running_server(cfg) as url:
-        llm_server.push({"sleep": 2.0})
+        llm_server.push({"sleep": 6.0})
         out: dict = {}
 
         def first() -> None:
             out["r"] = httpx.post(
-                f"{url}/v1/constraints",
-                params={"generator": slow.replace("%26", "&")},
-                json=demo_body(demo),
-                timeout=30,
+                f"{url}/v1/constraints", params={"generator": "slow"}, json=demo_body(demo), timeout=30
             )
 
         t = threading.Thread(target=first)
         t.start()
-        time.sleep(0.3)
-        t0 = time.monotonic()
-        h = httpx.get(f"{url}/v1/health", timeout=5)  # the event loop is not blocked
-        assert h.status_code == 200 and time.monotonic() - t0 < 0.5
-        assert h.json()["in_flight"] == 1
+        for _ in range(200):  # answered while the slow request is in flight: the loop is not blocked
+            h = httpx.get(f"{url}/v1/health", timeout=5)
+            if h.json()["in_flight"] == 1:
+                break
+            time.sleep(0.01)
+        assert h.status_code == 200 and h.json()["in_flight"] == 1
         r2 = httpx.post(f"{url}/v1/plan", json=demo_body(demo), timeout=30)
         assert r2.status_code == 503 and "busy" in r2.text
         t.join()
         assert out["r"].status_code == 504 and "deadline" in out["r"].text
-    with running_server(ServiceConfig(max_time_limit=2.0)) as url:
+    bad = f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0&retries=0"
+    with running_server(ServiceConfig(max_time_limit=2.0, generators={"x": bad})) as url:
         llm_server.push({"status": 400})
-        r = httpx.post(
-            f"{url}/v1/plan",
-            params={"constraints": f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0"},
-            json=demo_body(demo),
-            timeout=30,
-        )
-        assert r.status_code == 502 and "HTTP 400" in r.text
+        r = httpx.post(f"{url}/v1/plan", params={"constraints": "x"}, json=demo_body(demo), timeout=30)
+        assert r.status_code == 502 and "HTTP 400" in r.text, r.text
 
 
 def test_openapi_is_generated_from_the_models(base):

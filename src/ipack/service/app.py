@@ -15,7 +15,7 @@ import hmac
 import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -28,6 +28,7 @@ from ipack.errors import (
     SceneError,
 )
 from ipack.model import Constraints, Plan, Scene
+from ipack.service.generators import DEFAULT_GENERATORS, GeneratorPolicy, check_operator_specs
 from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
 
 T = TypeVar("T")
@@ -46,6 +47,8 @@ class ServiceConfig:
     workers: int = max(1, min(4, os.cpu_count() or 1))
     queue: int = 256
     api_key: str | None = None  # when set, every /v1 route except health needs X-API-Key
+    #: name -> generator spec the operator allows; clients pick names (see service.generators)
+    generators: dict[str, str] = field(default_factory=lambda: dict(DEFAULT_GENERATORS))
 
 
 class ErrorBody(BaseModel):
@@ -98,6 +101,13 @@ class Health(BaseModel):
 class Version(BaseModel):
     ipack: str
     solvers: list[str]
+    generators: list[str] = Field(description="Constraint generator names this server allows.")
+
+
+GEN_DOC = (
+    "Constraint generator: a name the operator allowed (GET /v1/version lists them), or a "
+    "fallback chain 'a,b' / vote 'vote:a,b' of such names. Specs with options are refused."
+)
 
 
 def create_app(config: ServiceConfig | None = None) -> Any:
@@ -111,6 +121,8 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     from ipack.solve import available
 
     cfg = config or ServiceConfig()
+    check_operator_specs(cfg.generators)
+    policy = GeneratorPolicy(cfg.generators)
     pool = ThreadPoolExecutor(max_workers=cfg.workers, thread_name_prefix="ipack-solve")
     slots = asyncio.Semaphore(cfg.workers + cfg.queue)
     state: dict[str, Any] = {"in_flight": 0}
@@ -196,7 +208,7 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     def _generate(scene: Scene, spec: str) -> Scene:
         from ipack.semantics import apply_generator
 
-        return apply_generator(scene, spec)[0]
+        return apply_generator(scene, policy.build(spec))[0]
 
     def _plan(scene: Scene, spec: str) -> Plan:
         from ipack.solve import plan
@@ -222,7 +234,7 @@ def create_app(config: ServiceConfig | None = None) -> Any:
         "/v1/version", response_model=Version, dependencies=[Depends(auth)], responses={401: errors[401]}
     )
     async def version() -> Version:
-        return Version(ipack=__version__, solvers=available())
+        return Version(ipack=__version__, solvers=available(), generators=policy.names)
 
     @app.post("/v1/plan", response_model=Plan, dependencies=[Depends(auth)], responses=errors)
     async def plan_endpoint(
@@ -230,28 +242,29 @@ def create_app(config: ServiceConfig | None = None) -> Any:
         constraints: str = Query(
             "knowledge",
             max_length=500,
-            description="Constraint generator (none, knowledge, llm:..., vote:...).",
+            description=GEN_DOC,
         ),
     ) -> Plan:
         """Pack the scene into its cheapest feasible container; the plan is validated."""
+        policy.check(constraints)
         return await run(_plan, limit_scene(scene), constraints)
 
     @app.post("/v1/minbox", response_model=MinBoxResult, dependencies=[Depends(auth)], responses=errors)
     async def minbox_endpoint(req: MinboxRequest) -> MinBoxResult:
         """Search the smallest box of a family that holds every item."""
+        policy.check(req.constraints)
         return await run(_minbox, req, limit_scene(req.scene, "scene"))
 
     @app.post(
         "/v1/constraints", response_model=ConstraintsResponse, dependencies=[Depends(auth)], responses=errors
     )
     async def constraints_endpoint(
-        scene: Scene, generator: str = Query("knowledge", max_length=500)
+        scene: Scene, generator: str = Query("knowledge", max_length=500, description=GEN_DOC)
     ) -> ConstraintsResponse:
         """The constraints a generator derives, each with its reason and source."""
-        from ipack.semantics import get_generator
-
+        policy.check(generator)
         limit_scene(scene)
-        d = await run(lambda: get_generator(generator).generate(scene))
+        d = await run(lambda: policy.build(generator).generate(scene))
         return ConstraintsResponse(
             constraints=d.constraints, upright=sorted(d.upright), warnings=d.warnings, source=d.source
         )
