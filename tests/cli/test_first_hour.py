@@ -85,3 +85,16 @@ def test_a_minbox_plan_carries_its_box_and_validates(tmp_path):
     assert not rep.ok and any(v.kind == "containment" for v in rep.violations)
     # a plan naming a box it does not carry is still rejected
     assert not validate(scene, loaded.model_copy(update={"container": None})).ok
+
+
+def test_minbox_is_never_worse_than_the_scenes_own_candidates():
+    from ipack import Container, Item, Scene, minbox, validate
+    from ipack.solve.minbox import FAMILIES, against_candidates
+
+    rods = [Item(id=f"rod{i}", dims=(0.5, 0.05, 0.05), mass=0.2) for i in range(2)]
+    scene = Scene(items=rods, containers=[Container(id="sleeve", dims=(0.51, 0.11, 0.06))])
+    res = minbox(scene, shape="cube", time_limit=5)
+    assert res.dims is not None and res.dims[0] >= 0.5  # a cube of at least 0.5 m
+    res = against_candidates(scene, res, time_limit=5)
+    assert res.dims == (0.51, 0.11, 0.06) and res.plan is not None and validate(scene, res.plan).ok
+    assert "candidate 'sleeve'" in res.message and FAMILIES[res.shape] in res.message

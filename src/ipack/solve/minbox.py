@@ -522,6 +522,46 @@ def minbox(
     return res
 
 
+#: What each family searches, in words (printed by ``ipack minbox``).
+FAMILIES = {
+    BoxShape.PAPER: "paper family (max(a, largest item + 5 mm + 2 x padding), a, a)",
+    BoxShape.CUBE: "cube family (a, a, a)",
+    BoxShape.PROPORTIONAL: "proportional family (the first candidate's proportions, scaled)",
+    BoxShape.FREE: "free shape (every side on its own, from the paper family's box)",
+}
+
+
+def against_candidates(scene: Scene, res: MinBoxResult, time_limit: float | None = None) -> MinBoxResult:
+    """Never worse than the scene's own boxes: the smallest candidate (by volume) that holds the
+    items and is smaller than the box found replaces it, and the message says so."""
+    found = _volume(res.dims) if res.dims is not None else float("inf")
+    for c in sorted(scene.containers, key=lambda c: c.volume):
+        if c.volume >= found:
+            break
+        tc = time.perf_counter()
+        try:
+            p = plan_scene(scene.with_containers([c]), res.solver, time_limit, explain=False)
+        except ItemFitError:
+            continue
+        dt = time.perf_counter() - tc
+        res.calls.append(MinBoxCall(dims=c.dims, status=p.status, seconds=dt, solved=True))
+        res.solver_calls += 1
+        res.total_s += dt
+        res.per_call_s = sum(k.seconds for k in res.calls if k.solved) / res.solver_calls
+        if p.status.has_solution:
+            mm = " x ".join(f"{v * 1000:.0f}" for v in c.dims)
+            was = f"{found * 1000:.1f} L" if res.dims is not None else "no box"
+            res.dims, res.plan, res.density = c.dims, p, scene.item_volume / c.volume
+            res.gap = c.volume / res.lower_bound_volume - 1
+            _note(
+                res,
+                f"the scene's own candidate '{c.id}' ({mm} mm, {c.volume * 1000:.1f} L) is smaller "
+                f"than the best box of the {FAMILIES[res.shape]} ({was}): returned it",
+            )
+            break
+    return res
+
+
 def _carry_container(scene: Scene, res: MinBoxResult) -> None:
     """The plan of a box the scene does not list carries that box (so ``validate`` accepts it)."""
     p = res.plan
