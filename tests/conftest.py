@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from ipack import Container, Item, Plan, Scene
-from ipack.cli.app import demo_scene
+from ipack.model.io import demo_scene
 from ipack.solve import available
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "data"

@@ -15,7 +15,7 @@ from ipack.semantics import apply_generator
 
 @pytest.fixture(scope="module")
 def packed():
-    from ipack.cli.app import demo_scene
+    from ipack.model.io import demo_scene
 
     scene, _ = apply_generator(demo_scene(), "knowledge")
     return scene, plan(scene)

@@ -17,6 +17,7 @@ from rich.progress import Progress
 from ipack.bench.instances import grocery_set, paper_scenes
 from ipack.errors import IpackError
 from ipack.metrics import consistency, load_preferences
+from ipack.pipeline import generator
 from ipack.semantics import apply_generator
 from ipack.solve.minbox import minbox
 
@@ -42,6 +43,7 @@ def run_llm_bench(
     prefs_path: str | None = None,
     theta: float = 0.4,
     progress: bool = True,
+    cache: bool = True,
 ) -> dict[str, Any]:
     """Every model on the same seeded scenes; failures are recorded as rows, never raised."""
     specs = [generator_spec(m) for m in models]
@@ -64,7 +66,7 @@ def run_llm_bench(
                 row: dict[str, Any] = {"scene": sc.name, "model": spec, "status": "ok"}
                 try:
                     t0 = time.perf_counter()
-                    run, d = apply_generator(sc, spec)
+                    run, d = apply_generator(sc, generator(spec, cache=cache))
                     row["generate_s"] = time.perf_counter() - t0
                     st = d.stats
                     row |= {

@@ -97,3 +97,22 @@ def run_perception_bench(
         },
         "rows": rows,
     }
+
+
+def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
+    """The perception report as a markdown table (dims in mm)."""
+
+    def mm(v: float | None) -> str:
+        return "-" if v is None else f"{v * 1000:.1f}"
+
+    lines = [
+        "| depth noise [mm] | recall | precision | median dims error [mm] | p95 [mm] | max [mm] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rep["rows"]:
+        lines.append(
+            f"| {r['noise_m'] * 1000:.1f} | {r['recall']:.3f} | {r['precision']:.3f} | "
+            f"{mm(r['median_dims_error_m'])} | {mm(r['p95_dims_error_m'])} | "
+            f"{mm(r['max_dims_error_m'])} |"
+        )
+    return f"{scenes} scenes x {items} items ({rep['config']['camera']})\n" + "\n".join(lines) + "\n"

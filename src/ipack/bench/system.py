@@ -127,3 +127,31 @@ def run_system_bench(
         if all_items or unplanned
         else None,
     }
+
+
+def system_markdown(rep: dict[str, Any]) -> str:
+    """The system report as a markdown table plus the overall success rates."""
+
+    def f(v: float | None, fmt: str) -> str:
+        return "-" if v is None else format(v, fmt)
+
+    lines = [
+        "| items | episodes | success rate | C plan | C settled | density plan | "
+        "density settled | damaged | wall s / episode | failure causes |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for n, s in rep["summary"].items():
+        causes = "; ".join(f"{k} x{v}" for k, v in s["failure_causes"].items()) or "-"
+        lines.append(
+            f"| {n} | {s['ok']}/{s['episodes']} | {f(s['success_rate'], '.1%')} | "
+            f"{f(s['C_plan'], '.2f')} | {f(s['C_settled'], '.2f')} | "
+            f"{f(s['density_plan'], '.3f')} | {f(s['density_settled'], '.3f')} | "
+            f"{s['damaged']} | {s['wall_s_per_episode']:.1f} | {causes} |"
+        )
+    return (
+        "\n".join(lines) + f"\noverall success rate (executed episodes): "
+        f"{f(rep['overall_success_rate'], '.1%')}; over all "
+        f"{rep['items_total']} items drawn, the {rep['items_unplanned']} of "
+        f"episodes without a plan counted as failed: "
+        f"{f(rep['success_rate_all_items'], '.1%')}\n"
+    )

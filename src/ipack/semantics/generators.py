@@ -117,20 +117,37 @@ def register_generator(prefix: str, factory: Callable[[str], ConstraintGenerator
     _FACTORIES[prefix] = factory
 
 
+_VOTES = ("vote", "vote-union")
+
+
+def split_specs(text: str) -> list[str]:
+    """Split a comma-separated list of generator specs; a ``vote:`` or ``vote-union:`` entry
+    takes the rest of the list as its members (``a,vote:b,c`` -> ``a``, ``vote:b,c``)."""
+    parts = text.split(",")
+    out: list[str] = []
+    for k, p in enumerate(parts):
+        if p.strip().partition(":")[0] in _VOTES and ":" in p:
+            out.append(",".join(parts[k:]).strip())
+            break
+        if p.strip():
+            out.append(p.strip())
+    return out
+
+
 def get_generator(spec: str) -> ConstraintGenerator:
     """A generator by name; 'a,b' is a fallback chain tried in order; 'vote:a,b,c' a
     majority vote and 'vote-union:a,b,c' the union of several generators."""
-    head0, sep, rest = spec.strip().partition(":")
-    if sep and head0 in ("vote", "vote-union"):
-        from ipack.semantics.vote import VoteGenerator
-
-        members = [get_generator(p.strip()) for p in rest.split(",") if p.strip()]
-        return VoteGenerator(members, "majority" if head0 == "vote" else "union")
-    parts = [p.strip() for p in spec.split(",") if p.strip()]
-    if len(parts) > 1:
-        return FallbackChain([get_generator(p) for p in parts])
+    parts = split_specs(spec)
     if not parts:
         raise IpackError("empty constraint generator name")
+    if len(parts) > 1:
+        return FallbackChain([get_generator(p) for p in parts])
+    head0, sep, rest = parts[0].partition(":")
+    if sep and head0 in _VOTES:
+        from ipack.semantics.vote import VoteGenerator
+
+        members = [get_generator(p) for p in split_specs(rest)]
+        return VoteGenerator(members, "majority" if head0 == "vote" else "union")
     head = parts[0].split(":", 1)[0]
     if head not in _FACTORIES:
         raise IpackError(

@@ -24,6 +24,13 @@ def _threads(requested: int) -> int:
     return requested if requested > 0 else max(1, min(8, os.cpu_count() or 1))
 
 
+def deterministic_safety_net(seconds: float) -> float:
+    """Wall-clock seconds after which a deterministic solve of ``seconds`` deterministic
+    seconds is stopped anyway (and reported as an error): far beyond what the work takes on a
+    loaded machine (model loading and presolve can take 40x their deterministic time)."""
+    return max(120.0, 50.0 * seconds)
+
+
 class _Builder:
     """One CP-SAT model of ``prob`` in ``box``.
 
@@ -290,9 +297,24 @@ class CpSatBackend(SolverBackend):
         if prob.scene.settings.deterministic:
             solver.parameters.num_workers = 1
             solver.parameters.max_deterministic_time = max(0.01, seconds)
-            solver.parameters.max_time_in_seconds = 3 * max(0.01, seconds)
+            solver.parameters.max_time_in_seconds = deterministic_safety_net(seconds)
         solver.parameters.random_seed = prob.scene.settings.seed
         return solver
+
+    def _solve(self, cp: Any, prob: Problem, solver: Any, model: Any) -> int:
+        """``solver.Solve(model)``; a deterministic solve that the wall clock ended (not its
+        work budget) is an error, because its outcome would depend on the machine's load."""
+        code = solver.Solve(model)
+        if prob.scene.settings.deterministic and code in (cp.FEASIBLE, cp.UNKNOWN):
+            work, budget = solver.response_proto.deterministic_time, solver.parameters.max_deterministic_time
+            if work < budget:
+                raise SolverError(
+                    f"a deterministic CP-SAT solve was stopped by its wall-clock safety net after "
+                    f"{solver.wall_time:.1f} s with {work:.3f} of {budget:.3f} deterministic seconds "
+                    "done: the result would depend on the machine; raise the limit or plan without "
+                    "deterministic mode"
+                )
+        return int(code)
 
     def solve_box(
         self, prob: Problem, box: GridBox, seconds: float, hint: Solution | None = None
@@ -319,7 +341,7 @@ class CpSatBackend(SolverBackend):
         if not prob.scene.settings.deterministic:
             seconds -= time.perf_counter() - built_from
         solver = self._solver(cp, prob, seconds)
-        code = solver.Solve(b.m)
+        code = self._solve(cp, prob, solver, b.m)
         if code == cp.MODEL_INVALID:
             raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
         return self._status_map(cp)[code], solver
@@ -415,7 +437,7 @@ class CpSatBackend(SolverBackend):
         lits = [b.assumption[k] for k in keys]
         b.m.AddAssumptions(lits)
         solver = self._solver(cp, prob, seconds, workers=1)
-        code = solver.Solve(b.m)
+        code = self._solve(cp, prob, solver, b.m)
         if code != cp.INFEASIBLE:
             return None
         core_idx = {v.Index() for v in lits}
@@ -425,15 +447,17 @@ class CpSatBackend(SolverBackend):
             if lit.Index() in set(solver.SufficientAssumptionsForInfeasibility()) & core_idx
         ]
         # deletion filter: drop every constraint whose removal keeps the core infeasible
+        # (deterministic: each trial gets the full work budget, the clock never cuts it short)
+        deterministic = prob.scene.settings.deterministic
         i = 0
         while i < len(core):
-            left = deadline - time.perf_counter()
+            left = seconds if deterministic else deadline - time.perf_counter()
             if left <= 0:
                 break
             trial = core[:i] + core[i + 1 :]
             b.m.ClearAssumptions()
             b.m.AddAssumptions([b.assumption[k] for k in trial])
-            if self._solver(cp, prob, left, workers=1).Solve(b.m) == cp.INFEASIBLE:
+            if self._solve(cp, prob, self._solver(cp, prob, left, workers=1), b.m) == cp.INFEASIBLE:
                 core = trial
             else:
                 i += 1

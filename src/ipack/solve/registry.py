@@ -26,6 +26,15 @@ def registered() -> list[str]:
     return list(_REGISTRY)
 
 
+def backend_class(name: str) -> type[SolverBackend]:
+    """The registered backend class ``name`` (installed or not); raises SolverError."""
+    _load_builtin()
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise SolverError(f"unknown solver '{name}'; choose one of {registered()}") from None
+
+
 def get_backend(name: str) -> SolverBackend:
     """Instantiate the backend ``name``; raises SolverError / MissingDependencyError."""
     _load_builtin()

@@ -1,0 +1,358 @@
+"""``ipack bench ...``: benchmark commands (they print tables; they are not tests)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from ipack.cli.common import BudgetOpt, DeterministicOpt, JsonOpt, NoCacheOpt, console, emit_json, err_console
+from ipack.errors import IpackError
+from ipack.model import Scene
+
+app = typer.Typer(no_args_is_help=True, help="Benchmarks (print tables; not tests).")
+
+PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
+
+
+@app.command("solvers")
+def bench_solvers(
+    n: int = typer.Option(5, "--n", "--trials", help="Number of seeded random 9-item scenes."),
+    seed: int = typer.Option(0),
+    solvers_: str = typer.Option("cpsat,scip", "--solvers", help="Comma-separated backends."),
+    time_limit: float = typer.Option(30.0, "--time-limit", help="Seconds per solve."),
+    protocol: str = typer.Option("paper"),
+    csv_path: Optional[Path] = typer.Option(None, "--csv", help="Write every trial here."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Min-box protocol on seeded random grocery scenes, every backend side by side
+    (serially, one thread per solve, so the timings compare)."""
+    from ipack.bench.solvers import print_report, run_solver_bench
+
+    report = run_solver_bench(
+        n=n,
+        seed=seed,
+        solvers=solvers_.split(","),
+        time_limit=time_limit,
+        protocol=protocol,
+        csv_path=csv_path,
+        progress=not as_json,
+    )
+    if as_json:
+        emit_json(report)
+    else:
+        print_report(console, report)
+
+
+def _bench_run(
+    scenes: list[Scene],
+    methods: str,
+    protocol: str,
+    shape: str,
+    time_limit: float,
+    executor: str,
+    prefs: Optional[str],
+    out: Path,
+    title: str,
+    as_json: bool,
+    scaling: bool = False,
+    prefer_growth: float = 0.0,
+    budget: Optional[float] = None,
+    deterministic: bool = False,
+) -> None:
+    from ipack.bench.harness import run_trials, summarize, write_outputs
+    from ipack.solve.minbox import parse_search
+
+    parse_search(shape, protocol)  # bad names fail here, before any trial starts
+    if budget:
+        title += f", {budget:g} s per search"
+    if deterministic:
+        title += ", deterministic"
+    names = [m.strip() for m in methods.split(",") if m.strip()]
+    trials = run_trials(
+        scenes,
+        names,
+        protocol=protocol,
+        time_limit=time_limit,
+        executor=executor,
+        prefs=prefs,
+        progress=not as_json,
+        shape=shape,
+        prefer_growth=prefer_growth,
+        budget=budget,
+        deterministic=deterministic,
+    )
+    md, files = write_outputs(trials, names, out, title, scaling=scaling)
+    if as_json:
+        emit_json(
+            {
+                "summary": summarize(trials, names),
+                "files": [str(f) for f in files],
+                "trials": [t.__dict__ for t in trials],
+            }
+        )
+        return
+    console.print(md, markup=False, highlight=False)
+    console.print("wrote " + ", ".join(str(f) for f in files), highlight=False)
+
+
+@app.command("paper")
+def bench_paper(
+    trials: int = typer.Option(10, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    methods: str = typer.Option(PAPER_METHODS, "--methods", help="Comma-separated methods."),
+    dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
+    protocol: str = typer.Option("paper", help="paper or ipack (full convergence)."),
+    shape: str = typer.Option(
+        "paper",
+        help="paper (the authors' box family) or free (ipack: every side shrunk on its own afterwards).",
+    ),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    prefer_growth: float = typer.Option(
+        0.1,
+        "--prefer-growth",
+        min=0.0,
+        max=1.0,
+        help="ipack protocol, cpsat methods: box volume growth (relative) accepted to honour "
+        "the soft stacking preferences; 0 = always the smallest box.",
+    ),
+    budget: Optional[float] = BudgetOpt,
+    deterministic: bool = DeterministicOpt,
+    executor: str = typer.Option(
+        "process", help="process (local pool), serial, or ray (ipack[ray]; RAY_ADDRESS picks a cluster)."
+    ),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
+    out: Path = typer.Option(Path("bench-out/paper"), "--out"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Reproduce the paper's Table I: every method on the same seeded trials."""
+    from ipack.bench.instances import grocery_set, paper_scenes
+
+    if dataset not in ("hope", "grocery"):
+        raise IpackError(f"unknown set '{dataset}'; choose hope or grocery")
+    scenes = paper_scenes(trials, seed) if dataset == "hope" else grocery_set(trials, seed)
+    title = (
+        f"{dataset} set, {trials} trials, seed {seed}, protocol {protocol}, shape {shape}, "
+        f"{time_limit:g} s per call"
+    )
+    if protocol == "ipack" and prefer_growth > 0:
+        title += f", preference growth <= {prefer_growth:g}"
+    _bench_run(
+        scenes,
+        methods,
+        protocol,
+        shape,
+        time_limit,
+        executor,
+        prefs,
+        out,
+        title,
+        as_json,
+        prefer_growth=prefer_growth,
+        budget=budget,
+        deterministic=deterministic,
+    )
+
+
+@app.command("scale")
+def bench_scale(
+    sizes: str = typer.Option("6,8,10,12,16,20,30", "--sizes"),
+    trials: int = typer.Option(3, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    methods: str = typer.Option("ipack,greedy", "--methods"),
+    protocol: str = typer.Option("paper"),
+    shape: str = typer.Option("paper", help="paper (the authors' box family) or free."),
+    time_limit: float = typer.Option(10.0, "--time-limit"),
+    budget: Optional[float] = BudgetOpt,
+    deterministic: bool = DeterministicOpt,
+    executor: str = typer.Option("process", help="process, serial or ray."),
+    prefs: Optional[str] = typer.Option(None, "--prefs"),
+    out: Path = typer.Option(Path("bench-out/scale"), "--out"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Scaling study: density, aC and time against the number of items."""
+    from ipack.bench.instances import random_scenes
+
+    scenes = [sc for n in (int(v) for v in sizes.split(",")) for sc in random_scenes(n, trials, seed)]
+    title = (
+        f"scaling, n = {sizes}, {trials} trials each, protocol {protocol}, shape {shape}, "
+        f"{time_limit:g} s per call"
+    )
+    _bench_run(
+        scenes,
+        methods,
+        protocol,
+        shape,
+        time_limit,
+        executor,
+        prefs,
+        out,
+        title,
+        as_json,
+        scaling=True,
+        budget=budget,
+        deterministic=deterministic,
+    )
+
+
+@app.command("semantics")
+def bench_semantics(
+    n: int = typer.Option(10, "--n", help="Number of seeded BoxED scenes."),
+    seed: int = typer.Option(0),
+    solver: str = typer.Option("cpsat", "--solver"),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    protocol: str = typer.Option("paper"),
+    theta: float = typer.Option(0.4),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Evaluation preference CSV."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Vanilla vs knowledge-base vs oracle constraints: median density and aC."""
+    from ipack.bench.semantics import print_semantics, run_semantics_bench
+
+    report = run_semantics_bench(
+        n=n,
+        seed=seed,
+        solver=solver,
+        time_limit=time_limit,
+        protocol=protocol,
+        theta=theta,
+        prefs_path=prefs,
+        progress=not as_json,
+    )
+    if as_json:
+        emit_json(report)
+    else:
+        print_semantics(console, report)
+
+
+@app.command("service")
+def bench_service(
+    requests_: int = typer.Option(100, "--requests", help="Concurrent plan requests."),
+    items: int = typer.Option(6, "--items", help="Items per scene."),
+    time_limit: float = typer.Option(5.0, "--time-limit"),
+    workers: int = typer.Option(0, "--workers"),
+    seed: int = typer.Option(0, "--seed"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Start the service on loopback and send N plan requests at once; report p95."""
+    from ipack.bench.instances import random_scenes
+    from ipack.service import ServiceConfig
+    from ipack.service.loadtest import load_test
+    from ipack.service.testing import running_server
+
+    scenes = [sc.with_settings(time_limit=time_limit) for sc in random_scenes(items, requests_, seed)]
+    cfg = ServiceConfig(**({"workers": workers} if workers else {}))
+    with running_server(cfg) as base:
+        report = load_test(base, scenes)
+    report["workers"] = cfg.workers
+    if as_json:
+        emit_json(report)
+        return
+    console.print(
+        f"{report['requests']} concurrent plan requests ({items} items each, {cfg.workers} "
+        f"solver threads): {report['ok']} ok, {report['errors']} errors, "
+        f"{report['validated']} validated; throughput {report['throughput_rps']:.1f} req/s; "
+        f"latency p50 {report['p50_s']:.2f} s, p95 {report['p95_s']:.2f} s, "
+        f"max {report['max_s']:.2f} s",
+        highlight=False,
+    )
+
+
+@app.command("perception")
+def bench_perception(
+    scenes: int = typer.Option(20, "--scenes"),
+    items: int = typer.Option(6, "--items"),
+    noise: str = typer.Option(
+        "0,0.001,0.002,0.005,0.01", "--noise", help="Depth noise levels (std, metres)."
+    ),
+    seed: int = typer.Option(0, "--seed"),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Recall, precision and dims error of the depth detector against depth noise."""
+    from ipack.bench.perception import perception_markdown, run_perception_bench
+
+    levels = tuple(float(v) for v in noise.split(","))
+    rep = run_perception_bench(scenes, items, levels, seed)
+    if as_json:
+        emit_json(rep)
+        return
+    sys.stdout.write(perception_markdown(rep, scenes, items))
+
+
+@app.command("system")
+def bench_system(
+    sizes: str = typer.Option("6,8,10,12", "--sizes"),
+    trials: int = typer.Option(5, "--trials"),
+    containers: int = typer.Option(2, "--containers", help="Candidate boxes (1 or 2)."),
+    seed: int = typer.Option(0, "--seed"),
+    constraints: str = typer.Option("knowledge", "--constraints"),
+    out: Optional[Path] = typer.Option(None, "--out", help="Write results.json here."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """The paper's full-system evaluation in simulation: success rate and C per size."""
+    from ipack.bench.system import run_system_bench, system_markdown
+
+    rep = run_system_bench(tuple(int(v) for v in sizes.split(",")), trials, seed, containers, constraints)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.json").write_text(json.dumps(rep, indent=2, default=str), encoding="utf-8")
+    if as_json:
+        emit_json(rep)
+        return
+    sys.stdout.write(system_markdown(rep))
+
+
+@app.command("llms")
+def bench_llms(
+    models: str = typer.Option(
+        "knowledge",
+        "--models",
+        help="Comma-separated: knowledge, "
+        "provider/model specs (openai/gpt-5, anthropic/claude-sonnet-4-5, "
+        "openai-compatible/<m>?base_url=...), vote:... ensembles.",
+    ),
+    trials: int = typer.Option(10, "--trials"),
+    seed: int = typer.Option(0, "--seed"),
+    dataset: str = typer.Option("hope", "--set", help="hope (the paper's set) or grocery."),
+    time_limit: float = typer.Option(30.0, "--time-limit"),
+    protocol: str = typer.Option("paper"),
+    prefs: Optional[str] = typer.Option(None, "--prefs", help="Preference CSV for aC."),
+    no_cache: bool = NoCacheOpt,
+    out: Optional[Path] = typer.Option(None, "--out", help="Write table.md and trials.json."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """The paper's Table II: density, aC, N_o and time per constraint generator / model."""
+    from ipack.bench.llms import llm_table_markdown, run_llm_bench
+    from ipack.semantics.generators import split_specs
+
+    report = run_llm_bench(
+        split_specs(models),
+        trials=trials,
+        seed=seed,
+        dataset=dataset,
+        time_limit=time_limit,
+        protocol=protocol,
+        prefs_path=prefs,
+        progress=not as_json,
+        cache=not no_cache,
+    )
+    md = llm_table_markdown(report)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "table.md").write_text(md, encoding="utf-8")
+        (out / "trials.json").write_text(json.dumps(report, indent=2, default=str), encoding="utf-8")
+    if as_json:
+        emit_json(report)
+        return
+    console.print(
+        f"[bold]bench llms[/]: {trials} trials, set {dataset}, seed {seed}; "
+        "Time = min-box optimisation without API latency",
+        highlight=False,
+    )
+    sys.stdout.write(md)
+    for m, s in report["summary"].items():
+        for e in s["errors"]:
+            err_console.print(f"{m}: {e}", highlight=False, markup=False, soft_wrap=True)
