@@ -2,6 +2,15 @@
 
 from __future__ import annotations
 
+#: Longest user-given text (a name, an id, a spec) echoed into a message, characters.
+MAX_ECHO = 80
+
+
+def short(text: object, n: int = MAX_ECHO) -> str:
+    """``text`` for a message: cut to ``n`` characters, saying how long it was."""
+    s = str(text)
+    return s if len(s) <= n else f"{s[:n]}... ({len(s)} characters)"
+
 
 class IpackError(Exception):
     """Base class of all errors ipack raises on purpose."""
