@@ -150,7 +150,7 @@ def test_frozen_modifier_makes_any_product_frozen():
 
 def test_sturdy_items_are_preferred_below_softly():
     cereal = Item(id="cereal", name="box of cornflakes", dims=(0.19, 0.07, 0.28), mass=0.5)
-    d = KnowledgeGenerator().generate(scene(cereal, APPLE, CAN))
+    d = KnowledgeGenerator(mode="rules").generate(scene(cereal, APPLE, CAN))
     soft = {(c.lower, c.upper): c for c in d.constraints.prefer_below}
     assert ("cereal", "apple") in soft and ("apple", "cereal") not in soft
     assert ("can", "apple") in soft and soft[("can", "apple")].rule == "sturdy_below"

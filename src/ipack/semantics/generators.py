@@ -11,9 +11,9 @@ from typing import Protocol
 
 from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
+from ipack.semantics.combine import MODES, derive_constraints
 from ipack.semantics.matching import Match, Matcher, default_matcher
 from ipack.semantics.profile import Profile, profile
-from ipack.semantics.rules import derive, derive_preferences
 
 log = logging.getLogger("ipack.semantics")
 
@@ -52,17 +52,26 @@ class KnowledgeGenerator:
 
     ``hardware=None`` turns hardware mode (unstable-stacking rules) on when the scene has
     padding, as the paper's hardware setting does. With ``preferences`` it also emits soft
-    ``prefer_below`` pairs (sturdy, level items first; see ``rules.derive_preferences``).
+    ``prefer_below`` pairs. ``mode`` combines the written rules and the learned stacking
+    model: ``both`` (default), ``rules`` or ``learned`` (see ``ipack.semantics.combine``).
     """
 
     name = "knowledge"
 
     def __init__(
-        self, matcher: Matcher | None = None, hardware: bool | None = None, preferences: bool = True
+        self,
+        matcher: Matcher | None = None,
+        hardware: bool | None = None,
+        preferences: bool = True,
+        mode: str = "both",
     ):
         self.matcher = matcher or default_matcher()
         self.hardware = hardware
         self.preferences = preferences
+        if mode not in MODES:
+            raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
+        self.mode = mode
+        self.name = "knowledge" if mode == "both" else f"knowledge:{mode}"
 
     def profiles(self, items: tuple[Item, ...]) -> list[Profile]:
         return [profile(it, self.matcher) for it in items]
@@ -70,8 +79,7 @@ class KnowledgeGenerator:
     def generate(self, scene: Scene) -> Derivation:
         profs = self.profiles(scene.items)
         hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
-        stacks, contacts = derive(profs, hardware=hardware)
-        soft = derive_preferences(profs) if self.preferences else []
+        stacks, contacts, soft = derive_constraints(profs, self.mode, hardware, self.preferences)
         d = Derivation(
             Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts), prefer_below=tuple(soft)),
             source=self.name,
@@ -90,6 +98,12 @@ class KnowledgeGenerator:
         return d
 
 
+def _knowledge(spec: str) -> ConstraintGenerator:
+    """``knowledge`` (rules + learned), ``knowledge:rules`` or ``knowledge:learned``."""
+    _, _, mode = spec.partition(":")
+    return KnowledgeGenerator(mode=mode.strip() or "both")
+
+
 def _knowledge_embed(spec: str) -> ConstraintGenerator:
     from ipack.semantics.embedding import EmbeddingMatcher
 
@@ -106,7 +120,7 @@ def _llm(spec: str) -> ConstraintGenerator:
 
 _FACTORIES: dict[str, Callable[[str], ConstraintGenerator]] = {
     "none": lambda spec: NoConstraints(),
-    "knowledge": lambda spec: KnowledgeGenerator(),
+    "knowledge": lambda spec: _knowledge(spec),
     "knowledge-embed": _knowledge_embed,
     "llm": _llm,
 }

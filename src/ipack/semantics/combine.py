@@ -1,0 +1,57 @@
+"""How the written rules and the learned stacking model combine (generator ``knowledge``).
+
+Modes: ``rules`` (the written rules only, ipack's behaviour before the model), ``learned``
+(the model's stacking constraints and preferences only) and ``both`` (the default):
+
+* hygiene rules (``condensation``, ``chemical_near_food``, ``raw_meat_near_ready``), the crush
+  limit (``heavy_on_fragile``) and the hardware-mode stability rules always hold: the data say
+  nothing about them, and no preference may damage a product;
+* the judgement rules ``hard_on_soft`` and ``poor_base`` yield to the model where they
+  disagree with it confidently: a rule forbidding ``top`` on ``bottom`` is dropped when the
+  model gives P(bottom below top) >= ``HARD_P`` (people put ``top`` there);
+* every learned hard constraint is added (it forbids only the way round people reject);
+* soft ``prefer_below`` come from the model alone (they replace ``sturdy_below`` and
+  ``large_below``, which order items by a hand-written base score).
+"""
+
+from __future__ import annotations
+
+from ipack.errors import IpackError
+from ipack.model import NoContact, NoStackOn, PreferBelow
+from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
+from ipack.semantics.profile import Profile
+from ipack.semantics.rules import derive, derive_preferences
+
+MODES = ("both", "rules", "learned")
+#: rules that encode a judgement about what people accept, which the model may overrule
+YIELDING_RULES = frozenset({"hard_on_soft", "poor_base"})
+
+
+def derive_constraints(
+    profiles: list[Profile],
+    mode: str = "both",
+    hardware: bool = False,
+    preferences: bool = True,
+    model: StackingModel | None = None,
+) -> tuple[list[NoStackOn], list[NoContact], list[PreferBelow]]:
+    """Hard stacking constraints, no-contact constraints and soft preferences for ``mode``."""
+    if mode not in MODES:
+        raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
+    if mode == "rules":
+        stacks, contacts = derive(profiles, hardware=hardware)
+        return stacks, contacts, derive_preferences(profiles) if preferences else []
+    model = model or default_model()
+    learned_hard, learned_soft = derive_learned(profiles, model)
+    soft = learned_soft if preferences else []
+    if mode == "learned":
+        return learned_hard, [], soft
+    stacks, contacts = derive(profiles, hardware=hardware)
+    by_id = {p.item.id: p for p in profiles}
+    kept = [
+        c
+        for c in stacks
+        if c.rule not in YIELDING_RULES or model.p_below(by_id[c.bottom], by_id[c.top]) < HARD_P
+    ]
+    have = {(c.bottom, c.top) for c in kept}
+    kept += [c for c in learned_hard if (c.bottom, c.top) not in have]
+    return kept, contacts, soft
