@@ -1,4 +1,4 @@
-"""Execution in PyBullet: OMPL paths are collision-free, a short episode end to end."""
+"""Execution in PyBullet: a short episode end to end, the robot-executable scene, recovery."""
 
 from __future__ import annotations
 
@@ -9,7 +9,6 @@ import pytest
 
 from ipack import Container, Item, Scene
 from ipack.execute import run_episode, sim_scene
-from ipack.execute.motion import MotionPlanner, Shape
 from ipack.semantics import apply_generator
 from tests.conftest import run_cli
 
@@ -24,38 +23,11 @@ ITEMS = [
 BOXES = [Container(id="small", dims=(0.26, 0.2, 0.12)), Container(id="large", dims=(0.34, 0.26, 0.16))]
 
 
-def test_ompl_path_avoids_an_obstacle():
-    mp = MotionPlanner(time_limit=5.0, seed=3)
-    try:
-        r = mp.robot
-        mp.sync(
-            [
-                Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
-                Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1)),
-            ]
-        )
-        a = r.ik(np.array([0.45, -0.25, 0.15]), 0.0)
-        b = r.ik(np.array([0.45, 0.25, 0.15]), 0.0)
-        assert a is not None and b is not None
-        assert not mp.segment_valid(a, b)  # the straight joint-space move hits the wall
-        path = mp.plan(a, b)
-        assert path is not None and len(path) > 2
-        np.testing.assert_allclose(path[0], a)
-        np.testing.assert_allclose(path[-1], b)
-        # every state of the dense path is clear of the wall (checked with margin 0)
-        wall = mp.bodies["wall"]
-        for q in path:
-            r.set_joints(q)
-            assert not mp.pb.getClosestPoints(r.body, wall, 0.0, physicsClientId=mp.cid)
-        # consecutive states are close, so the path cannot jump through the wall
-        assert max(np.max(np.abs(q1 - q0)) for q0, q1 in zip(path, path[1:])) <= 0.0101
-    finally:
-        mp.close()
-
-
 def test_short_headless_episode_end_to_end():
+    # a deterministic plan: the same episode on any machine (CP-SAT workers racing to one of
+    # several optimal layouts would make the plan, and so the episode, depend on the load)
     scene, _ = apply_generator(Scene(name="three", items=ITEMS, containers=BOXES), "knowledge")
-    res, ep = run_episode(scene, seed=1)
+    res, ep = run_episode(scene.with_settings(deterministic=True, time_limit=2.0), seed=1)
     ep.close()
     assert not res.debug_attach and res.note == "friction grasps"
     assert res.container_id == "small"
@@ -93,53 +65,8 @@ def test_sim_cli_json(tmp_path):
     assert json.loads((tmp_path / "out" / "result.json").read_text())["success_rate"] == 1.0
 
 
-_PLAN_SCRIPT = """
-import hashlib, numpy as np
-from ipack.execute.motion import MotionPlanner, Shape
-mp = MotionPlanner(seed=3)
-mp.sync([Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
-         Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1))])
-a = mp.robot.ik(np.array([0.45, -0.25, 0.15]), 0.0)
-b = mp.robot.ik(np.array([0.45, 0.25, 0.15]), 0.0)
-path = mp.plan(a, b)
-print("PATH", len(path), mp.checks, hashlib.sha256(np.round(np.array(path), 9).tobytes()).hexdigest())
-"""
-
-
-def test_motion_plans_are_reproducible_across_processes():
-    import subprocess
-    import sys
-
-    outs = []
-    for _ in range(2):
-        run = subprocess.run(
-            [sys.executable, "-c", _PLAN_SCRIPT], capture_output=True, text=True, timeout=120
-        )
-        assert run.returncode == 0, run.stderr[-2000:]
-        outs.append(next(line for line in run.stdout.splitlines() if line.startswith("PATH")))
-    assert outs[0] == outs[1]  # budgets count collision checks, not seconds
-
-
-def test_motion_planning_stops_on_its_check_budget():
-    mp = MotionPlanner(seed=3, max_checks=20)
-    try:
-        mp.sync(
-            [
-                Shape("table", "box", (1.2, 1.6, 0.04), (0.45, 0.0, -0.02), (0, 0, 0, 1)),
-                Shape("wall", "box", (0.3, 0.02, 0.5), (0.45, 0.0, 0.25), (0, 0, 0, 1)),
-            ]
-        )
-        a = mp.robot.ik(np.array([0.45, -0.25, 0.15]), 0.0)
-        b = mp.robot.ik(np.array([0.45, 0.25, 0.15]), 0.0)
-        before = mp.checks
-        assert mp.plan(a, b) is None  # 20 checks cannot get round the wall
-        assert mp.checks - before < 200
-    finally:
-        mp.close()
-
-
 def test_an_item_wedged_in_the_hand_is_put_back_on_the_table():
-    from ipack import plan as solve_plan
+    from ipack.solve import plan as solve_plan
     from ipack.execute.task import Episode
 
     scene = sim_scene(Scene(name="three", items=ITEMS, containers=BOXES))

@@ -7,6 +7,7 @@ the physics. A held item moves rigidly with the hand in the copy and is checked 
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -15,7 +16,7 @@ import numpy as np
 
 from ipack.errors import MissingDependencyError
 
-_SEEDED = False
+log = logging.getLogger("ipack.execute")
 
 
 @dataclass
@@ -34,7 +35,9 @@ class MotionPlanner:
 
     Planning and path simplification stop on a budget of collision checks (``max_checks``,
     ``simplify_checks``), not on the clock, so the same world and seed give the same path on
-    any machine; ``time_limit`` is only a safety net (seconds per solve)."""
+    any machine; ``time_limit`` is only a safety net (seconds per solve). Every OMPL solve
+    re-seeds OMPL's process-wide generator from ``seed`` and the number of solves before it, so
+    a planner's paths do not depend on what other planners of the process did."""
 
     def __init__(
         self,
@@ -51,12 +54,10 @@ class MotionPlanner:
             from ompl import util as ou
         except ImportError as e:
             raise MissingDependencyError(e.name or "ompl", "sim", "motion planning") from None
-        self.ob, self.og = ob, og
+        self.ob, self.og, self.ou = ob, og, ou
         ou.setLogLevel(ou.LOG_ERROR)
-        global _SEEDED
-        if not _SEEDED:  # OMPL takes a seed only before its first random number
-            ou.RNG.setSeed(seed + 1)
-            _SEEDED = True
+        self.seed = seed
+        self.solves = 0  # OMPL solves so far (each seeds its own random stream)
         self.pb = pb
         self.cid = pb.connect(pb.DIRECT)
         from ipack.execute.robot import Panda
@@ -67,6 +68,8 @@ class MotionPlanner:
         self.bodies: dict[str, int] = {}
         self.held: tuple[int, np.ndarray, np.ndarray] | None = None  # body, rel pos, rel quat
         self.checks = 0
+        self.clock_stops = 0  # solves the time_limit safety net ended (not the check budget)
+        self.start_invalid = self.goal_invalid = False  # why the last plan failed
 
     def close(self) -> None:
         self.pb.disconnect(self.cid)
@@ -172,6 +175,7 @@ class MotionPlanner:
         if self.segment_valid(start, goal, ignore=ignore):
             return _densify([start, goal])
         ob, og = self.ob, self.og
+        self._reseed()  # before OMPL creates this solve's random generators
         space = ob.RealVectorStateSpace(7)
         bounds = ob.RealVectorBounds(7)
         for i in range(7):
@@ -193,12 +197,42 @@ class MotionPlanner:
         way = [np.array([path.getState(k)[i] for i in range(7)]) for k in range(path.getStateCount())]
         return _densify(way)
 
+    def _reseed(self) -> None:
+        """Seed OMPL for the next solve from (seed, solves so far). OMPL hands every new random
+        generator (planner, nearest-neighbour structure, simplifier) a seed drawn from one
+        process-wide sequence; re-seeding that sequence makes what is drawn next depend on this
+        planner only. OMPL logs a re-seed after its first draw as an error: silenced here."""
+        ou = self.ou
+        state = np.random.SeedSequence([self.seed, self.solves]).generate_state(1)[0]
+        ou.setLogLevel(ou.LOG_NONE)
+        ou.RNG.setSeed(int(state) % (2**31 - 1) + 1)
+        ou.setLogLevel(ou.LOG_ERROR)
+        self.solves += 1
+
     def _budget(self, checks: int) -> Any:
-        """Stop after ``checks`` more collision checks (or, as a safety net, time_limit s)."""
+        """Stop after ``checks`` more collision checks, or, as a safety net, after time_limit
+        seconds: a stop by the clock is counted in ``clock_stops`` and logged as a warning,
+        because the path then depends on the machine."""
         start, deadline = self.checks, time.perf_counter() + self.time_limit
-        return self.ob.PlannerTerminationCondition(
-            lambda: self.checks - start >= checks or time.perf_counter() > deadline
-        )
+        fired = False
+
+        def done() -> bool:
+            nonlocal fired
+            if self.checks - start >= checks or fired:
+                return True
+            if time.perf_counter() > deadline:
+                fired = True
+                self.clock_stops += 1
+                log.warning(
+                    "motion planning stopped by its %.0f s safety net after %d of %d collision "
+                    "checks: the path depends on the machine's speed",
+                    self.time_limit,
+                    self.checks - start,
+                    checks,
+                )
+            return fired
+
+        return self.ob.PlannerTerminationCondition(done)
 
 
 def _densify(way: list[np.ndarray], step: float = 0.01) -> list[np.ndarray]:
