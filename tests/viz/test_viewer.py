@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ipack import plan
 from ipack.semantics import apply_generator
+from ipack.solve import plan
 from ipack.viz.viewer import VIEW_DIV, instructions, write_steps, write_view
 from tests.support.browser import browser_page
 
@@ -63,7 +63,7 @@ def test_hover_names_constraints_and_reasons(demo):
 def test_steps_and_instructions(demo, tmp_path):
     p = plan(demo)
     lines = instructions(p, demo)
-    assert len(lines) == len(demo.items) and lines[0].startswith("1. Place ")
+    assert len(lines) == len(demo.items) and lines[0].startswith("1. ") and "on the floor" in lines[0]
     files = write_steps(p, demo, tmp_path / "steps")
     assert len(files) == len(demo.items) + 1 and all(f.stat().st_size > 0 for f in files)
     assert (tmp_path / "steps" / "steps.md").read_text().count("![step") == len(demo.items)

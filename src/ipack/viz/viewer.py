@@ -9,60 +9,22 @@ from typing import Any
 
 from ipack.errors import MissingDependencyError
 from ipack.model import Item, Plan, Scene
+from ipack.viz.instructions import instructions, write_steps
+from ipack.viz.shapes import BOX_EDGES, PALETTE, colour, item_mesh, outline
 
-PALETTE = [
-    "#4e79a7",
-    "#f28e2b",
-    "#e15759",
-    "#76b7b2",
-    "#59a14f",
-    "#edc948",
-    "#b07aa1",
-    "#ff9da7",
-    "#9c755f",
-    "#bab0ac",
-    "#1f77b4",
-    "#2ca02c",
-    "#d62728",
-    "#9467bd",
+__all__ = [
+    "PALETTE",
+    "VIEW_DIV",
+    "constraint_notes",
+    "instructions",
+    "plan_figure",
+    "write_steps",
+    "write_view",
 ]
+
 VIEW_DIV = "ipack-view"
-
-
-def _box_mesh(pos: tuple[float, ...], dims: tuple[float, ...]) -> dict[str, list[float]]:
-    x, y, z = pos
-    dx, dy, dz = dims
-    xs = [x, x + dx, x + dx, x, x, x + dx, x + dx, x]
-    ys = [y, y, y + dy, y + dy, y, y, y + dy, y + dy]
-    zs = [z, z, z, z, z + dz, z + dz, z + dz, z + dz]
-    i = [0, 0, 4, 4, 0, 0, 1, 1, 3, 3, 0, 0]
-    j = [1, 2, 5, 6, 1, 5, 2, 6, 2, 6, 3, 7]
-    k = [2, 3, 6, 7, 5, 4, 6, 5, 6, 7, 7, 4]
-    return {"x": xs, "y": ys, "z": zs, "i": i, "j": j, "k": k}
-
-
-def _edges(pos: tuple[float, ...], dims: tuple[float, ...]) -> tuple[list, list, list]:
-    x, y, z = pos
-    dx, dy, dz = dims
-    c = [
-        (x, y, z),
-        (x + dx, y, z),
-        (x + dx, y + dy, z),
-        (x, y + dy, z),
-        (x, y, z + dz),
-        (x + dx, y, z + dz),
-        (x + dx, y + dy, z + dz),
-        (x, y + dy, z + dz),
-    ]
-    segs = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
-    xs: list = []
-    ys: list = []
-    zs: list = []
-    for a, b in segs:
-        xs += [c[a][0], c[b][0], None]
-        ys += [c[a][1], c[b][1], None]
-        zs += [c[a][2], c[b][2], None]
-    return xs, ys, zs
+#: room below the 3D scene for the step slider (px), so it never covers the axes
+SLIDER_MARGIN = 140
 
 
 def constraint_notes(plan: Plan, item_id: str) -> list[str]:
@@ -72,10 +34,10 @@ def constraint_notes(plan: Plan, item_id: str) -> list[str]:
         if item_id in (c.bottom, c.top):
             why = f": {c.reason}" if c.reason else ""
             out.append(f"'{c.top}' must not rest on '{c.bottom}'{why}")
-    for c in plan.constraints.no_contact:
-        if item_id in (c.a, c.b):
-            why = f": {c.reason}" if c.reason else ""
-            out.append(f"'{c.a}' and '{c.b}' must not touch{why}")
+    for k in plan.constraints.no_contact:
+        if item_id in (k.a, k.b):
+            why = f": {k.reason}" if k.reason else ""
+            out.append(f"'{k.a}' and '{k.b}' must not touch{why}")
     return out
 
 
@@ -104,30 +66,26 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
     if plan.container_dims is None:
         raise ValueError("plan has no container to show")
     items = {it.id: it for it in scene.items} if scene is not None else {}
-    L, W, H = plan.container_dims
-    traces: list[Any] = []
-    cx, cy, cz = _edges((0.0, 0.0, 0.0), (L, W, H))
-    traces.append(
-        go.Scatter3d(
-            x=cx,
-            y=cy,
-            z=cz,
-            mode="lines",
-            name=f"container {plan.container_id}",
-            line={"color": "#333", "width": 4},
-            hoverinfo="skip",
-        )
-    )
+    L, W, H = (v * 1000 for v in plan.container_dims)
+    traces: list[Any] = [_container_trace(plan, (L, W, H))]
     ordered = sorted(plan.placements, key=lambda q: q.order)
     owner: list[int] = [-1]
     for p in ordered:
-        colour = PALETTE[p.order % len(PALETTE)]
-        label = items[p.item_id].label if p.item_id in items else p.item_id
-        text = _hover(items.get(p.item_id), p, plan)
+        item = items.get(p.item_id)
+        label = item.label if item is not None else p.item_id
+        text = _hover(item, p, plan)
+        verts, tris = item_mesh(p, item)
+        xs, ys, zs = (list(c) for c in zip(*verts))
+        i, j, k = (list(c) for c in zip(*tris))
         traces.append(
             go.Mesh3d(
-                **_box_mesh(p.position, p.dims),
-                color=colour,
+                x=xs,
+                y=ys,
+                z=zs,
+                i=i,
+                j=j,
+                k=k,
+                color=colour(p.order),
                 opacity=0.8,
                 flatshading=True,
                 name=f"{p.order + 1}. {label}",
@@ -137,7 +95,17 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
                 meta={"item_id": p.item_id},
             )
         )
-        ex, ey, ez = _edges(p.position, p.dims)
+        ex: list[float | None] = []
+        ey: list[float | None] = []
+        ez: list[float | None] = []
+        for line in outline(p, item):
+            for x, y, z in line:
+                ex.append(x)
+                ey.append(y)
+                ez.append(z)
+            ex.append(None)
+            ey.append(None)
+            ez.append(None)
         traces.append(
             go.Scatter3d(
                 x=ex,
@@ -151,9 +119,9 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
         )
         traces.append(
             go.Scatter3d(
-                x=[p.center[0]],
-                y=[p.center[1]],
-                z=[p.position[2] + p.dims[2]],
+                x=[p.center[0] * 1000],
+                y=[p.center[1] * 1000],
+                z=[(p.position[2] + p.dims[2]) * 1000],
                 mode="text",
                 text=[f"{p.order + 1}. {label}"],
                 showlegend=False,
@@ -163,32 +131,65 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
         )
         owner += [p.order] * 3
     steps = []
-    for k in range(len(ordered) + 1):
-        vis = [o < k for o in owner]
+    for n in range(len(ordered) + 1):
+        vis = [o < n for o in owner]
         vis[0] = True
-        nxt = f": {ordered[k - 1].item_id}" if k else ""
-        steps.append({"method": "restyle", "args": [{"visible": vis}], "label": f"{k}{nxt}"})
+        nxt = f": {ordered[n - 1].item_id}" if n else ""
+        steps.append({"method": "restyle", "args": [{"visible": vis}], "label": f"{n}{nxt}"})
     fig = go.Figure(traces)
     title = (
         f"{plan.scene_name or 'plan'} in {plan.container_id}: "
-        f"{L * 1000:.0f} x {W * 1000:.0f} x {H * 1000:.0f} mm, {len(ordered)} items, "
+        f"{L:.0f} x {W:.0f} x {H:.0f} mm, {len(ordered)} items, "
         f"{plan.status.value}{', validated' if plan.validated else ''}"
     )
     fig.update_layout(
         title=title,
-        scene={"aspectmode": "data", "xaxis_title": "x [m]", "yaxis_title": "y [m]", "zaxis_title": "z [m]"},
+        scene={
+            "aspectmode": "data",
+            "xaxis_title": "x [mm]",
+            "yaxis_title": "y [mm]",
+            "zaxis_title": "z [mm]",
+        },
         sliders=[
             {
                 "active": len(ordered),
                 "steps": steps,
                 "currentvalue": {"prefix": "placed items: "},
-                "pad": {"t": 30},
+                "x": 0.05,
+                "len": 0.9,
+                "y": 0,
+                "yanchor": "top",
+                "pad": {"t": 10, "b": 10},
             }
         ],
-        margin={"l": 0, "r": 0, "t": 50, "b": 0},
+        margin={"l": 0, "r": 0, "t": 50, "b": SLIDER_MARGIN},
         legend={"itemsizing": "constant"},
     )
     return fig
+
+
+def _container_trace(plan: Plan, dims: tuple[float, float, float]) -> Any:
+    """The container's wireframe (mm)."""
+    import plotly.graph_objects as go
+
+    L, W, H = dims
+    c = [(x, y, z) for z in (0, H) for y in (0, W) for x in (0, L)]
+    xs: list[float | None] = []
+    ys: list[float | None] = []
+    zs: list[float | None] = []
+    for a, b in BOX_EDGES:
+        xs += [c[a][0], c[b][0], None]
+        ys += [c[a][1], c[b][1], None]
+        zs += [c[a][2], c[b][2], None]
+    return go.Scatter3d(
+        x=xs,
+        y=ys,
+        z=zs,
+        mode="lines",
+        name=f"container {plan.container_id}",
+        line={"color": "#333", "width": 4},
+        hoverinfo="skip",
+    )
 
 
 def write_view(plan: Plan, path: str | Path, scene: Scene | None = None) -> Path:
@@ -197,39 +198,3 @@ def write_view(plan: Plan, path: str | Path, scene: Scene | None = None) -> Path
     out = Path(path)
     fig.write_html(out, include_plotlyjs=True, full_html=True, div_id=VIEW_DIV, config={"displaylogo": False})
     return out
-
-
-def instructions(plan: Plan, scene: Scene | None = None) -> list[str]:
-    """One line per placement step, lowest first (container frame, mm)."""
-    items = {it.id: it for it in scene.items} if scene is not None else {}
-    lines = []
-    for p in sorted(plan.placements, key=lambda q: q.order):
-        label = items[p.item_id].label if p.item_id in items else p.item_id
-        size = " x ".join(f"{v * 1000:.0f}" for v in p.dims)
-        at = ", ".join(f"{v * 1000:.0f}" for v in p.position)
-        lines.append(
-            f"{p.order + 1}. Place {label} ({size} mm as placed) with its corner at "
-            f"({at}) mm from the box's inner front-left floor corner."
-        )
-    return lines
-
-
-def write_steps(plan: Plan, scene: Scene, folder: str | Path) -> list[Path]:
-    """One PNG per placement step (items so far, the new one named) plus steps.md."""
-    from ipack.viz.figure import draw_plan
-
-    out = Path(folder)
-    out.mkdir(parents=True, exist_ok=True)
-    ordered = sorted(plan.placements, key=lambda q: q.order)
-    lines = instructions(plan, scene)
-    files = []
-    for k in range(len(ordered)):
-        part = plan.model_copy(update={"placements": tuple(ordered[: k + 1])})
-        files.append(draw_plan(scene, part, out / f"step_{k + 1:02d}.png", title=lines[k][:90]))
-    md = out / "steps.md"
-    md.write_text(
-        "# Packing steps\n\n"
-        + "\n".join(f"{line}\n\n![step {k + 1}](step_{k + 1:02d}.png)\n" for k, line in enumerate(lines)),
-        encoding="utf-8",
-    )
-    return [*files, md]
