@@ -95,20 +95,15 @@ def independent_check(scene: Scene, plan: Plan) -> list[str]:
             errs.append(f"{c.a} touches {c.b}")
     if scene.settings.support:
         grid = scene.settings.grid
+        flat = np.array([scene.item(i).flat_top(pl[i].orientation) for i in ids])
         for k in range(len(ids)):
             if lo[k, 2] <= grid + eps:
                 continue
-            probe = np.array([(lo[k, 0] + hi[k, 0]) / 2, (lo[k, 1] + hi[k, 1]) / 2])
-            under = [
-                (j)
-                for j in range(len(ids))
-                if j != k
-                and (lo[j, :2] - eps <= probe).all()
-                and (probe <= hi[j, :2] + eps).all()
-                and -eps <= lo[k, 2] - hi[j, 2] <= grid + eps
-            ]
-            if not under:
-                errs.append(f"{ids[k]} floats")
+            touching = flat & (np.abs(lo[k, 2] - hi[:, 2]) <= grid + eps)
+            touching[k] = False
+            share = area[k, touching].sum() / np.prod(hi[k, :2] - lo[k, :2])
+            if share < scene.settings.min_support - 1e-6:
+                errs.append(f"{ids[k]} rests {share:.2f} of its footprint on flat tops")
     return errs
 
 

@@ -3,9 +3,9 @@
 import pytest
 
 from ipack import Container, Item, ItemFitError, NoContact, NoStackOn, Scene, SceneError, Status
-from ipack import plan as solve
+from ipack.solve import plan as solve
 from ipack.errors import SolverError
-from ipack.model import Constraints
+from ipack.model import Constraints, Shape
 from ipack.solve import get_backend
 from tests.conftest import ALL, EXACT, cubes, independent_check
 
@@ -179,27 +179,113 @@ def test_time_limit_returns_validated_incumbent(solver):
 @pytest.mark.parametrize("solver", EXACT)
 def test_demo_scene(solver, demo):
     p = solve(demo, solver=solver, time_limit=5)
-    assert p.status.has_solution and p.container_id == "small"
+    assert p.status.has_solution
+    if get_backend(solver).capabilities.bridging:
+        assert p.container_id == "small"
     if solver == "cpsat":
         assert p.status is Status.OPTIMAL
     _ok(demo, p)
 
 
+def _two(top: Item, base: Item, box: tuple[float, float, float], **settings: object) -> Scene:
+    sc = Scene(items=[base, top], containers=[Container(id="box", dims=box)])
+    return sc.with_settings(**settings) if settings else sc
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_min_support_share(solver):
+    """An 18 cm item on a 10 cm base rests 56 % of its footprint: enough at 0.5, not at 0.6."""
+    base = Item(id="base", dims=(0.1, 0.1, 0.05), upright=True)
+    top = Item(id="lid", dims=(0.18, 0.1, 0.05), upright=True)
+    sc = _two(top, base, (0.19, 0.1, 0.1))
+    sc = sc.with_constraints(Constraints(no_stack_on=(NoStackOn(bottom="lid", top="base"),)))
+    if solver != "greedy":
+        assert solve(sc, solver=solver).status is Status.INFEASIBLE
+    if not get_backend(solver).capabilities.bridging:
+        return  # its linear rule covers sqrt(min_support) of each side: 10 of 18 cm is too little
+    low = sc.with_settings(min_support=0.5)
+    p = solve(low, solver=solver)
+    assert p.status.has_solution and p.placement("lid").position[2] > 0
+    _ok(low, p)
+
+
 @pytest.mark.parametrize("solver", ALL)
 def test_support_margin(solver):
-    items = [
-        Item(id="base", dims=(0.1, 0.1, 0.05), upright=True),
-        Item(id="top", dims=(0.18, 0.1, 0.05), upright=True),
-    ]
-    box = Container(id="box", dims=(0.19, 0.1, 0.1))
-    sc = Scene(items=items, containers=[box])
+    base = Item(id="base", dims=(0.1, 0.1, 0.05), upright=True)
+    top = Item(id="lid", dims=(0.12, 0.1, 0.05), upright=True)
+    sc = _two(top, base, (0.13, 0.1, 0.1))
+    sc = sc.with_constraints(Constraints(no_stack_on=(NoStackOn(bottom="lid", top="base"),)))
     p = solve(sc, solver=solver)
     assert p.status.has_solution
     _ok(sc, p)
-    strict = sc.with_settings(support_margin=0.06)  # centre must lie 6 cm inside a 10 cm base
+    strict = sc.with_settings(support_margin=0.06)  # centre must lie 6 cm inside a 10 cm patch
     q = solve(strict, solver=solver)
     if solver != "greedy":
         assert q.status is Status.INFEASIBLE
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_bridging_over_two_tops(solver):
+    """A 20 cm board rests on two 10 cm blocks side by side (bridging); backends that do
+    not bridge prove it infeasible."""
+    items = [Item(id=f"block{k}", dims=(0.1, 0.1, 0.05), upright=True) for k in range(2)]
+    items.append(Item(id="board", dims=(0.2, 0.1, 0.05), upright=True))
+    sc = Scene(items=items, containers=[Container(id="box", dims=(0.2, 0.1, 0.1))])
+    sc = sc.with_constraints(
+        Constraints(no_stack_on=tuple(NoStackOn(bottom="board", top=f"block{k}") for k in range(2)))
+    )
+    p = solve(sc, solver=solver)
+    if get_backend(solver).capabilities.bridging:
+        assert p.status.has_solution and p.placement("board").position[2] == pytest.approx(0.05)
+        _ok(sc, p)
+    else:
+        assert p.status is Status.INFEASIBLE
+
+
+@pytest.mark.parametrize("solver", ALL)
+@pytest.mark.parametrize(
+    "under",
+    [
+        Item(id="ball", dims=(0.1, 0.1, 0.1), shape=Shape.SPHERE),
+        Item(id="loaf", dims=(0.1, 0.1, 0.1), shape=Shape.IRREGULAR),
+        Item(id="pouch", dims=(0.1, 0.1, 0.1), shape=Shape.BAG),
+        Item(id="lidded", dims=(0.1, 0.1, 0.1), shape=Shape.BOX, stack_base=False),
+    ],
+    ids=lambda it: it.id,
+)
+def test_only_flat_tops_carry(solver, under):
+    """Round, irregular, bagged and poor-base items carry nothing: in a one-item-wide column
+    the box goes below them."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1))
+    sc = _two(under, block, (0.1, 0.1, 0.2))
+    p = solve(sc, solver=solver)
+    assert p.status.has_solution
+    assert p.placement(under.id).position[2] == pytest.approx(0.1)
+    _ok(sc, p)
+    pinned = sc.with_constraints(Constraints(no_stack_on=(NoStackOn(bottom="block", top=under.id),)))
+    if solver != "greedy":
+        assert solve(pinned, solver=solver).status is Status.INFEASIBLE
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_lying_cylinder_is_no_base_upright_one_is(solver):
+    """A can lying on its side carries nothing; standing, its flat lid does."""
+    can = Item(id="tin", dims=(0.1, 0.1, 0.2), shape=Shape.CYLINDER)
+    slab = Item(id="slab", dims=(0.2, 0.1, 0.1), upright=True)
+    cons = Constraints(no_stack_on=(NoStackOn(bottom="slab", top="tin"),))
+    lying = Scene(items=[can, slab], containers=[Container(id="box", dims=(0.2, 0.1, 0.2))], constraints=cons)
+    if solver != "greedy":
+        assert solve(lying, solver=solver).status is Status.INFEASIBLE
+    assert not can.flat_top(2) and can.flat_top(0) and can.placed_axis(2) == 1
+    short = Item(id="tin", dims=(0.1, 0.1, 0.1), shape=Shape.CYLINDER, upright=True)
+    cube = Item(id="slab", dims=(0.1, 0.1, 0.1))
+    sc = lying.model_copy(
+        update={"items": (short, cube), "containers": (Container(id="box", dims=(0.1, 0.1, 0.2)),)}
+    )
+    p = solve(sc, solver=solver)
+    assert p.status.has_solution and p.placement("slab").position[2] == pytest.approx(0.1)
+    assert p.placement("tin").shape is Shape.CYLINDER and p.placement("tin").cylinder_axis == 2
+    _ok(sc, p)
 
 
 def test_greedy_keeps_gaps_for_no_contact_items():

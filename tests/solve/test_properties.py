@@ -5,8 +5,9 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from ipack import Container, Item, NoContact, NoStackOn, Scene, Status
-from ipack import plan as solve
-from ipack.model import Constraints
+from ipack.model import Constraints, Shape
+from ipack.solve import get_backend
+from ipack.solve import plan as solve
 from tests.conftest import ALL, EXACT, independent_check
 
 # 0.1 mm resolution: exercises the conservative rounding onto the 1 mm grid
@@ -20,7 +21,8 @@ def scenes(draw):
     for i in range(n):
         dims = (draw(mm), draw(mm), draw(mm))
         up = draw(st.booleans())
-        items.append(Item(id=f"i{i}", dims=dims, upright=up, mass=0.2))
+        shape = draw(st.sampled_from([None, Shape.BOX, Shape.CYLINDER, Shape.SPHERE, Shape.BAG]))
+        items.append(Item(id=f"i{i}", dims=dims, upright=up, mass=0.2, shape=shape))
     big = max(max(it.dims) for it in items) + 0.01  # every item fits alone (with padding)
     side = st.integers(0, 1000).map(lambda v: round(big * (1 + 0.6 * v / 1000), 3))
     boxes = [
@@ -41,6 +43,7 @@ def scenes(draw):
         orientation=draw(st.sampled_from(["any", "stable"])),
         support=draw(st.booleans()),
         support_margin=draw(st.sampled_from([0.0, 0.01])),
+        min_support=draw(st.sampled_from([0.4, 0.6, 0.8])),
         time_limit=20,
     )
 
@@ -59,11 +62,18 @@ def test_backends_validate_and_agree(sc):
         assert independent_check(sc, p) == [], name
     finished = {s: plans[s] for s in EXACT if plans[s].status in (Status.OPTIMAL, Status.INFEASIBLE)}
     if len(finished) == 2:
-        a, b = finished.values()
-        assert a.status == b.status
-        if a.status is Status.OPTIMAL:
-            assert a.objective.container_cost == pytest.approx(b.objective.container_cost)
-            assert a.objective.sum_z == pytest.approx(b.objective.sum_z, abs=1e-6)
+        a, b = finished["cpsat"], finished["scip"]
+        if get_backend("scip").capabilities.bridging or not sc.settings.support:
+            assert a.status == b.status
+            if a.status is Status.OPTIMAL:
+                assert a.objective.container_cost == pytest.approx(b.objective.container_cost)
+                assert a.objective.sum_z == pytest.approx(b.objective.sum_z, abs=1e-6)
+        elif b.status is Status.OPTIMAL:  # SCIP's stricter support: CP-SAT does at least as well
+            assert a.status is Status.OPTIMAL
+            cost = (a.objective.container_cost, a.objective.sum_z)
+            assert cost <= (b.objective.container_cost, b.objective.sum_z + 1e-6)
+        elif a.status is Status.INFEASIBLE:
+            assert b.status is Status.INFEASIBLE
     if plans.get("greedy") and plans["greedy"].status.has_solution:
         for s in EXACT:
             assert plans[s].status is not Status.INFEASIBLE

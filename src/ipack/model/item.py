@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from enum import Enum
+from functools import lru_cache
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -10,13 +11,28 @@ from ipack.typed import Length, Mass
 
 
 class Shape(str, Enum):
-    """Coarse shape class of an item (used by simulation and the knowledge base)."""
+    """Coarse shape class of an item: what may rest on it, and how it is simulated."""
 
     BOX = "box"
     CYLINDER = "cylinder"
-    SPHERE = "sphere"
+    SPHERE = "sphere"  #: round (fruit, balls): an ellipsoid inside its box
     IRREGULAR = "irregular"
-    BAG = "bag"
+    BAG = "bag"  #: deformable
+
+
+@lru_cache(maxsize=4096)
+def kb_shape(name: str) -> tuple[Shape, bool] | None:
+    """(shape, stack_base good) of the knowledge-base class ``name`` matches, or None when the
+    knowledge base does not recognise it (lazy import: the model does not need ipack.semantics)."""
+    from ipack.semantics.kb import default_kb
+    from ipack.semantics.matching import default_matcher
+
+    matcher = default_matcher()
+    m = matcher.match(name)
+    if m.class_id is None or m.confidence < matcher.threshold:
+        return None
+    props = default_kb().get(m.class_id).props
+    return props.shape, props.stack_base == "good"
 
 
 class Observation(BaseModel):
@@ -54,7 +70,24 @@ class Item(BaseModel):
     dims: tuple[Length, Length, Length] = Field(description="[l, w, h] in metres.")
     mass: Mass | None = Field(None, description="Mass in kg, if known.")
     category: str | None = Field(None, description="Optional class, e.g. a preference class.")
-    shape: Shape | None = None
+    shape: Shape | None = Field(
+        None,
+        description="box | cylinder | sphere | irregular | bag; None: the knowledge-base class "
+        "matched by name (or id), else box (see ``resolved_shape``).",
+    )
+    cylinder_axis: int | None = Field(
+        None,
+        ge=0,
+        le=2,
+        description="For cylinders: the item axis (0 = l, 1 = w, 2 = h) the cylinder runs along; "
+        "None: the side that differs from the other two (the round cross-section).",
+    )
+    stack_base: bool | None = Field(
+        None,
+        description="Whether its flat top may carry other items; None: the knowledge base "
+        "(poor bases: fruit, punnets, lidded cups and tubs, bottles), else yes. Only a box's top "
+        "and an upright cylinder's top are flat.",
+    )
     volume: Length | None = Field(
         None, description="True volume in m^3 (e.g. convex hull) for density; default l*w*h."
     )
@@ -82,6 +115,53 @@ class Item(BaseModel):
     def label(self) -> str:
         """Display name: the name if given, else the id."""
         return self.name or self.id
+
+    @property
+    def resolved_shape(self) -> Shape:
+        """The scene's shape, else the knowledge base's, else box."""
+        if self.shape is not None:
+            return self.shape
+        kb = kb_shape(self.name or self.id)
+        return kb[0] if kb is not None else Shape.BOX
+
+    @property
+    def resolved_stack_base(self) -> bool:
+        """Whether a flat top of this item may carry others (scene, else knowledge base, else yes)."""
+        if self.stack_base is not None:
+            return self.stack_base
+        kb = kb_shape(self.name or self.id)
+        return kb[1] if kb is not None else True
+
+    @property
+    def axis(self) -> int:
+        """The item axis a cylinder runs along: given, else the side whose two others are
+        closest to each other (ties: h)."""
+        if self.cylinder_axis is not None:
+            return self.cylinder_axis
+        d = self.dims
+
+        def spread(ax: int) -> float:
+            a, b = (d[k] for k in range(3) if k != ax)
+            return abs(a - b) / max(a, b)
+
+        return min((2, 0, 1), key=spread)
+
+    def placed_axis(self, k: int) -> int | None:
+        """For a cylinder in orientation ``k``: the container axis (0 = x, 1 = y, 2 = z) its
+        axis lies along; None for other shapes."""
+        if self.resolved_shape is not Shape.CYLINDER:
+            return None
+        from ipack.model.orientation import PERMUTATIONS
+
+        return PERMUTATIONS[k].index(self.axis)
+
+    def flat_top(self, k: int) -> bool:
+        """Whether items may rest on this item in orientation ``k``: a box's top or an upright
+        cylinder's top, of an item that is a good stacking base."""
+        if not self.resolved_stack_base:
+            return False
+        shape = self.resolved_shape
+        return shape is Shape.BOX or (shape is Shape.CYLINDER and self.placed_axis(k) == 2)
 
     @property
     def box_volume(self) -> float:

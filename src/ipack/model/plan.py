@@ -7,7 +7,7 @@ from enum import Enum
 from pydantic import BaseModel, ConfigDict, Field
 
 from ipack.model.constraints import Constraints
-from ipack.model.item import Container
+from ipack.model.item import Container, Shape
 from ipack.typed import QuatWXYZ, Vec3
 
 FRAME_DOC = (
@@ -43,6 +43,10 @@ class Placement(BaseModel):
     center: Vec3 = Field(description="Box centre [x, y, z], metres, container frame.")
     quat_wxyz: QuatWXYZ = Field(description="Item-to-container rotation, (w, x, y, z).")
     order: int = Field(ge=0, description="Placement step, 0 = first to place.")
+    shape: Shape | None = Field(None, description="The item's shape (None: not recorded).")
+    cylinder_axis: int | None = Field(
+        None, ge=0, le=2, description="Cylinders: the container axis (0 = x, 1 = y, 2 = z) of its axis."
+    )
 
     @property
     def top(self) -> float:

@@ -33,13 +33,22 @@ class Settings(BaseModel):
     orientation: OrientationPolicy = OrientationPolicy.ANY
     support: bool = Field(
         True,
-        description="Every item rests on the floor or on one item below that holds the centre "
-        "of its footprint (no floating items).",
+        description="Every item rests on the floor or on the flat tops (a box's top, an upright "
+        "cylinder's top, of a good stacking base) of one or more items: at least min_support of "
+        "its footprint lies on them and the footprint centre lies inside the rectangle spanned "
+        "by the supported patches.",
+    )
+    min_support: float = Field(
+        0.6,
+        gt=0,
+        le=1,
+        allow_inf_nan=False,
+        description="Share of an item's footprint that must rest on flat tops (when not on the floor).",
     )
     support_margin: NonNegLength = Field(
         0.0,
         description="How far (metres) the centre of an item's footprint must lie inside the "
-        "footprint of the item holding it; 0 allows the centre on the edge.",
+        "rectangle spanned by its supported patches; 0 allows the centre on the edge.",
     )
     time_limit: float = Field(30.0, gt=0, allow_inf_nan=False, description="Seconds per solve.")
     solver: str = Field("cpsat", description="Backend name: cpsat, scip or greedy.")

@@ -40,6 +40,8 @@ def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str)
             center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),  # type: ignore[arg-type]
             quat_wxyz=quat_wxyz(k),
             order=step,
+            shape=scene.item(iid).resolved_shape,
+            cylinder_axis=scene.item(iid).placed_axis(k),
         )
         for step, (iid, pos, dims, k) in enumerate(rows)
     )

@@ -47,6 +47,9 @@ class Capabilities:
     proves_infeasibility: bool = True
     support: bool = True
     hints: bool = True
+    #: support may bridge several flat tops by area share (False: a stricter linear rule, one
+    #: top per item covering sqrt(min_support) of each side)
+    bridging: bool = True
 
 
 class SolverBackend(ABC):

@@ -13,7 +13,7 @@ from typing import Any
 from ipack.errors import SolverError
 from ipack.model import Status
 from ipack.solve.base import Capabilities, Solution, SolverBackend, SolveResult
-from ipack.solve.problem import GridBox, Problem
+from ipack.solve.problem import PERMILLE, GridBox, Problem
 from ipack.solve.registry import register
 
 #: a problem-level constraint key: ("stack", index into no_stack) or ("contact", index)
@@ -141,17 +141,38 @@ class _Builder:
             lits.append(b)
         return lits
 
+    def _flat(self, j: int) -> Any:
+        """True, False or a linear expression (0/1): whether j's top is flat as placed."""
+        bools, ors = self.obool[j]
+        it = self.prob.items[j]
+        flats = [it.flat_of(k) for k, _ in ors]
+        if all(flats) or not any(flats):
+            return all(flats)
+        return sum(b for (_, b), f in zip(bools, flats) if f)
+
+    def _area(self, i: int) -> Any:
+        """i's footprint area on the grid (rounded up): linear in its orientation literals."""
+        bools, ors = self.obool[i]
+        if len(ors) == 1:
+            return ors[0][1][0] * ors[0][1][1]
+        return sum(b * d[0] * d[1] for (_, b), (_, d) in zip(bools, ors))
+
     def _support(self, stack_idx: dict, contact: dict) -> None:
+        """Support that stands: i rests on the floor, or on the flat tops of items j (``sup``)
+        whose patches under i's footprint cover at least min_support of it; the footprint
+        centre lies inside the rectangle the patches span (stated when not implied). Overlaps
+        use rounded-down dims and the footprint rounded-up dims, so the real geometry holds."""
         m, x, y, z, d, dd = self.m, self.x, self.y, self.z, self.d, self.dd
-        n = self.prob.n
-        mg = 2 * self.prob.margin
+        prob = self.prob
+        n = prob.n
+        need = prob.support_permille
         self.floor, self.sup = [], {}
         for i in range(n):
             fl = m.NewBoolVar(f"floor{i}")
             m.Add(z[i] == 0).OnlyEnforceIf(fl)
-            lits = [fl]
+            lits, areas, patches = [fl], [], []
             for j in range(n):
-                if j == i:
+                if j == i or not prob.items[j].ever_flat:
                     continue
                 blocked = (j, i) in stack_idx or any(
                     g > 0 for _, g in contact.get((min(i, j), max(i, j)), [])
@@ -160,17 +181,61 @@ class _Builder:
                     continue
                 s = m.NewBoolVar(f"sup{i}_{j}")
                 m.Add(z[i] == z[j] + d[j][2]).OnlyEnforceIf(s)
-                # the real centre of i lies over the real footprint of j (conservative rounding)
-                m.Add(2 * x[i] + dd[i][0] >= 2 * x[j] + mg).OnlyEnforceIf(s)
-                m.Add(2 * x[i] + d[i][0] <= 2 * x[j] + 2 * dd[j][0] - mg).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + dd[i][1] >= 2 * y[j] + mg).OnlyEnforceIf(s)
-                m.Add(2 * y[i] + d[i][1] <= 2 * y[j] + 2 * dd[j][1] - mg).OnlyEnforceIf(s)
+                flat = self._flat(j)
+                if flat is not True:
+                    m.Add(flat == 1).OnlyEnforceIf(s)
                 below = self.rel[(i, j)][5] if i < j else self.rel[(j, i)][4]  # j below i
                 m.AddImplication(s, below)
+                ov, caps = [], []
+                for a, pos in ((0, x), (1, y)):
+                    cap = min(max(e[a] for e in prob.items[i].down), max(e[a] for e in prob.items[j].down))
+                    o = m.NewIntVar(0, cap, f"ov{a}_{i}_{j}")
+                    m.Add(o <= pos[i] + dd[i][a] - pos[j]).OnlyEnforceIf(s)
+                    m.Add(o <= pos[j] + dd[j][a] - pos[i]).OnlyEnforceIf(s)
+                    m.Add(o <= dd[i][a])
+                    m.Add(o <= dd[j][a])
+                    m.Add(o >= 1).OnlyEnforceIf(s)
+                    ov.append(o)
+                    caps.append(cap)
+                prod = m.NewIntVar(0, caps[0] * caps[1], f"pa{i}_{j}")
+                m.AddMultiplicationEquality(prod, ov)
+                a_ij = m.NewIntVar(0, caps[0] * caps[1], f"sa{i}_{j}")
+                m.Add(a_ij <= prod)
+                m.Add(a_ij == 0).OnlyEnforceIf(s.Not())
+                areas.append(a_ij)
+                patches.append((j, s))
                 self.sup[(i, j)] = s
                 lits.append(s)
             self.floor.append(fl)
             m.AddBoolOr(lits)
+            if areas:
+                m.Add(PERMILLE * sum(areas) >= need * self._area(i)).OnlyEnforceIf(fl.Not())
+            else:
+                m.Add(fl == 1)
+            if prob.centre_rule:
+                self._centre(i, fl, patches)
+
+    def _centre(self, i: int, fl: Any, patches: list[tuple[int, Any]]) -> None:
+        """i's real footprint centre lies inside the rectangle spanned by its supported
+        patches, ``margin`` inside: on each side some supporter's patch reaches past it."""
+        m, d, dd = self.m, self.d, self.dd
+        mg = 2 * self.prob.margin
+        for a, pos in ((0, self.x), (1, self.y)):
+            # the patch starts at max(pos_i, pos_j), ends at min(pos_i + real_i, pos_j + real_j)
+            m.Add(dd[i][a] >= mg).OnlyEnforceIf(fl.Not())
+            m.Add(2 * dd[i][a] >= d[i][a] + mg).OnlyEnforceIf(fl.Not())
+            lo, hi = [fl], [fl]
+            for j, s in patches:
+                left = m.NewBoolVar(f"cl{a}_{i}_{j}")
+                m.Add(2 * pos[j] + mg <= 2 * pos[i] + dd[i][a]).OnlyEnforceIf(left)
+                m.AddImplication(left, s)
+                right = m.NewBoolVar(f"cr{a}_{i}_{j}")
+                m.Add(2 * pos[i] + d[i][a] + mg <= 2 * (pos[j] + dd[j][a])).OnlyEnforceIf(right)
+                m.AddImplication(right, s)
+                lo.append(left)
+                hi.append(right)
+            m.AddBoolOr(lo)
+            m.AddBoolOr(hi)
 
     def _symmetry(self) -> None:
         """Order interchangeable items (same orientations, same constraint roles) by x."""
@@ -185,7 +250,7 @@ class _Builder:
         groups: dict[tuple, list[int]] = {}
         for i, it in enumerate(prob.items):
             if not roles[i]:
-                groups.setdefault(it.orients, []).append(i)
+                groups.setdefault((it.orients, it.down, it.flat), []).append(i)
         for members in groups.values():
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])
@@ -247,13 +312,11 @@ class _Builder:
             for (i, j), s in self.sup.items():
                 xi, yi, zi, di, ni = pos[i]
                 xj, yj, zj, dj, nj = pos[j]
-                mg = 2 * self.prob.margin
                 v = (
                     zi == zj + dj[2]
-                    and 2 * xj + mg <= 2 * xi + ni[0]
-                    and 2 * xi + di[0] <= 2 * (xj + nj[0]) - mg
-                    and 2 * yj + mg <= 2 * yi + ni[1]
-                    and 2 * yi + di[1] <= 2 * (yj + nj[1]) - mg
+                    and self.prob.items[j].flat_of(sol.layout[j][0])
+                    and min(xi + ni[0], xj + nj[0]) - max(xi, xj) >= 1
+                    and min(yi + ni[1], yj + nj[1]) - max(yi, yj) >= 1
                 )
                 m.AddHint(s, int(v))
 

@@ -10,10 +10,10 @@ from collections.abc import Callable, Sequence
 
 from ipack.model import Status
 from ipack.solve.base import Capabilities, Layout, Solution, SolverBackend, SolveResult
-from ipack.solve.problem import GridBox, Problem
+from ipack.solve.problem import PERMILLE, GridBox, Problem
 from ipack.solve.registry import register
 
-_Placed = tuple[int, int, int, int, int, int, int]  # idx, x, y, z, dx, dy, dz
+_Placed = tuple[int, int, int, int, int, int, int, bool]  # idx, x, y, z, dx, dy, dz, flat top
 
 
 class _Packer:
@@ -36,8 +36,8 @@ class _Packer:
         p, p2 = self.pad, 2 * self.pad
         if x < p or y < p or z < 0 or x + dx > self.L - p or y + dy > self.W - p or z + dz > self.H:
             return False
-        supported = z == 0 or not self.prob.support
-        for k, xk, yk, zk, dxk, dyk, dzk in placed:
+        on_top: list[tuple[int, int, int, tuple[int, int, int]]] = []
+        for k, xk, yk, zk, dxk, dyk, dzk, flat in placed:
             sx = max(xk - x - dx, x - xk - dxk)
             sy = max(yk - y - dy, y - yk - dyk)
             sz = max(zk - z - dz, z - zk - dzk)
@@ -50,32 +50,43 @@ class _Packer:
                     return False
                 if (i, k) in self.stack and zk >= z + dz:
                     return False
-                if not supported and z == zk + dzk and self.holds(i, k, x, y, d, xk, yk, (dxk, dyk, dzk)):
-                    supported = True
-        return supported
+                if flat and z == zk + dzk and (k, i) not in self.stack:
+                    on_top.append((k, xk, yk, (dxk, dyk, dzk)))
+        return z == 0 or not self.prob.support or self.stands(i, x, y, d, on_top)
 
-    def holds(
+    def stands(
         self,
         i: int,
-        k: int,
         x: int,
         y: int,
         d: tuple[int, int, int],
-        xk: int,
-        yk: int,
-        dk: tuple[int, int, int],
+        on_top: Sequence[tuple[int, int, int, tuple[int, int, int]]],
     ) -> bool:
-        """Whether item k at (xk, yk) holds the real centre of item i: the centre lies between
-        the rounded-down and rounded-up half extents, the real footprint of k beyond its
-        rounded-down extent."""
+        """Whether the flat tops ``on_top`` (item, x, y, rounded-up dims) at i's bottom carry
+        it: their patches under i's footprint (rounded-down dims) cover min_support of the
+        rounded-up footprint, and the real centre lies inside the rectangle they span."""
         lo = self.down[i][d]
-        hi = self.down[k][dk]
+        area = 0
+        bounds = []
+        for k, xk, yk, dk in on_top:
+            hk = self.down[k][dk]
+            ox = min(x + lo[0], xk + hk[0]) - max(x, xk)
+            oy = min(y + lo[1], yk + hk[1]) - max(y, yk)
+            if ox >= 1 and oy >= 1:
+                area += ox * oy
+                bounds.append((xk, yk, xk + hk[0], yk + hk[1]))
+        if not bounds or PERMILLE * area < self.prob.support_permille * d[0] * d[1]:
+            return False
+        if not self.prob.centre_rule:
+            return True
         mg = 2 * self.prob.margin
         return (
-            2 * xk + mg <= 2 * x + lo[0]
-            and 2 * x + d[0] <= 2 * (xk + hi[0]) - mg
-            and 2 * yk + mg <= 2 * y + lo[1]
-            and 2 * y + d[1] <= 2 * (yk + hi[1]) - mg
+            2 * lo[0] >= d[0] + mg
+            and 2 * lo[1] >= d[1] + mg
+            and 2 * min(b[0] for b in bounds) + mg <= 2 * x + lo[0]
+            and 2 * min(b[1] for b in bounds) + mg <= 2 * y + lo[1]
+            and 2 * x + d[0] + mg <= 2 * max(b[2] for b in bounds)
+            and 2 * y + d[1] + mg <= 2 * max(b[3] for b in bounds)
         )
 
     def pack(self, order: Sequence[int]) -> Layout | None:
@@ -95,7 +106,7 @@ class _Packer:
             if best is None:
                 return None
             (x, y, z), k, d = best
-            placed.append((i, x, y, z, *d))
+            placed.append((i, x, y, z, *d, self.prob.items[i].flat_of(k)))
             layout[i] = (k, (float(x), float(y), float(z)))
             eps.discard((x, y, z))
             g = max(p2, self.gmax.get(i, 0))  # room for items that must keep a gap from i
@@ -106,14 +117,14 @@ class _Packer:
                 eps.add(e)
                 if e[2] > 0:  # project down onto the floor and onto tops below
                     eps.add((e[0], e[1], 0))
-                    for _, xk, yk, zk, dxk, dyk, dzk in placed:
+                    for _, xk, yk, zk, dxk, dyk, dzk, _f in placed:
                         if xk <= e[0] < xk + dxk and yk <= e[1] < yk + dyk and zk + dzk < e[2]:
                             eps.add((e[0], e[1], zk + dzk))
         return layout
 
 
 def _orders(prob: Problem) -> list[list[int]]:
-    """A few item orders worth trying: fragile last, big first, tall first."""
+    """A few item orders worth trying: fragile last, non-bases last, big first, tall first."""
     bottoms = {b: 0 for b in range(prob.n)}
     for b, _ in prob.no_stack:
         bottoms[b] += 1
@@ -122,8 +133,12 @@ def _orders(prob: Problem) -> list[list[int]]:
     def footprint(i: int) -> int:
         return max(d[0] * d[1] for _, d in prob.items[i].orients)
 
+    def carries(i: int) -> int:  # items that carry nothing go last
+        return 0 if prob.items[i].ever_flat else 1
+
     keys: list[Callable[[int], tuple]] = [
         lambda i: (bottoms[i], -footprint(i), -prob.items[i].volume),
+        lambda i: (carries(i), bottoms[i], -footprint(i), -prob.items[i].volume),
         lambda i: (-prob.items[i].volume,),
         lambda i: (-footprint(i), bottoms[i]),
         lambda i: (-max(d[2] for _, d in prob.items[i].orients), bottoms[i]),

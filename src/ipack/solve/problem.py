@@ -39,8 +39,11 @@ class GridItem:
     mass: float | None
     volume: int  # grid units^3 of the rounded box
     #: dims rounded *down*, aligned with ``orients``: support checks use them so that the real
-    #: centre of an item provably lies over the real footprint of the item below it
+    #: supported area and centre provably meet the rule for the real, unrounded geometry
     down: tuple[tuple[int, int, int], ...] = ()
+    #: aligned with ``orients``: whether the top is flat and may carry items in that orientation
+    #: (a box's top, an upright cylinder's top, of a good stacking base; ``Item.flat_top``)
+    flat: tuple[bool, ...] = ()
 
     def down_of(self, k: int) -> tuple[int, int, int]:
         """Rounded-down placed dims of orientation ``k``."""
@@ -48,6 +51,22 @@ class GridItem:
             if kk == k:
                 return d
         raise KeyError(k)
+
+    def flat_of(self, k: int) -> bool:
+        """Whether orientation ``k`` has a flat top that may carry items."""
+        for (kk, _), f in zip(self.orients, self.flat):
+            if kk == k:
+                return f
+        raise KeyError(k)
+
+    @property
+    def ever_flat(self) -> bool:
+        """Whether some allowed orientation gives a top that may carry items."""
+        return any(self.flat)
+
+
+#: min_support is enforced in permille (rounded up: never weaker than the setting)
+PERMILLE = 1000
 
 
 @dataclass(frozen=True)
@@ -74,6 +93,19 @@ class Problem:
     no_contact: tuple[tuple[int, int, int], ...]  # (a, b, gap)
     margin: int = 0  # support margin: the centre lies this far inside the supporter
     prefer: tuple[tuple[int, int, int], ...] = ()  # soft (lower, upper, weight)
+    min_support: float = 0.6  # share of the footprint on flat tops (settings.min_support)
+
+    @property
+    def support_permille(self) -> int:
+        """min_support in permille, rounded up."""
+        return math.ceil(self.min_support * PERMILLE - _EPS)
+
+    @property
+    def centre_rule(self) -> bool:
+        """Whether solvers must state the centre rule: with more than half the footprint
+        supported and no margin it holds already (every line through the centre of a rectangle
+        halves it, so support on one side only covers at most half)."""
+        return self.margin > 0 or self.min_support <= 0.5
 
     @property
     def n(self) -> int:
@@ -144,16 +176,17 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
             )
     items = []
     for it in scene.items:
-        seen: dict[tuple[int, int, int], int] = {}
+        seen: dict[tuple[tuple[int, int, int], bool], int] = {}
         for k in scene.allowed_orientations(it):
             d = tuple(to_grid_up(v, g) for v in placed_dims(it.dims, k))
             if min(d) <= 0:
                 raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
-            seen.setdefault(d, k)  # type: ignore[arg-type]
-        orients = tuple((k, d) for d, k in seen.items())
+            seen.setdefault((d, it.flat_top(k)), k)  # type: ignore[arg-type]
+        orients = tuple((k, d) for (d, _), k in seen.items())
+        flat = tuple(f for (_, f) in seen)
         down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
         vol = min(d[0] * d[1] * d[2] for _, d in orients)
-        items.append(GridItem(it.id, orients, it.mass, vol, down))  # type: ignore[arg-type]
+        items.append(GridItem(it.id, orients, it.mass, vol, down, flat))  # type: ignore[arg-type]
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(
@@ -194,6 +227,7 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
         no_contact,
         to_grid_up(s.support_margin, g),
         tuple((lo, up, w) for (lo, up), w in prefer.items()),
+        s.min_support,
     )
     _check_fit(prob, conts)
     return prob

@@ -4,11 +4,14 @@ Continuous positions, orientation binaries, pairwise big-M non-overlap with six
 relative-position binaries, F forbids "top above bottom" while footprints overlap, and the
 choice among K containers by binaries with big-M relaxation of the unchosen ones. Lengths are
 in grid units (the same conservatively rounded dims the CP-SAT backend uses), positions are
-continuous.
+continuous. Support is linear, hence stricter than CP-SAT's: one flat top carries each item
+(no bridging) and the patch covers sqrt(min_support) of each side (capability ``bridging``
+False); every plan meets the common rule the validator checks.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from ipack.model import Status
@@ -30,7 +33,7 @@ class ScipBackend(SolverBackend):
 
     name = "scip"
     description = "PySCIPOpt MILP, the paper's big-M formulation"
-    capabilities = Capabilities()
+    capabilities = Capabilities(bridging=False)
     requires = "pyscipopt"
     extra = "scip"
 
@@ -82,6 +85,9 @@ class ScipBackend(SolverBackend):
             contact.setdefault((a, b), []).append(g)
         n = prob.n
         rel: dict[tuple[int, int], list[Any]] = {}
+        rvars: list[tuple[int, int, int, int, int, Any]] = []  # (i, j, side, zgap, relation, var)
+        svars: dict[tuple[int, int], Any] = {}
+        fvars: list[Any] = []
 
         def relations(i: int, j: int, side: int, zg: int, forbid: tuple[bool, ...]) -> list[Any]:
             spec = (
@@ -99,6 +105,7 @@ class ScipBackend(SolverBackend):
                 v = m.addVar(vtype="B", name=f"r{i}_{j}_{s}_{side}_{zg}")
                 m.addCons(expr <= big * (1 - v))
                 lits.append((s, v))
+                rvars.append((i, j, side, zg, s, v))
             m.addCons(quicksum(v for _, v in lits) >= 1)
             return lits
 
@@ -110,25 +117,42 @@ class ScipBackend(SolverBackend):
                 for g in contact.get((i, j), []):
                     relations(i, j, max(g, p2), g, forbid)
         if prob.support:
+            # one flat top carries i: patch sides >= sqrt(min_support) of i's sides (a linear,
+            # stricter form of the area rule; bridging needs products: CP-SAT has it)
+            r = math.ceil(math.sqrt(prob.min_support) * 1e6) / 1e6
+            big = 2 * (Lm + Wm + Hm)
             for i in range(n):
                 fl = m.addVar(vtype="B", name=f"floor{i}")
+                fvars.append(fl)
                 m.addCons(z[i] <= Hm * (1 - fl))
                 lits = [fl]
                 for j in range(n):
                     pair = (min(i, j), max(i, j))
                     if j == i or (j, i) in stack or any(g > 0 for g in contact.get(pair, [])):
                         continue
+                    flat = [v for k, v in obin[j][0] if prob.items[j].flat_of(k)]
+                    if not flat:
+                        continue
                     s = m.addVar(vtype="B", name=f"sup{i}_{j}")
-                    big = 2 * (Lm + Wm + Hm)
+                    m.addCons(s <= quicksum(flat))
                     m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
                     m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
-                    # real centre of i over the real footprint of j (conservative rounding)
-                    mg = 2 * prob.margin
-                    m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
-                    m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
-                    m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
-                    m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
+                    for a, pos in ((0, x), (1, y)):
+                        need = r * d[i][a]
+                        m.addCons(need - (pos[i] + dn[i][a] - pos[j]) <= big * (1 - s))
+                        m.addCons(need - (pos[j] + dn[j][a] - pos[i]) <= big * (1 - s))
+                        m.addCons(need - dn[j][a] <= big * (1 - s))
+                        m.addCons(need - dn[i][a] <= big * (1 - s))
+                    if prob.centre_rule:  # real centre of i over j's real footprint, margin inside
+                        mg = 2 * prob.margin
+                        m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
+                        m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
+                        m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
+                        m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
+                        m.addCons(mg + d[i][0] - 2 * dn[i][0] <= big * (1 - s))
+                        m.addCons(mg + d[i][1] - 2 * dn[i][1] <= big * (1 - s))
                     lits.append(s)
+                    svars[(i, j)] = s
                 m.addCons(quicksum(lits) >= 1)
         weight = n * Hm + 1
         low = prob.scene.settings.objective == "sum_z"
@@ -148,6 +172,8 @@ class ScipBackend(SolverBackend):
                 m.setSolVal(sol, x[i], hx)
                 m.setSolVal(sol, y[i], hy)
                 m.setSolVal(sol, z[i], hz)
+            for var, val in _hint_values(prob, hint, rvars, svars, fvars):
+                m.setSolVal(sol, var, val)
             m.addSol(sol)
         m.optimize()
         raw = m.getStatus()
@@ -172,3 +198,44 @@ class ScipBackend(SolverBackend):
             )
         per_box[box.id] = status
         return SolveResult(status, Solution(box.id, layout), f"SCIP status '{raw}'", per_box, 1)
+
+
+def _hint_values(
+    prob: Problem,
+    hint: Solution,
+    rvars: list[tuple[int, int, int, int, int, Any]],
+    svars: dict[tuple[int, int], Any],
+    fvars: list[Any],
+) -> list[tuple[Any, float]]:
+    """Values of the relation and support binaries under ``hint``, so that SCIP gets a
+    complete start (items the hint bridges keep their support binaries open)."""
+    pos, up, dn = {}, {}, {}
+    for i, it in enumerate(prob.items):
+        k, p = hint.layout[i]
+        ors = dict(it.orients)
+        if k not in ors:
+            return []
+        pos[i], up[i], dn[i] = p, ors[k], it.down_of(k)
+    out: list[tuple[Any, float]] = []
+    for i, j, side, zg, s, v in rvars:
+        a, lo, hi = s // 2, (i, j)[s % 2], (j, i)[s % 2]
+        gap = side if a < 2 else zg
+        out.append((v, float(pos[lo][a] + up[lo][a] + gap <= pos[hi][a] + 1e-9)))
+    r = math.sqrt(prob.min_support)
+    for i, fl in enumerate(fvars):
+        on_floor = pos[i][2] == 0
+        held = {
+            j: all(
+                min(pos[i][a] + dn[i][a], pos[j][a] + dn[j][a]) - max(pos[i][a], pos[j][a]) >= r * up[i][a]
+                for a in (0, 1)
+            )
+            and pos[i][2] == pos[j][2] + up[j][2]
+            and prob.items[j].flat_of(hint.layout[j][0])
+            for (ii, j) in svars
+            if ii == i
+        }
+        if not on_floor and not any(held.values()):
+            continue
+        out.append((fl, float(on_floor)))
+        out += [(svars[(i, j)], float(h and not on_floor)) for j, h in held.items()]
+    return out

@@ -5,8 +5,10 @@ It shares no code with the solvers. Geometry follows the scene's documented sema
   stacked items may touch;
 - ``no_contact`` pairs keep ``max(gap, 2 * padding)`` apart side by side or ``gap`` stacked;
 - ``no_stack_on(bottom, top)``: where footprints overlap, ``top`` is not above ``bottom``;
-- support: an item's bottom lies on the floor or on the top face of one item whose footprint
-  holds the centre of its own footprint, to within ``grid`` (the solvers' resolution).
+- support: an item's bottom lies on the floor or on flat tops (a box's top, an upright
+  cylinder's top, of a good stacking base: ``Item.flat_top``) of one or more items, to within
+  ``grid`` (the solvers' resolution); the patches they share with its footprint cover at least
+  ``min_support`` of it and span a rectangle holding its centre (``support_margin`` inside).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ipack.errors import PlanInvalidError
-from ipack.model import Plan, Scene
+from ipack.model import Placement, Plan, Scene
 from ipack.model.orientation import matrix_from_quat_wxyz, placed_dims
 from ipack.typed import GEOM_TOL
 
@@ -122,6 +124,8 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
             rep.add("pose", (i,), f"item '{i}' quaternion is not a unit rotation")
         elif not np.allclose(np.abs(rot) @ np.asarray(it.dims), p.dims, atol=tol):
             rep.add("pose", (i,), f"item '{i}' quaternion does not turn dims {it.dims} into {p.dims}")
+        if why := _shape_record(scene, p):
+            rep.add("shape", (i,), why)
         centre = np.asarray(p.position) + np.asarray(p.dims) / 2
         if not np.allclose(centre, p.center, atol=tol):
             rep.add("pose", (i,), f"item '{i}' centre {p.center} != position + dims/2")
@@ -178,25 +182,9 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
 
     if s.support:
         for i in placed:
-            p = by_id[i]
-            if p.position[2] <= stol:
-                continue
-            cx, cy = p.center[0], p.center[1]
-            mg = s.support_margin - tol
-            held = any(
-                abs(p.position[2] - by_id[j].top) <= stol
-                and by_id[j].position[0] + mg <= cx <= by_id[j].position[0] + by_id[j].dims[0] - mg
-                and by_id[j].position[1] + mg <= cy <= by_id[j].position[1] + by_id[j].dims[1] - mg
-                for j in placed
-                if j != i
-            )
-            if not held:
-                rep.add(
-                    "support",
-                    (i,),
-                    f"item '{i}' at z = {p.position[2]:.4f} m floats: no item "
-                    "below holds the centre of its footprint",
-                )
+            why = _unsupported(scene, by_id, i, placed, stol, tol)
+            if why:
+                rep.add("support", (i,), why)
 
     masses = [scene.item(i).mass for i in placed]
     if box.max_mass is not None:
@@ -221,6 +209,60 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
                 if by_id[lo].order > by_id[hi].order:
                     rep.add("order", (lo, hi), f"item '{hi}' is placed before '{lo}' below it")
     return rep
+
+
+def _unsupported(
+    scene: Scene, by_id: dict[str, Placement], i: str, placed: list[str], stol: float, tol: float
+) -> str:
+    """Why item ``i`` does not stand ('' when it does): it rests on the floor, or on flat tops
+    (box top, upright cylinder top, good stacking base) at its bottom whose patches under its
+    footprint cover ``min_support`` of it and span a rectangle holding its centre."""
+    s = scene.settings
+    p = by_id[i]
+    z = p.position[2]
+    if z <= stol:
+        return ""
+    x0, y0 = p.position[0], p.position[1]
+    x1, y1 = x0 + p.dims[0], y0 + p.dims[1]
+    patches = []
+    for j in placed:
+        q = by_id[j]
+        if j == i or abs(z - q.top) > stol:
+            continue
+        px0, py0 = max(x0, q.position[0]), max(y0, q.position[1])
+        px1, py1 = min(x1, q.position[0] + q.dims[0]), min(y1, q.position[1] + q.dims[1])
+        if px1 - px0 <= tol or py1 - py0 <= tol:
+            continue
+        if not scene.item(j).flat_top(q.orientation):
+            continue
+        patches.append((px0, py0, px1, py1))
+    where = f"item '{i}' at z = {z:.4f} m"
+    if not patches:
+        return f"{where} floats: no flat top (box, upright cylinder, good stacking base) below it"
+    area = sum((b[2] - b[0]) * (b[3] - b[1]) for b in patches)
+    share = area / (p.dims[0] * p.dims[1])
+    if share < s.min_support - tol:
+        return f"{where} rests {share:.0%} of its footprint on flat tops (min_support {s.min_support:.0%})"
+    cx, cy, mg = p.center[0], p.center[1], s.support_margin - tol
+    if not (
+        min(b[0] for b in patches) + mg <= cx <= max(b[2] for b in patches) - mg
+        and min(b[1] for b in patches) + mg <= cy <= max(b[3] for b in patches) - mg
+    ):
+        return f"{where} tips: the centre of its footprint lies outside the tops that carry it"
+    return ""
+
+
+def _shape_record(scene: Scene, p: Placement) -> str:
+    """A recorded shape or cylinder axis that contradicts the scene ('' when consistent)."""
+    it = scene.item(p.item_id)
+    if p.shape is not None and p.shape is not it.resolved_shape:
+        return f"item '{it.id}' recorded as {p.shape.value}, the scene makes it {it.resolved_shape.value}"
+    if p.shape is not None and p.cylinder_axis != it.placed_axis(p.orientation):
+        return (
+            f"item '{it.id}' records cylinder axis {p.cylinder_axis}, orientation {p.orientation} "
+            f"puts it along {it.placed_axis(p.orientation)}"
+        )
+    return ""
 
 
 def check(scene: Scene, plan: Plan) -> Plan:
