@@ -25,7 +25,7 @@ from ipack.bench.methods import get_method
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.metrics import PreferenceTable, consistency, load_preferences
 from ipack.model import Scene
-from ipack.solve.minbox import minbox
+from ipack.pipeline import minbox
 
 
 @dataclass
@@ -99,17 +99,19 @@ def run_trial(spec: TrialSpec) -> Trial:
     )
     try:
         method = get_method(spec.method)
-        run = method.prepare(scene)
-        trial.constraints = len(run.constraints)
+        run = method.base(scene)
         res = minbox(
             run,
-            solver=method.backend if method.packer is None else None,
+            method.generator,
+            solver=None if method.external else method.backend,
             protocol=spec.protocol,
             shape=spec.shape,
-            check=method.check if method.packer is not None else None,
+            check=method.check if method.external else None,
             prefer_growth=spec.prefer_growth,
             budget=spec.budget,
         )
+        if res.derivation is not None:
+            trial.constraints = len(run.constraints.merged(res.derivation.generated))
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)

@@ -9,10 +9,12 @@ A method turns a scene (items + one candidate box) into a Plan. Built-ins:
 | ``vanilla`` | CP-SAT without constraints |
 | ``greedy`` | ipack's extreme-point heuristic + knowledge-base constraints |
 | ``py3dbp`` | Dube & Kanavathy's heuristic via the PyPI package ``py3dbp`` (no constraints) |
+| ``paper-milp`` | the paper's MILP exactly as written (SCIP) + knowledge-base constraints |
 
 Spec strings ``<backend>:<constraints>`` (e.g. ``cpsat:scene``, ``scip:none``) name any
-combination; ``scene`` keeps the scene's own constraints only. ``register_packer`` plugs in any
-callable ``(items, box_dims) -> placements | None`` and measures it with the same harness.
+combination (``paper-milp:none`` too); ``scene`` keeps the scene's own constraints only.
+``register_packer`` plugs in any callable ``(items, box_dims) -> placements | None`` and
+measures it with the same harness.
 """
 
 from __future__ import annotations
@@ -23,10 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ipack.bench.paper_milp import paper_milp_plan
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.model import Constraints, Item, Placement, Plan, Scene, Status
 from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims, quat_wxyz
-from ipack.semantics import apply_generator
+from ipack.pipeline import derive
 from ipack.solve import plan as solve_plan
 from ipack.verify import validate
 
@@ -46,18 +49,31 @@ class Method:
     backend: str  # ipack solver name, or "external"
     constraints: str  # "knowledge", "none", "scene"
     packer: Packer | None = None
+    #: a planner of its own (scene with one container -> validated Plan), e.g. the paper's MILP
+    planner: Callable[[Scene], Plan] | None = None
+
+    @property
+    def external(self) -> bool:
+        """True when the method plans by itself (packer or planner), not an ipack backend."""
+        return self.packer is not None or self.planner is not None
+
+    @property
+    def generator(self) -> str | None:
+        """The constraint generator ``ipack.minbox`` runs for this method (None: none)."""
+        return None if self.constraints in ("none", "scene") else self.constraints
+
+    def base(self, scene: Scene) -> Scene:
+        """The scene before generation: without its own constraints for ``none``."""
+        return scene.with_constraints(Constraints()) if self.constraints == "none" else scene
 
     def prepare(self, scene: Scene) -> Scene:
         """The scene this method solves (constraints added or removed)."""
-        if self.constraints == "none":
-            return scene.with_constraints(Constraints())
-        if self.constraints == "scene":
-            return scene
-        out, _ = apply_generator(scene, self.constraints)
-        return out
+        return derive(self.base(scene), self.generator)[0]
 
     def check(self, scene: Scene) -> Plan:
         """Plan ``scene`` (one container). External packers are validated, never trusted."""
+        if self.planner is not None:
+            return self.planner(scene)
         if self.packer is None:
             return solve_plan(scene, self.backend, explain=False)
         return external_plan(scene, self.name, self.packer)
@@ -83,6 +99,8 @@ def get_method(spec: str) -> Method:
         return Method("py3dbp", "external", "none", py3dbp_packer)
     if ":" in spec:
         backend, cons = spec.split(":", 1)
+        if backend == "paper-milp":
+            return Method(spec, "external", cons, planner=paper_milp_plan)
         return Method(spec, backend, cons)
     raise IpackError(
         f"unknown method '{spec}'; built-ins: {sorted([*BUILTIN, 'py3dbp'])}, "
@@ -95,6 +113,7 @@ BUILTIN = {
     "ipack-scip": Method("ipack-scip", "scip", "knowledge"),
     "vanilla": Method("vanilla", "cpsat", "none"),
     "greedy": Method("greedy", "greedy", "knowledge"),
+    "paper-milp": Method("paper-milp", "external", "knowledge", planner=paper_milp_plan),
 }
 
 

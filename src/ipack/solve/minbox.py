@@ -425,6 +425,7 @@ def minbox(
     hints: bool = True,
     prefer_growth: float = 0.0,
     budget: float | None = None,
+    candidates: bool = True,
 ) -> MinBoxResult:
     """Search the smallest box of a family that holds every item (see module docstring).
 
@@ -434,7 +435,9 @@ def minbox(
     protocol, cpsat): when the smallest box's plan reverses soft ``prefer_below``
     preferences, accept a box of up to that much more volume in which none is reversed.
     ``budget`` (seconds) bounds the whole search: each call gets at most what is left, and the
-    smallest box found when it is spent is returned (``message`` says so).
+    smallest box found when it is spent is returned (``message`` says so). With ``candidates``
+    the result is never larger than the smallest of the scene's own containers that holds the
+    items (``against_candidates``; not with an external ``check``).
     """
     t0 = time.perf_counter()
     clock = _Budget(scene, time_limit, budget)
@@ -535,6 +538,8 @@ def minbox(
         res.infeasible_below_proven = lo_proven
     if res.dims is not None:
         res.gap = _volume(res.dims) / res.lower_bound_volume - 1
+    if candidates and check is None:
+        against_candidates(scene, res, clock.limit())
     _carry_container(scene, res)
     return res
 
