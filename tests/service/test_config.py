@@ -27,7 +27,7 @@ def test_config_file(tmp_path, monkeypatch):
     [
         ("max_items: true\n", "max_items: expected an integer"),
         ("max_items: 1000000000000\n", "max_items: must be > 0 and < 2"),
-        ("max_time_limit: .nan\n", "max_time_limit: must be > 0"),
+        ("max_time_limit: .nan\n", "max_time_limit: nan is not a finite number"),
         ("generators: 3\n", "generators: expected a mapping"),
         ("oops: 1\n", "unknown keys \\['oops'\\]"),
         ("api_key_env: IPACK_SURELY_UNSET_VAR\n", "is not set"),

@@ -20,17 +20,22 @@ def test_no_server_errors_on_any_operation():
         ops = [r.ok() for r in schema.get_all_operations()]
         assert len(ops) == 6
         for op in ops:
-            label = f"{op.method.upper()} {op.path}"
-
-            @given(case=op.as_strategy())
-            @settings(max_examples=40, deadline=None, database=None, suppress_health_check=list(HealthCheck))
-            def check(case, label: str = label) -> None:  # runs inside this iteration only
-                response = case.call(base_url=url, timeout=60)
-                seen.setdefault(label, set()).add(response.status_code)
-                assert response.status_code < 500, (label, response.status_code, response.text[:500])
-
-            check()
+            _fuzz(op, url, seen)
     print({k: sorted(v) for k, v in seen.items()})
     assert len(seen) == 6
     # the fuzzer got past validation somewhere: at least one planning call succeeded
     assert any(200 in v for k, v in seen.items() if k != "GET /v1/health")
+
+
+def _fuzz(op, url: str, seen: dict[str, set[int]]) -> None:
+    """Run one operation's strategy (a function per operation binds its label)."""
+    label = f"{op.method.upper()} {op.path}"
+
+    @given(case=op.as_strategy())
+    @settings(max_examples=40, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    def check(case) -> None:
+        response = case.call(base_url=url, timeout=60)
+        seen.setdefault(label, set()).add(response.status_code)
+        assert response.status_code < 500, (label, response.status_code, response.text[:500])
+
+    check()

@@ -54,7 +54,7 @@ def test_422_names_the_field(base, demo):
     r = httpx.post(f"{base}/v1/plan", json=body)
     assert r.status_code == 422 and "caviar" in r.text
     r = httpx.post(f"{base}/v1/plan?constraints=oracle", json=demo_body(demo))
-    assert r.status_code == 422 and "unknown constraint generator 'oracle'" in r.text
+    assert r.status_code == 422 and "generator 'oracle' is not allowed" in r.text
     r = httpx.post(f"{base}/v1/plan", content=b"{not json", headers={"content-type": "application/json"})
     assert r.status_code == 422
 
@@ -115,7 +115,12 @@ def test_api_key(demo):
 
 
 def test_busy_deadline_provider_errors_and_responsive_loop(demo, llm_server):
-    slow = f"llm:openai-compatible/slow?base_url={llm_server.url}/v1&cache=0"
+    bad = f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0&retries=0"
+    with running_server(ServiceConfig(max_time_limit=2.0, generators={"x": bad})) as url:
+        llm_server.push({"status": 400})
+        r = httpx.post(f"{url}/v1/plan", params={"constraints": "x"}, json=demo_body(demo), timeout=30)
+        assert r.status_code == 502 and "HTTP 400" in r.text, r.text
+    slow = f"llm:openai-compatible/slow?base_url={llm_server.url}/v1&cache=0&retries=0"
     gens = {"knowledge": "knowledge", "slow": slow}
     cfg = ServiceConfig(workers=1, queue=0, request_deadline=3.0, max_time_limit=2.0, generators=gens)
     with running_server(cfg) as url:
@@ -139,11 +144,6 @@ def test_busy_deadline_provider_errors_and_responsive_loop(demo, llm_server):
         assert r2.status_code == 503 and "busy" in r2.text
         t.join()
         assert out["r"].status_code == 504 and "deadline" in out["r"].text
-    bad = f"llm:openai-compatible/x?base_url={llm_server.url}/v1&cache=0&retries=0"
-    with running_server(ServiceConfig(max_time_limit=2.0, generators={"x": bad})) as url:
-        llm_server.push({"status": 400})
-        r = httpx.post(f"{url}/v1/plan", params={"constraints": "x"}, json=demo_body(demo), timeout=30)
-        assert r.status_code == 502 and "HTTP 400" in r.text, r.text
 
 
 def test_openapi_is_generated_from_the_models(base):

@@ -3,40 +3,111 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from ipack.errors import SceneError
+from ipack.errors import SceneError, short
 from ipack.model.plan import Plan
 from ipack.model.scene import Scene
 
 M = TypeVar("M", bound=BaseModel)
 
 
+#: Deepest nesting accepted in a scene or plan file or request body (a scene needs about 6).
+MAX_DEPTH = 64
+_TOO_DEEP = f"nested deeper than {MAX_DEPTH} levels (a scene needs about 6)"
+
+
 def read_data(path: str | Path) -> Any:
-    """Parse a JSON or YAML file (by suffix; YAML also reads JSON). Errors give file and line."""
+    """Parse a JSON or YAML file (by suffix; YAML also reads JSON). Errors give file and line.
+
+    A UTF-8 byte-order mark is skipped. Non-finite numbers (NaN, Infinity, 1e999), integers
+    of more than 30 digits and nesting deeper than ``MAX_DEPTH`` are one clear error."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise SceneError(f"{p}: file not found") from None
     except (OSError, UnicodeDecodeError) as e:
         raise SceneError(f"{p}: cannot read file: {e}") from None
     if p.suffix.lower() == ".json":
+        data = parse_json_text(text, str(p))
+    else:
         try:
-            return json.loads(text)
-        except json.JSONDecodeError as e:
-            raise SceneError(f"{p}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
+            data = yaml.safe_load(text)
+        except RecursionError:
+            raise SceneError(f"{p}: malformed YAML: {_TOO_DEEP}") from None
+        except ValueError as e:  # e.g. an integer of more than 4300 digits
+            raise SceneError(f"{p}: malformed YAML: {short(e, 200)}") from None
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f"{mark.line + 1}:{mark.column + 1}" if mark is not None else "?"
+            problem = getattr(e, "problem", None) or str(e)
+            raise SceneError(f"{p}:{where}: malformed YAML: {short(problem, 200)}") from None
+    check_numbers(data, str(p))
+    return data
+
+
+class _Huge(int):
+    """Stand-in for an integer literal too long to be a quantity (kept out of int())."""
+
+
+def _parse_int(text: str) -> int:
+    return _Huge(0) if len(text.lstrip("-")) > 30 else int(text)
+
+
+def parse_json_text(text: str | bytes, origin: str) -> Any:
+    """``json.loads`` with one-line errors: malformed, too deep, huge integers (then checked
+    by ``check_numbers``)."""
     try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f"{mark.line + 1}:{mark.column + 1}" if mark is not None else "?"
-        problem = getattr(e, "problem", None) or str(e)
-        raise SceneError(f"{p}:{where}: malformed YAML: {problem}") from None
+        return json.loads(text, parse_int=_parse_int)
+    except json.JSONDecodeError as e:
+        raise SceneError(f"{origin}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
+    except RecursionError:
+        raise SceneError(f"{origin}: malformed JSON: {_TOO_DEEP}") from None
+    except ValueError as e:  # e.g. undecodable bytes
+        raise SceneError(f"{origin}: malformed JSON: {short(e, 200)}") from None
+
+
+def bad_number(data: Any) -> tuple[list[str | int], str] | None:
+    """The first problem among the numbers of parsed data (path, what), or None: NaN,
+    +-Infinity (also what 1e999 parses to), integer literals of more than 30 digits, or
+    nesting deeper than ``MAX_DEPTH``. Iterative: any depth is safe."""
+    stack: list[tuple[Any, list[str | int]]] = [(data, [])]
+    while stack:
+        node, path = stack.pop()
+        if len(path) > MAX_DEPTH:
+            return path[:8], _TOO_DEEP
+        if isinstance(node, dict):
+            stack.extend((v, [*path, str(k)]) for k, v in node.items())
+        elif isinstance(node, list | tuple):
+            stack.extend((v, [*path, i]) for i, v in enumerate(node))
+        elif isinstance(node, _Huge) or (
+            isinstance(node, int) and not isinstance(node, bool) and abs(node) >= 10**30
+        ):
+            return path, "an integer of more than 30 digits is not a usable number"
+        elif isinstance(node, float) and not math.isfinite(node):
+            return path, f"{node} is not a finite number (NaN, Infinity and 1e999 are refused)"
+    return None
+
+
+def format_path(path: list[str | int]) -> str:
+    """``items[2].dims[0]`` from ['items', 2, 'dims', 0]."""
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{short(p, 40)}" if out else short(p, 40))
+    return out or "(top level)"
+
+
+def check_numbers(data: Any, origin: str) -> None:
+    """Raise SceneError naming the place of a non-finite / huge number or too deep nesting."""
+    bad = bad_number(data)
+    if bad is not None:
+        raise SceneError(f"{origin}: {format_path(bad[0])}: {bad[1]}")
 
 
 _LISTS = {
@@ -65,10 +136,10 @@ def _describe_loc(data: Any, loc: tuple[Any, ...]) -> str:
         if key in _LISTS and isinstance(nxt, int):
             node = _child(_child(node, key), nxt)
             ident = node.get("id") if isinstance(node, dict) else None
-            parts.append(f"{_LISTS[key]} '{ident}'" if ident else f"{_LISTS[key]} #{nxt + 1}")
+            parts.append(f"{_LISTS[key]} '{short(ident)}'" if ident else f"{_LISTS[key]} #{nxt + 1}")
             i += 2
             continue
-        parts.append(f"field '{key}'" if not isinstance(key, int) else f"[{key}]")
+        parts.append(f"field '{short(key, 40)}'" if not isinstance(key, int) else f"[{key}]")
         node = _child(node, key)
         i += 1
     return " ".join(parts)
@@ -77,10 +148,13 @@ def _describe_loc(data: Any, loc: tuple[Any, ...]) -> str:
 def validation_message(err: ValidationError, data: Any, origin: str = "") -> str:
     """One line per problem, each naming the item / container / field."""
     lines = []
-    for e in err.errors():
+    errors = err.errors()
+    for e in errors[:10]:
         where = _describe_loc(data, tuple(e["loc"]))
-        msg = e["msg"].removeprefix("Value error, ")
+        msg = short(e["msg"].removeprefix("Value error, "), 300)
         lines.append(f"{where}: {msg}" if where else msg)
+    if len(errors) > 10:
+        lines.append(f"... and {len(errors) - 10} more problems")
     prefix = f"{origin}: " if origin else ""
     return prefix + "; ".join(lines)
 
@@ -89,6 +163,7 @@ def parse_model(cls: type[M], data: Any, origin: str = "") -> M:
     """Validate ``data`` into ``cls``; raise SceneError naming each bad field."""
     if not isinstance(data, dict):
         raise SceneError(f"{origin or cls.__name__}: expected a mapping at the top level")
+    check_numbers(data, origin or cls.__name__)
     try:
         return cls.model_validate(data)
     except ValidationError as e:

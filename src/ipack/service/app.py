@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import hmac
 import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -29,6 +28,7 @@ from ipack.errors import (
 )
 from ipack.model import Constraints, Plan, Scene
 from ipack.service.generators import DEFAULT_GENERATORS, GeneratorPolicy, check_operator_specs
+from ipack.service.guard import install_guards, tokens_equal
 from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
 
 T = TypeVar("T")
@@ -138,17 +138,19 @@ def create_app(config: ServiceConfig | None = None) -> Any:
     app = FastAPI(
         title="ipack",
         lifespan=lifespan,
-        max_body_size=cfg.max_body_bytes,
         version=__version__,
         description="Constraint-aware packing of groceries into boxes. Units: metres,"
         " kilograms; container frame: origin at the inner floor's min "
         "corner, z up; quaternions (w, x, y, z).",
     )
 
+    install_guards(app, cfg.max_body_bytes)
+    key = cfg.api_key.encode("utf-8") if cfg.api_key is not None else None
+
     def auth(x_api_key: str | None = Header(None)) -> None:
-        if cfg.api_key is None:
+        if key is None:
             return
-        if x_api_key is None or not hmac.compare_digest(x_api_key, cfg.api_key):
+        if x_api_key is None or not tokens_equal(x_api_key, key):
             raise HTTPException(401, "missing or wrong X-API-Key header")
 
     def limit_scene(scene: Scene, field: str = "") -> Scene:
@@ -205,21 +207,17 @@ def create_app(config: ServiceConfig | None = None) -> Any:
             code = 422
         return JSONResponse({"detail": str(exc)}, status_code=code)
 
-    def _generate(scene: Scene, spec: str) -> Scene:
-        from ipack.semantics import apply_generator
-
-        return apply_generator(scene, policy.build(spec))[0]
-
     def _plan(scene: Scene, spec: str) -> Plan:
-        from ipack.solve import plan
+        from ipack.pipeline import plan
 
-        return plan(_generate(scene, spec))
+        return plan(scene, policy.build(spec))
 
     def _minbox(req: MinboxRequest, scene: Scene) -> MinBoxResult:
-        from ipack.solve.minbox import minbox
+        from ipack.pipeline import minbox
 
         return minbox(
-            _generate(scene, req.constraints),
+            scene,
+            policy.build(req.constraints),
             shape=req.shape,
             protocol=req.protocol,
             tol=req.tol,
