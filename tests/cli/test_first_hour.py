@@ -88,13 +88,14 @@ def test_a_minbox_plan_carries_its_box_and_validates(tmp_path):
 
 
 def test_minbox_is_never_worse_than_the_scenes_own_candidates():
-    from ipack import Container, Item, Scene, minbox, validate
-    from ipack.solve.minbox import FAMILIES, against_candidates
+    from ipack import Container, Item, Scene, validate
+    from ipack.solve.minbox import FAMILIES, minbox
 
     rods = [Item(id=f"rod{i}", dims=(0.5, 0.05, 0.05), mass=0.2) for i in range(2)]
     scene = Scene(items=rods, containers=[Container(id="sleeve", dims=(0.51, 0.11, 0.06))])
+    cube = minbox(scene, shape="cube", time_limit=5, candidates=False)
+    assert cube.dims is not None and cube.dims[0] >= 0.5  # a cube of at least 0.5 m
     res = minbox(scene, shape="cube", time_limit=5)
-    assert res.dims is not None and res.dims[0] >= 0.5  # a cube of at least 0.5 m
-    res = against_candidates(scene, res, time_limit=5)
     assert res.dims == (0.51, 0.11, 0.06) and res.plan is not None and validate(scene, res.plan).ok
     assert "candidate 'sleeve'" in res.message and FAMILIES[res.shape] in res.message
+    assert res.plan.container is None  # a scene container: validated against the scene's own
