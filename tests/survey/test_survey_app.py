@@ -69,7 +69,11 @@ def test_ranking_in_the_browser_lands_in_the_db_and_the_export(tmp_path, items):
         page.click("#submit")
         page.wait_for_selector("#status:has-text('Thank you')")
         page.screenshot(path=str(ARTIFACTS / "survey_submitted.png"))
-        page.goto(url + "/admin/?token=adm")
+        page.goto(url + "/admin/")  # the login form; the token goes in a POST body, then a cookie
+        page.fill("#token", "adm")
+        page.click("#login")
+        page.wait_for_selector("#counts")
+        assert page.evaluate("document.cookie") == ""  # HttpOnly: scripts cannot read it
         assert "1 responses from 1 participants" in page.inner_text("#counts")
         assert page.locator("rect.cell").count() == 36
         assert problems == []
@@ -128,7 +132,14 @@ def test_submission_validation(server):
     r = post({"session_id": "x", "participant": p, "order": ids})
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "session_id"]
     r = httpx.post(f"{url}/api/submit", content=b"[" * 70_000, headers={"content-type": "application/json"})
-    assert r.status_code == 413
+    assert r.status_code == 413 and r.headers["content-type"] == "application/json"
+    for bad in ("NaN", "1e999", "[" * 5_000):
+        r = httpx.post(
+            f"{url}/api/submit",
+            content='{"session_id": "a", "participant": "b", "order": [' + bad + "]}",
+            headers={"content-type": "application/json"},
+        )
+        assert r.status_code == 422 and r.headers["content-type"] == "application/json", r.text
     first = post(base | {"order": ids})
     assert first.status_code == 200 and first.json()["stored"] is True
     again = post(base | {"order": ids})  # the same submission twice: idempotent
@@ -227,3 +238,35 @@ def test_items_file_errors(tmp_path):
     p.write_text("items:\n  - {id: a, name: A, image: nope.png}\n  - {id: c, name: C}\n")
     with pytest.raises(SceneError, match="no file"):
         load_items(p)
+
+
+def test_admin_auth_header_cookie_never_the_url(server):
+    url, _ = server
+    with httpx.Client(base_url=url) as c:
+        for tok in ("\u00e9", "adm\u00e9", "", "nope"):
+            r = c.get("/admin/stats", headers={"x-admin-token": tok.encode()})
+            assert r.status_code == 401 and r.headers["content-type"] == "application/json"
+        r = c.get("/admin/", params={"token": "\u00e9"})
+        assert r.status_code == 400 and "access logs" in r.json()["detail"]
+        assert c.get("/admin/", params={"token": "adm"}).status_code == 400  # even the right one
+        r = c.get("/admin/")
+        assert r.status_code == 401 and 'name="token"' in r.text  # the login form
+        r = c.post("/admin/login", data={"token": "wrong\u00e9"})
+        assert r.status_code == 401 and "Wrong token" in r.text and "ipack_admin" not in c.cookies
+        r = c.post("/admin/login", data={"token": "adm"})
+        assert r.status_code == 303 and "adm" not in c.cookies["ipack_admin"]
+        assert "httponly" in r.headers["set-cookie"].lower()
+        assert c.get("/admin/stats").status_code == 200
+        assert c.get("/admin/export.csv").text.startswith("class_a,class_b,")
+        assert 'href="export.csv"' in c.get("/admin/").text
+        c.post("/admin/logout")
+        assert c.get("/admin/stats").status_code == 401
+
+
+def test_openapi_and_docs_render(server):
+    url, _ = server
+    spec = httpx.get(f"{url}/openapi.json")
+    assert spec.status_code == 200 and "/api/submit" in spec.json()["paths"]
+    params = spec.json()["paths"]["/admin/stats"]["get"]["parameters"]
+    assert {(p["name"], p["in"]) for p in params} == {("x-admin-token", "header"), ("ipack_admin", "cookie")}
+    assert httpx.get(f"{url}/docs").status_code == 200

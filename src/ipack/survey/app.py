@@ -1,19 +1,20 @@
 """The survey server (FastAPI): participants rank cards bottom-first; admins see the counts, the
 estimated P(a below b) as a heatmap, and export the table as CSV."""
 
-from __future__ import annotations
-
+import hashlib
 import hmac
 import random
 import secrets
 from pathlib import Path
 from typing import Any
+from urllib.parse import parse_qs
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ipack.errors import MissingDependencyError, SceneError
-from ipack.survey.page import admin_page, participant_page
+from ipack.service.guard import install_guards, tokens_equal
+from ipack.survey.page import admin_page, login_page, participant_page
 from ipack.survey.store import Rejected, SurveyItem, SurveyStore
 
 _HEX32 = r"^[0-9a-f]{32}$"
@@ -104,8 +105,14 @@ def create_survey_app(
 ) -> Any:
     """The app; ``admin_token`` None generates one (read it from ``app.state.admin_token``)."""
     try:
-        from fastapi import FastAPI, Header, HTTPException, Query
-        from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse
+        from fastapi import Cookie, FastAPI, Header, HTTPException, Query, Request
+        from fastapi.responses import (
+            FileResponse,
+            HTMLResponse,
+            JSONResponse,
+            PlainTextResponse,
+            RedirectResponse,
+        )
     except ImportError:
         raise MissingDependencyError("fastapi", "survey", "ipack survey serve") from None
     if subset < 2:
@@ -114,15 +121,26 @@ def create_survey_app(
     store.set_items(items)
     images = {it.id: it.image for it in items if it.image}
     token = admin_token or secrets.token_urlsafe(24)
+    secret = token.encode("utf-8")
+    cookie_value = hmac.new(secret, b"ipack-survey-admin-cookie", hashlib.sha256).hexdigest()
     rng = random.Random(seed)
-    app = FastAPI(title="ipack survey", max_body_size=max_body_bytes)
+    app = FastAPI(title="ipack survey")
+    install_guards(app, max_body_bytes)
     app.state.admin_token = token
     app.state.store = store
 
-    def admin(x_admin_token: str | None, q: str | None) -> None:
-        given = x_admin_token or q
-        if given is None or not hmac.compare_digest(given, token):
-            raise HTTPException(401, "admin token missing or wrong (header X-Admin-Token or ?token=)")
+    def admin(x_admin_token: str | None, cookie: str | None, token_q: str | None) -> None:
+        if token_q is not None:
+            raise HTTPException(
+                400,
+                "the admin token does not go in the URL (URLs land in access logs): send the header "
+                "X-Admin-Token, or log in once at /admin/ (a cookie then carries it)",
+            )
+        if x_admin_token is not None and tokens_equal(x_admin_token, secret):
+            return
+        if cookie is not None and tokens_equal(cookie, cookie_value.encode()):
+            return
+        raise HTTPException(401, "admin token missing or wrong (header X-Admin-Token, or log in at /admin/)")
 
     @app.exception_handler(Rejected)
     async def _rejected(request: Any, exc: Rejected) -> JSONResponse:
@@ -162,25 +180,53 @@ def create_survey_app(
 
     @app.get("/admin/", response_class=HTMLResponse)
     def admin_view(
-        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
-    ) -> str:
-        admin(x_admin_token, token_q)
-        return admin_page(
-            store.stats(), store.counts(), [it.id for it in store.items()], x_admin_token or token_q or ""
+        x_admin_token: str | None = Header(None),
+        ipack_admin: str | None = Cookie(None),
+        token_q: str | None = Query(None, alias="token", include_in_schema=False),
+    ) -> Any:
+        try:
+            admin(x_admin_token, ipack_admin, token_q)
+        except HTTPException as e:
+            if e.status_code != 401:
+                raise
+            return HTMLResponse(login_page(wrong=False), status_code=401)
+        return admin_page(store.stats(), store.counts(), [it.id for it in store.items()])
+
+    @app.post("/admin/login", response_class=HTMLResponse)
+    async def login(request: Request) -> Any:
+        """The login form posts the token in the body; the answer sets an HttpOnly cookie."""
+        form = parse_qs((await request.body()).decode("utf-8", "replace"))
+        given = (form.get("token") or [""])[0]
+        if not hmac.compare_digest(given.encode("utf-8"), secret):
+            return HTMLResponse(login_page(wrong=True), status_code=401)
+        out = RedirectResponse("/admin/", status_code=303)
+        out.set_cookie(
+            "ipack_admin", cookie_value, max_age=12 * 3600, path="/admin", httponly=True, samesite="strict"
         )
+        return out
+
+    @app.post("/admin/logout")
+    def logout() -> Any:
+        out = RedirectResponse("/admin/", status_code=303)
+        out.delete_cookie("ipack_admin", path="/admin")
+        return out
 
     @app.get("/admin/stats")
     def admin_stats(
-        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
+        x_admin_token: str | None = Header(None),
+        ipack_admin: str | None = Cookie(None),
+        token_q: str | None = Query(None, alias="token", include_in_schema=False),
     ) -> dict:
-        admin(x_admin_token, token_q)
+        admin(x_admin_token, ipack_admin, token_q)
         return store.stats()
 
     @app.get("/admin/export.csv", response_class=PlainTextResponse)
     def export(
-        x_admin_token: str | None = Header(None), token_q: str | None = Query(None, alias="token")
-    ) -> PlainTextResponse:
-        admin(x_admin_token, token_q)
+        x_admin_token: str | None = Header(None),
+        ipack_admin: str | None = Cookie(None),
+        token_q: str | None = Query(None, alias="token", include_in_schema=False),
+    ) -> Any:
+        admin(x_admin_token, ipack_admin, token_q)
         return PlainTextResponse(store.counts().to_csv(), media_type="text/csv")
 
     return app

@@ -138,14 +138,23 @@ def heatmap_svg(counts: PairCounts, classes: list[str], cell: int = 28) -> str:
     return "".join(parts)
 
 
-def admin_page(stats: dict, counts: PairCounts, classes: list[str], token: str) -> str:
+def login_page(wrong: bool) -> str:
+    """The admin login form: the token travels in a POST body, never in a URL."""
+    note = '<p id="wrong">Wrong token.</p>' if wrong else ""
+    return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
+<title>ipack survey: admin login</title></head><body style="font-family: system-ui; margin: 2rem">
+<h1>Survey admin</h1>{note}
+<form method="post" action="/admin/login"><label>Admin token
+<input id="token" name="token" type="password" autocomplete="current-password" required></label>
+<button id="login" type="submit">Log in</button></form></body></html>"""
+
+
+def admin_page(stats: dict, counts: PairCounts, classes: list[str]) -> str:
     rows = "".join(
         f"<tr><td>{html.escape(k.split('|')[0])}</td><td>{html.escape(k.split('|')[1])}</td>"
         f"<td>{v}</td><td>{counts.n[tuple(k.split('|'))]}</td></tr>"  # type: ignore[index]
         for k, v in stats["pairs_shown"].items()
     )
-    from urllib.parse import quote
-
     return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>ipack survey: admin</title>
 <style>body {{ font-family: system-ui, sans-serif; margin: 2rem; }}
@@ -153,7 +162,7 @@ td, th {{ padding: 2px 8px; border-bottom: 1px solid #ddd; }}</style></head><bod
 <h1>Survey responses</h1>
 <p id="counts">{stats["responses"]} responses from {stats["participants"]} participants;
 {stats["sessions"]} sessions started; {stats["items"]} items.</p>
-<p><a id="export" href="export.csv?token={quote(token)}">Download the preference table (CSV)</a>
+<p><a id="export" href="export.csv">Download the preference table (CSV)</a>
  &mdash; the format of BoxED's preferences_dev.csv, usable by <code>ipack score --prefs</code>.</p>
 <h2>P(row placed below column)</h2>
 {heatmap_svg(counts, classes)}
