@@ -4,8 +4,9 @@ Flat public API::
 
     import ipack
     scene = ipack.load_scene("scene.yaml")
-    plan = ipack.plan(scene)          # validated Plan
-    ipack.validate(scene, plan).ok
+    plan = ipack.plan(scene)          # knowledge-base constraints, then a validated Plan
+    plan.derivation.generated         # what the generator added
+    ipack.validate(scene, plan).ok    # (ipack.plan(scene, None): the scene's own constraints only)
 """
 
 from ipack.errors import (
@@ -18,6 +19,7 @@ from ipack.errors import (
     SolverError,
 )
 from ipack.model import (
+    ConstraintDerivation,
     Constraints,
     Container,
     Item,
@@ -34,13 +36,15 @@ from ipack.model import (
     save_json,
     scene_from_data,
 )
-from ipack.solve import available, plan
-from ipack.solve.minbox import MinBoxResult, minbox
+from ipack.pipeline import derive, minbox, plan
+from ipack.solve import available
+from ipack.solve.minbox import MinBoxResult
 from ipack.verify import validate
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ConstraintDerivation",
     "Constraints",
     "Container",
     "InfeasibleError",
@@ -62,6 +66,7 @@ __all__ = [
     "Status",
     "__version__",
     "available",
+    "derive",
     "load_plan",
     "load_scene",
     "minbox",

@@ -1,15 +1,30 @@
-"""One way to plan: generate constraints, then solve (see ``plan`` and ``minbox``)."""
+"""One way to plan: generate constraints, then solve.
+
+``ipack.plan`` and ``ipack.minbox`` are the entry points that the command line, the REST
+service and the benchmarks all call, so that one scene gives one plan wherever it is
+planned. Both derive product-integrity constraints first (the offline ``knowledge``
+generator by default, as ``ipack plan`` and ``/v1/plan`` do), merge them into the scene's
+own, and record what was generated on the result (``derivation``). ``ipack.solve.plan`` is
+the low-level solve of a scene as given.
+"""
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from dataclasses import replace
 
-from ipack.semantics import ConstraintGenerator, NoConstraints, get_generator
+from ipack.model import ConstraintDerivation, Plan, Scene
+from ipack.semantics import ConstraintGenerator, NoConstraints, apply_generator, get_generator
+from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
+from ipack.typed import Vec3
+
+#: What generates the constraints: a generator spec ("knowledge", "llm:openai/gpt-5",
+#: "a,b" fallback chain, "vote:a,b,c"), a generator object, or None (the scene's own only).
+GeneratorSpec = str | ConstraintGenerator | None
 
 
-def generator(
-    spec: str | ConstraintGenerator | None = "knowledge", *, cache: bool = True
-) -> ConstraintGenerator:
+def generator(spec: GeneratorSpec = "knowledge", *, cache: bool = True) -> ConstraintGenerator:
     """The constraint generator named by ``spec`` (``None`` = no generated constraints).
 
     ``cache=False`` turns the LLM answer cache off for every LLM member of the generator
@@ -33,3 +48,91 @@ def _disable_cache(gen: object) -> None:
         gen.spec = replace(spec, cache=False)  # type: ignore[attr-defined]  # LLMGenerator
     for member in [*getattr(gen, "members", ()), *getattr(gen, "chain", ())]:  # vote / fallback chain
         _disable_cache(member)
+
+
+def derive(
+    scene: Scene, constraints: GeneratorSpec = "knowledge", *, cache: bool = True
+) -> tuple[Scene, ConstraintDerivation]:
+    """The scene with generated constraints merged into its own (and upright set where the
+    generator says so), and the record of what was generated."""
+    gen = generator(constraints, cache=cache)
+    t0 = time.perf_counter()
+    out, d = apply_generator(scene, gen)
+    record = ConstraintDerivation(
+        generator=gen.name,
+        source=d.source,
+        generated=d.constraints,
+        upright=tuple(sorted(d.upright)),
+        warnings=tuple(d.warnings),
+        seconds=time.perf_counter() - t0,
+        stats=d.stats,
+    )
+    return out, record
+
+
+def plan(
+    scene: Scene,
+    constraints: GeneratorSpec = "knowledge",
+    *,
+    solver: str | None = None,
+    time_limit: float | None = None,
+    cache: bool = True,
+    explain: bool = True,
+) -> Plan:
+    """Derive constraints for ``scene``, then pack it into its cheapest feasible container.
+
+    ``constraints``: a generator spec (default ``knowledge``, offline), a generator, or None
+    to plan with the scene's own constraints only. ``solver`` and ``time_limit`` override the
+    scene's settings. Every plan with a solution has passed ``ipack.verify``; the plan's
+    ``derivation`` says which constraints were generated and by which generator.
+    """
+    from ipack.solve import plan as solve
+
+    run, record = derive(scene, constraints, cache=cache)
+    out = solve(run, solver, time_limit, explain=explain)
+    out.derivation = record
+    return out
+
+
+def minbox(
+    scene: Scene,
+    constraints: GeneratorSpec = "knowledge",
+    *,
+    solver: str | None = None,
+    shape: BoxShape | str = BoxShape.PAPER,
+    protocol: Protocol | str = Protocol.IPACK,
+    tol: float = 0.002,
+    ref: Vec3 | None = None,
+    time_limit: float | None = None,
+    max_calls: int = 80,
+    check: Callable[[Scene], Plan] | None = None,
+    hints: bool = True,
+    prefer_growth: float = 0.0,
+    budget: float | None = None,
+    candidates: bool = True,
+    cache: bool = True,
+) -> MinBoxResult:
+    """Derive constraints for ``scene`` (as ``plan``), then search the smallest box of a
+    family that holds every item (``ipack.solve.minbox.minbox`` documents the search)."""
+    from ipack.solve.minbox import minbox as search
+
+    run, record = derive(scene, constraints, cache=cache)
+    res = search(
+        run,
+        solver=solver,
+        shape=shape,
+        protocol=protocol,
+        tol=tol,
+        ref=ref,
+        time_limit=time_limit,
+        max_calls=max_calls,
+        check=check,
+        hints=hints,
+        prefer_growth=prefer_growth,
+        budget=budget,
+        candidates=candidates,
+    )
+    res.derivation = record
+    if res.plan is not None:
+        res.plan.derivation = record
+    return res

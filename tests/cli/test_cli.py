@@ -60,7 +60,7 @@ def test_minbox_json(tmp_path):
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert data["dims"][0] == pytest.approx(0.2, abs=0.0021)
-    assert data["solver_calls"] >= 2 and load_plan(out).validated
+    assert len(data["calls"]) >= 2 and load_plan(out).validated  # boxes checked (bounds, heuristics, solves)
 
 
 def test_unknown_shape_or_protocol_is_one_clear_error(tmp_path):

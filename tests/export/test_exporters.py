@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from ipack import plan
+from ipack.solve import plan
 from ipack.export import from_collision_objects, to_collision_objects, to_mjcf, to_pybullet_primitives
 from ipack.model.orientation import rotation_matrix
 from ipack.semantics import apply_generator

@@ -1,6 +1,7 @@
 """Items mapped to preference classes through the knowledge base."""
 
-from ipack import Container, Item, Scene, plan
+from ipack import Container, Item, Scene
+from ipack.solve import plan
 from ipack.metrics import consistency, load_preferences
 from ipack.metrics.classes import match_classes, preference_classes, readable
 from tests.verify.test_validator import make_plan

@@ -269,8 +269,9 @@ def test_plan_json_never_contains_the_key(llm_server, monkeypatch):
     from ipack import plan
 
     spec = anth(llm_server, monkeypatch)
-    scene, _ = apply_generator(SCENE, spec)
-    assert "sk-ant-test-secret" not in plan(scene).model_dump_json()
+    p = plan(SCENE, spec)  # the plan records its derivation: generator name, never the key
+    assert p.derivation is not None and p.derivation.generator.startswith("llm:anthropic/")
+    assert "sk-ant-test-secret" not in p.model_dump_json()
 
 
 def _annotated_png(n: int) -> bytes:

@@ -3,7 +3,8 @@ makes a plan infeasible or invalid."""
 
 import pytest
 
-from ipack import Constraints, Container, Item, NoStackOn, PreferBelow, Scene, plan
+from ipack import Constraints, Container, Item, NoStackOn, PreferBelow, Scene
+from ipack.solve import plan
 from ipack.metrics.consistency import overlap_pairs
 from ipack.verify import validate
 

@@ -9,7 +9,6 @@ min-box search, API latency excluded), API latency separately, token usage and f
 from __future__ import annotations
 
 import statistics
-import time
 from typing import Any
 
 from rich.progress import Progress
@@ -17,9 +16,7 @@ from rich.progress import Progress
 from ipack.bench.instances import grocery_set, paper_scenes
 from ipack.errors import IpackError
 from ipack.metrics import consistency, load_preferences
-from ipack.pipeline import generator
-from ipack.semantics import apply_generator
-from ipack.solve.minbox import minbox
+from ipack.pipeline import generator, minbox
 
 PLAIN = ("knowledge", "knowledge-embed", "none")
 
@@ -65,24 +62,26 @@ def run_llm_bench(
                 bar.update(task, description=f"{sc.name} / {spec[:40]}")
                 row: dict[str, Any] = {"scene": sc.name, "model": spec, "status": "ok"}
                 try:
-                    t0 = time.perf_counter()
-                    run, d = apply_generator(sc, generator(spec, cache=cache))
-                    row["generate_s"] = time.perf_counter() - t0
+                    res = minbox(
+                        sc, generator(spec, cache=cache), solver="cpsat", protocol=protocol, shape=shape
+                    )
+                    d = res.derivation
+                    assert d is not None  # ipack.minbox records it
                     st = d.stats
                     row |= {
+                        "generate_s": d.seconds,
                         "api_latency_s": st.get("latency_s", 0.0),
                         "input_tokens": st.get("input_tokens", 0),
                         "output_tokens": st.get("output_tokens", 0),
                         "cached": bool(st.get("cached", False)),
                         "source": d.source,
-                        "constraints": len(run.constraints),
+                        "constraints": len(sc.constraints.merged(d.generated)),
+                        "opt_s": res.total_s,
                     }
-                    res = minbox(run, solver="cpsat", protocol=protocol, shape=shape)
-                    row["opt_s"] = res.total_s
                     if res.plan is None:
                         row["status"] = "no-box"
                     else:
-                        rep = consistency(run, res.plan, prefs, theta=theta, strict=False)
+                        rep = consistency(sc, res.plan, prefs, theta=theta, strict=False)
                         row |= {
                             "density": res.density,
                             "C": rep.c,

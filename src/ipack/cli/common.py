@@ -9,8 +9,7 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
-from ipack.model import Plan, Scene, save_json
-from ipack.semantics import ConstraintGenerator
+from ipack.model import ConstraintDerivation, Plan, Scene, save_json
 
 console = Console()
 err_console = Console(stderr=True)
@@ -65,18 +64,12 @@ def with_settings(scene: Scene, solver: str | None, time_limit: float | None) ->
     return scene.with_settings(**changes) if changes else scene
 
 
-def with_generated(
-    scene: Scene, spec: str | ConstraintGenerator, quiet: bool = False, cache: bool = True
-) -> Scene:
-    """The scene with the generator's constraints merged in; warnings on stderr unless quiet."""
-    from ipack.pipeline import generator
-    from ipack.semantics import apply_generator
-
-    out, derivation = apply_generator(scene, generator(spec, cache=cache))
-    if not quiet:
-        for w in derivation.warnings:
-            err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
-    return out
+def warn(derivation: ConstraintDerivation | None, quiet: bool = False) -> None:
+    """Print the constraint generator's warnings on stderr (unless quiet)."""
+    if derivation is None or quiet:
+        return
+    for w in derivation.warnings:
+        err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
 
 
 def finish(scene: Scene, result: Plan, output: Path | None, png: Path | None, as_json: bool) -> None:

@@ -9,6 +9,7 @@ from typing import Optional
 
 import typer
 
+from ipack.cli.checks import load_scene  # warns about unit mistakes on load
 from ipack.cli.common import (
     BudgetOpt,
     ConstraintsOpt,
@@ -20,11 +21,11 @@ from ipack.cli.common import (
     console,
     emit_json,
     finish,
-    with_generated,
+    warn,
     with_settings,
 )
 from ipack.errors import IpackError
-from ipack.model import Plan, Scene, load_plan, load_scene, save_json
+from ipack.model import Plan, Scene, load_plan, save_json
 from ipack.model.io import demo_scene
 
 app = typer.Typer()
@@ -42,11 +43,12 @@ def plan(
     as_json: bool = JsonOpt,
 ) -> None:
     """Pack SCENE into the cheapest feasible candidate container."""
-    from ipack.solve import plan as solve_plan
+    from ipack.pipeline import plan as make_plan
 
-    scene = with_settings(load_scene(scene_path), solver, time_limit)
-    scene = with_generated(scene, constraints, as_json, cache=not no_cache)
-    finish(scene, solve_plan(scene), output, png, as_json)
+    scene = load_scene(scene_path)
+    result = make_plan(scene, constraints, solver=solver, time_limit=time_limit, cache=not no_cache)
+    warn(result.derivation, as_json)
+    finish(scene, result, output, png, as_json)
 
 
 @app.command("constraints")
@@ -100,17 +102,21 @@ def score(
         None, "--prefs", help="Preference CSV (default: the bundled BoxED dev table)."
     ),
     classes: Optional[Path] = typer.Option(
-        None, "--classes", help="CSV item_id,class; default: each item's category."
+        None,
+        "--classes",
+        help="CSV item_id,class. Default: the item's category if the table has it, else the nearest "
+        "table class through the knowledge base (shown; 'ipack prefs classes' lists them).",
     ),
     theta: float = typer.Option(0.4, help="Violation threshold on P(lower <= upper)."),
     as_json: bool = JsonOpt,
 ) -> None:
     """Packing Consistency Score C, overlaps N_o and density of PLAN."""
+    from ipack.cli.render import print_score
     from ipack.metrics import consistency, density, load_class_mapping, load_preferences
 
     scene, p = load_scene(scene_path), load_plan(plan_path)
     mapping = load_class_mapping(classes) if classes else None
-    rep = consistency(scene, p, load_preferences(prefs), mapping, theta)
+    rep = consistency(scene, p, load_preferences(prefs), mapping, theta, nearest=True)
     d = density(scene, p)
     if as_json:
         emit_json(
@@ -121,17 +127,12 @@ def score(
                 "theta": theta,
                 "violations": [{"lower": a, "upper": b, "p": v} for a, b, v in rep.violations],
                 "unscored_pairs": [list(u) for u in rep.unscored],
+                "unscored_items": [list(u) for u in rep.unscored_items],
+                "classes": {k: {**m.__dict__, "describe": m.describe()} for k, m in rep.matches.items()},
             }
         )
         return
-    console.print(
-        f"C = {rep.c}   N_o = {rep.n_o}   density = "
-        f"{'-' if d is None else format(d, '.3f')}   (theta {theta})"
-    )
-    for a, b, v in rep.violations:
-        console.print(f"  - '{b}' above '{a}': P = {v:.2f} < {theta}", highlight=False)
-    if rep.unscored:
-        console.print(f"[yellow]{len(rep.unscored)} stacked pair(s) not in the table[/]: {rep.unscored}")
+    print_score(console, rep, d)
 
 
 @app.command()
@@ -160,12 +161,15 @@ def minbox(
 ) -> None:
     """Find the smallest box of a family that holds every item."""
     from ipack.cli.render import print_minbox
-    from ipack.solve.minbox import minbox as search
+    from ipack.pipeline import minbox as search
     from ipack.solve.minbox import parse_search
 
     shp, proto = parse_search(shape, protocol)
-    scene = with_generated(with_settings(load_scene(scene_path), solver, time_limit), constraints, as_json)
-    res = search(scene, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth, budget=budget)
+    scene = with_settings(load_scene(scene_path), solver, time_limit)
+    res = search(
+        scene, constraints, shape=shp, protocol=proto, tol=tol, prefer_growth=prefer_growth, budget=budget
+    )
+    warn(res.derivation, as_json)
     if output and res.plan is not None:
         save_json(res.plan, output)
     if as_json:
@@ -241,6 +245,9 @@ def solvers(as_json: bool = JsonOpt) -> None:
 @app.command()
 def demo(
     out: Path = typer.Option(Path("."), "--out", help="Folder for PLAN.json and PLAN.png."),
+    write_scene: Optional[Path] = typer.Option(
+        None, "--write-scene", help="Write the demo scene (YAML) here to start from, and exit."
+    ),
     solver: Optional[str] = SolverOpt,
     time_limit: Optional[float] = LimitOpt,
     as_json: bool = JsonOpt,
@@ -249,19 +256,33 @@ def demo(
 
     The product-integrity constraints are derived from the item names by the offline
     knowledge base; each is printed with the reason it exists."""
-    from ipack.semantics import apply_generator
-    from ipack.solve import plan as solve_plan
+    from importlib import resources
 
-    scene, d = apply_generator(with_settings(demo_scene(), solver, time_limit), "knowledge")
-    if not as_json:
+    source = resources.files("ipack.data").joinpath("demo_scene.yaml")
+    if write_scene is not None:
+        write_scene.write_text(source.read_text("utf-8"), encoding="utf-8")
+        console.print(f"wrote the demo scene to {write_scene}", highlight=False)
+        return
+    from ipack.pipeline import plan as make_plan
+
+    scene = with_settings(demo_scene(), solver, time_limit)
+    result = make_plan(scene, "knowledge")
+    d = result.derivation
+    if not as_json and d is not None:
         console.print(
             f"[bold]ipack demo[/]: {len(scene.items)} groceries, "
             f"{len(scene.containers)} candidate boxes; the offline knowledge base "
-            f"derived {len(d.constraints)} product-integrity constraints:"
+            f"derived {len(d.generated)} product-integrity constraints:"
         )
-        for c in scene.constraints.all():
+        for c in result.constraints.all():
             console.print(f"  - {c.describe()}", highlight=False, markup=False)
         if d.upright:
-            console.print(f"  kept upright: {', '.join(sorted(d.upright))}")
+            console.print(f"  kept upright: {', '.join(d.upright)}")
+    if not as_json:
+        console.print(
+            f"  scene: {source} (start from a copy: ipack demo --write-scene scene.yaml)",
+            highlight=False,
+            soft_wrap=True,
+        )
     out.mkdir(parents=True, exist_ok=True)
-    finish(scene, solve_plan(scene), out / "PLAN.json", out / "PLAN.png", as_json)
+    finish(scene, result, out / "PLAN.json", out / "PLAN.png", as_json)

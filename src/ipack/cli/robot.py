@@ -9,9 +9,9 @@ from typing import TYPE_CHECKING, Any, Optional
 
 import typer
 
-from ipack.cli.common import ConstraintsOpt, JsonOpt, console, emit_json, err_console, finish, with_generated
+from ipack.cli.common import ConstraintsOpt, JsonOpt, console, emit_json, err_console, finish, warn
 from ipack.errors import IpackError
-from ipack.model import Plan, Scene, load_plan, load_scene, save_json
+from ipack.model import ConstraintDerivation, Plan, Scene, load_plan, load_scene, save_json
 
 if TYPE_CHECKING:
     from ipack.execute.task import EpisodeResult
@@ -224,24 +224,27 @@ def run(
     as_json: bool = JsonOpt,
 ) -> None:
     """Perceive, reason and plan in one go: RGB-D frame in, validated plan out."""
-    from ipack.solve import plan as solve_plan
+    from ipack.pipeline import plan as make_plan
 
     out.mkdir(parents=True, exist_ok=True)
     res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers)
     save_json(res.scene, out / "SCENE.json")
     (out / "SCENE_annotated.png").write_bytes(res.annotated_png)
-    scene = with_generated(res.scene, constraints, as_json)
-    finish(scene, solve_plan(scene), out / "PLAN.json", out / "PLAN.png", as_json)
+    result = make_plan(res.scene, constraints)
+    warn(result.derivation, as_json)
+    finish(res.scene, result, out / "PLAN.json", out / "PLAN.png", as_json)
 
 
-def _plan_to_execute(scene: Scene, plan_path: Path | None) -> Plan:
+def _plan_to_execute(scene: Scene, plan_path: Path | None, derivation: ConstraintDerivation) -> Plan:
+    """The plan given (validated against the robot's scene), else one planned for it."""
     from ipack.solve import plan as solve_plan
     from ipack.verify import validate
 
     if plan_path is None:
-        the_plan = solve_plan(scene)
+        the_plan = solve_plan(scene)  # constraints already derived (before sim_scene)
         if not the_plan.status.has_solution:
             raise IpackError(f"no plan to execute: {the_plan.message}")
+        the_plan.derivation = derivation
         return the_plan
     the_plan = load_plan(plan_path)
     rep = validate(scene, the_plan)
@@ -294,9 +297,12 @@ def sim(
 ) -> None:
     """Pick and place the plan with a simulated Franka Panda (PyBullet, OMPL)."""
     from ipack.execute.task import Episode, sim_scene
+    from ipack.pipeline import derive
 
-    scene = sim_scene(with_generated(load_scene(scene_path), constraints, as_json))
-    the_plan = _plan_to_execute(scene, plan_path)
+    generated, derivation = derive(load_scene(scene_path), constraints)
+    warn(derivation, as_json)
+    scene = sim_scene(generated)  # constraints first: the robot's scene changes the padding
+    the_plan = _plan_to_execute(scene, plan_path, derivation)
     ep = Episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach, gif_every=24 if gif else 0)
     try:
         res = ep.run()

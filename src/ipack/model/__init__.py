@@ -3,12 +3,13 @@
 from ipack.model.constraints import Constraint, Constraints, NoContact, NoStackOn, PreferBelow
 from ipack.model.io import load_plan, load_scene, save_json, scene_from_data
 from ipack.model.item import Container, Item, Observation, Shape
-from ipack.model.plan import FRAME_DOC, Objective, Placement, Plan, Status, Timings
+from ipack.model.plan import FRAME_DOC, ConstraintDerivation, Objective, Placement, Plan, Status, Timings
 from ipack.model.scene import OrientationPolicy, Scene, Settings
 
 __all__ = [
     "FRAME_DOC",
     "Constraint",
+    "ConstraintDerivation",
     "Constraints",
     "Container",
     "Item",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from enum import Enum
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -74,6 +75,24 @@ class Timings(BaseModel):
     validate_s: float = 0.0
 
 
+class ConstraintDerivation(BaseModel):
+    """Which constraints a generator added to the scene's own before planning (``ipack.plan``)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    generator: str = Field(description="The generator asked: none, knowledge, llm:..., a chain or a vote.")
+    source: str = Field("", description="The generator that answered (one member of a fallback chain).")
+    generated: Constraints = Field(
+        Constraints(), description="The constraints it derived (merged with the scene's own)."
+    )
+    upright: tuple[str, ...] = Field((), description="Items it keeps upright.")
+    warnings: tuple[str, ...] = Field((), description="What it could not place (unknown items, ...).")
+    seconds: float = Field(0.0, ge=0, description="Wall-clock seconds spent generating (API calls included).")
+    stats: dict[str, Any] = Field(
+        default_factory=dict, description="The generator's own figures (LLM latency, tokens, cache hits)."
+    )
+
+
 class Plan(BaseModel):
     """The result of planning a scene."""
 
@@ -98,6 +117,9 @@ class Plan(BaseModel):
     )
     message: str = ""
     validated: bool = Field(False, description="True once ipack.verify passed on this plan.")
+    derivation: ConstraintDerivation | None = Field(
+        None, description="The generated constraints behind this plan (None: not planned by ipack.plan)."
+    )
     frame: str = FRAME_DOC
 
     @property

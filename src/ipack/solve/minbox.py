@@ -32,7 +32,7 @@ from enum import Enum
 from pydantic import BaseModel, ConfigDict
 
 from ipack.errors import IpackError, ItemFitError, SceneError
-from ipack.model import Container, Plan, Scene, Status
+from ipack.model import ConstraintDerivation, Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
@@ -105,6 +105,7 @@ class MinBoxResult(BaseModel):
     infeasible_below: Vec3 | None = None
     infeasible_below_proven: bool = False
     message: str = ""
+    derivation: ConstraintDerivation | None = None  # set by ipack.minbox (generated constraints)
 
 
 class _Family:
