@@ -66,11 +66,11 @@ def test_sim_cli_json(tmp_path):
 
 
 def test_an_item_wedged_in_the_hand_is_put_back_on_the_table():
+    from ipack.execute.task import make_episode
     from ipack.solve import plan as solve_plan
-    from ipack.execute.task import Episode
 
     scene = sim_scene(Scene(name="three", items=ITEMS, containers=BOXES))
-    ep = Episode(scene, solve_plan(scene), seed=1)
+    ep = make_episode(scene, solve_plan(scene), seed=1)
     try:
         ep.setup()
         w, r = ep.world, ep.world.robot
@@ -82,15 +82,15 @@ def test_an_item_wedged_in_the_hand_is_put_back_on_the_table():
         hp, hq = r.ee_pose()
         # the butter held by its 53 mm width between the fingers, as if caught with a
         # neighbour (its long side across the closing direction)
-        yaw = ep._hand_yaw() + np.pi / 2
+        yaw = ep.mover.hand_yaw() + np.pi / 2
         quat = w.p.getQuaternionFromEuler([0, 0, yaw])
         w.p.resetBasePositionAndOrientation(w.items["butter"].body, list(hp), quat)
         r.grip(0.0, force=20.0)
         w.step(120)
-        assert ep.in_hand() == ["butter"]
-        assert ep.clear_hand() == ["butter"]
+        assert ep.mover.in_hand() == ["butter"]
+        assert ep.mover.clear_hand(ep.spawn) == ["butter"]
         w.step(120)
-        assert ep.in_hand() == []
+        assert ep.mover.in_hand() == []
         pos, _ = w.pose("butter")
         assert pos[2] < 0.03  # lying on the table again
         assert np.linalg.norm(pos[:2] - np.array(ep.spawn["butter"])) < 0.05

@@ -296,14 +296,15 @@ def sim(
     as_json: bool = JsonOpt,
 ) -> None:
     """Pick and place the plan with a simulated Franka Panda (PyBullet, OMPL)."""
-    from ipack.execute.task import Episode, sim_scene
+    from ipack.execute.task import make_episode, sim_scene
     from ipack.pipeline import derive
 
     generated, derivation = derive(load_scene(scene_path), constraints)
     warn(derivation, as_json)
     scene = sim_scene(generated)  # constraints first: the robot's scene changes the padding
     the_plan = _plan_to_execute(scene, plan_path, derivation)
-    ep = Episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach, gif_every=24 if gif else 0)
+    gif_every = 24 if gif else 0
+    ep = make_episode(scene, the_plan, seed=seed, gui=gui, debug_attach=debug_attach, gif_every=gif_every)
     try:
         res = ep.run()
         if out is not None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from typing import Any
 
@@ -93,8 +94,9 @@ class MotionPlanner:
             pb.resetBasePositionAndOrientation(self.bodies[s.key], s.position, s.quat, physicsClientId=c)
 
     def hold(self, key: str | None, q: np.ndarray | None = None) -> None:
-        """Attach item ``key`` to the hand in the copy (its pose relative to the hand at ``q``)."""
-        if key is None:
+        """Attach item ``key`` to the hand in the copy (its pose relative to the hand at ``q``);
+        ``None`` lets go."""
+        if key is None or q is None:
             self.held = None
             return
         pb, c = self.pb, self.cid
@@ -106,7 +108,7 @@ class MotionPlanner:
         rp, rq = pb.multiplyTransforms(inv[0], inv[1], bp, bq)
         self.held = (body, np.array(rp), np.array(rq))
 
-    def valid(self, q: np.ndarray, ignore: set[str] = frozenset()) -> bool:  # type: ignore[assignment]
+    def valid(self, q: np.ndarray, ignore: AbstractSet[str] = frozenset()) -> bool:
         """No robot link (or held item) within ``margin`` of an obstacle; no self-collision."""
         pb, c = self.pb, self.cid
         self.checks += 1
@@ -159,21 +161,21 @@ class MotionPlanner:
         return out
 
     def segment_valid(
-        self, a: np.ndarray, b: np.ndarray, step: float = 0.02, ignore: set[str] = frozenset()
-    ) -> bool:  # type: ignore[assignment]
+        self, a: np.ndarray, b: np.ndarray, step: float = 0.02, ignore: AbstractSet[str] = frozenset()
+    ) -> bool:
         n = max(2, int(np.ceil(np.max(np.abs(b - a)) / step)) + 1)
         return all(self.valid(a + (b - a) * t, ignore) for t in np.linspace(0, 1, n))
 
     def plan(
-        self, start: np.ndarray, goal: np.ndarray, ignore: set[str] = frozenset()
-    ) -> list[np.ndarray] | None:  # type: ignore[assignment]
+        self, start: np.ndarray, goal: np.ndarray, ignore: AbstractSet[str] = frozenset()
+    ) -> list[np.ndarray] | None:
         """A collision-free path start -> goal (straight if that is free), or None."""
         self.start_invalid = not self.valid(start, ignore)
         self.goal_invalid = not self.valid(goal, ignore)
         if self.start_invalid or self.goal_invalid:
             return None
         if self.segment_valid(start, goal, ignore=ignore):
-            return _densify([start, goal])
+            return densify([start, goal])
         ob, og = self.ob, self.og
         self._reseed()  # before OMPL creates this solve's random generators
         space = ob.RealVectorStateSpace(7)
@@ -195,7 +197,7 @@ class MotionPlanner:
         ss.simplifySolution(self._budget(self.simplify_checks))
         path = ss.getSolutionPath()
         way = [np.array([path.getState(k)[i] for i in range(7)]) for k in range(path.getStateCount())]
-        return _densify(way)
+        return densify(way)
 
     def _reseed(self) -> None:
         """Seed OMPL for the next solve from (seed, solves so far). OMPL hands every new random
@@ -235,7 +237,8 @@ class MotionPlanner:
         return self.ob.PlannerTerminationCondition(done)
 
 
-def _densify(way: list[np.ndarray], step: float = 0.01) -> list[np.ndarray]:
+def densify(way: list[np.ndarray], step: float = 0.01) -> list[np.ndarray]:
+    """The path through ``way`` with no joint moving more than ``step`` between states."""
     out = [way[0]]
     for a, b in zip(way, way[1:]):
         n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
