@@ -25,7 +25,7 @@ from ipack.bench.methods import get_method
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.metrics import PreferenceTable, consistency, load_preferences
 from ipack.model import Scene
-from ipack.pipeline import minbox
+from ipack.solve.minbox import minbox
 
 
 @dataclass
@@ -99,10 +99,10 @@ def run_trial(spec: TrialSpec) -> Trial:
     )
     try:
         method = get_method(spec.method)
-        run = method.base(scene)
+        run = method.prepare(scene)
+        trial.constraints = len(run.constraints)
         res = minbox(
             run,
-            method.generator,
             solver=None if method.external else method.backend,
             protocol=spec.protocol,
             shape=spec.shape,
@@ -110,8 +110,6 @@ def run_trial(spec: TrialSpec) -> Trial:
             prefer_growth=spec.prefer_growth,
             budget=spec.budget,
         )
-        if res.derivation is not None:
-            trial.constraints = len(run.constraints.merged(res.derivation.generated))
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)

@@ -29,7 +29,7 @@ from ipack.bench.paper_milp import paper_milp_plan
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.model import Constraints, Item, Placement, Plan, Scene, Status
 from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims, quat_wxyz
-from ipack.pipeline import derive
+from ipack.semantics import apply_generator
 from ipack.solve import plan as solve_plan
 from ipack.verify import validate
 
@@ -57,18 +57,14 @@ class Method:
         """True when the method plans by itself (packer or planner), not an ipack backend."""
         return self.packer is not None or self.planner is not None
 
-    @property
-    def generator(self) -> str | None:
-        """The constraint generator ``ipack.minbox`` runs for this method (None: none)."""
-        return None if self.constraints in ("none", "scene") else self.constraints
-
-    def base(self, scene: Scene) -> Scene:
-        """The scene before generation: without its own constraints for ``none``."""
-        return scene.with_constraints(Constraints()) if self.constraints == "none" else scene
-
     def prepare(self, scene: Scene) -> Scene:
         """The scene this method solves (constraints added or removed)."""
-        return derive(self.base(scene), self.generator)[0]
+        if self.constraints == "none":
+            return scene.with_constraints(Constraints())
+        if self.constraints == "scene":
+            return scene
+        out, _ = apply_generator(scene, self.constraints)
+        return out
 
     def check(self, scene: Scene) -> Plan:
         """Plan ``scene`` (one container). External packers are validated, never trusted."""

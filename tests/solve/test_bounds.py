@@ -1,0 +1,105 @@
+"""Cheap proofs of a box check: each bound decides its own case, none contradicts CP-SAT."""
+
+import numpy as np
+import pytest
+
+from ipack import Container, Item, NoContact, Scene, Status
+from ipack.model import Constraints
+from ipack.solve.bounds import heuristic_packing, infeasible_reason
+from ipack.solve.cpsat import CpSatBackend
+from ipack.solve.minbox import _validated_plan, settle_box
+from ipack.solve.problem import GridBox, build_problem, to_grid_down
+from tests.conftest import cubes
+
+
+def _reason(items, box, cons=Constraints(), **settings):
+    """The bound deciding ``box`` (metres) for a problem built in a 1 m cube."""
+    sc = Scene(items=items, containers=[Container(id="b", dims=(1, 1, 1))], constraints=cons)
+    prob = build_problem(sc.with_settings(**settings) if settings else sc)
+    g = prob.grid
+    return infeasible_reason(prob, GridBox("b", tuple(to_grid_down(v, g) for v in box), 0.0, 0))
+
+
+def _cube(k, s, **kw):
+    return Item(id=f"c{k}", dims=(s, s, s), **kw)
+
+
+def test_volume_bound():
+    assert _reason([_cube(k, 0.1) for k in range(9)], (0.2, 0.2, 0.2)) == "volume"
+    assert _reason([_cube(k, 0.1) for k in range(8)], (0.2, 0.2, 0.2)) is None
+
+
+def test_volume_bound_counts_the_padding():
+    # 8 cubes of 9 cm: 0.9 of a 20 cm cube; with 1 cm padding each grows to 11 x 11 cm
+    assert _reason([_cube(k, 0.09) for k in range(8)], (0.2, 0.2, 0.2)) is None
+    assert _reason([_cube(k, 0.09) for k in range(8)], (0.2, 0.2, 0.2), padding=0.01) == "volume"
+
+
+def test_largest_item_bound():
+    assert _reason([Item(id="rod", dims=(0.3, 0.01, 0.01))], (0.2, 0.2, 0.2)) == "largest-item"
+
+
+def test_area_bound_for_items_too_tall_to_stack():
+    # 12 cm cubes: no two stack in 20 cm, and 6 x 144 cm^2 outgrow a 36 x 20 cm floor (any
+    # two of them still fit side by side, so no pairwise bound applies)
+    assert _reason([_cube(k, 0.12) for k in range(6)], (0.36, 0.2, 0.2)) == "area"
+    assert _reason([_cube(k, 0.12) for k in range(5)], (0.36, 0.2, 0.2)) is None
+
+
+def test_pairwise_bound():
+    big = _cube(0, 0.15)
+    small = Item(id="s", dims=(0.06, 0.06, 0.06))
+    assert _reason([big, small], (0.2, 0.2, 0.2)) == "pairwise"
+    assert _reason([big, Item(id="s", dims=(0.05, 0.05, 0.05))], (0.2, 0.2, 0.2)) is None
+
+
+def test_pairwise_bound_keeps_contact_gaps():
+    a, b = _cube("a", 0.1), _cube("b", 0.1)
+    for gap, want in ((0.06, "pairwise"), (0.05, None)):
+        cons = Constraints(no_contact=(NoContact(a=a.id, b=b.id, gap=gap),))
+        assert _reason([a, b], (0.25, 0.1, 0.1), cons) == want
+
+
+def test_bounds_never_contradict_cp_sat():
+    """Seeded random instances near the edge: a bound's "infeasible" is CP-SAT's too, and
+    a heuristic packing is a valid plan."""
+    rng = np.random.default_rng(7)
+    decided = 0
+    for trial in range(25):
+        n = int(rng.integers(2, 5))
+        items = [Item(id=f"i{k}", dims=tuple(float(v) for v in rng.uniform(0.04, 0.14, 3))) for k in range(n)]
+        box = tuple(float(v) for v in rng.uniform(0.1, 0.22, 3))
+        sc = Scene(items=items, containers=[Container(id="minbox", dims=box)])
+        sc = sc.with_settings(objective="none")
+        try:
+            prob = build_problem(sc)
+        except Exception:
+            continue  # an item fits no orientation: the largest-item case, tested above
+        why = infeasible_reason(prob, prob.boxes[0])
+        status, _ = CpSatBackend().solve_box(prob, prob.boxes[0], 20)
+        assert status is not Status.UNKNOWN
+        if why is not None:
+            decided += 1
+            assert status is Status.INFEASIBLE, (trial, why)
+        sol, how = heuristic_packing(prob, prob.boxes[0], tries=5, seed=trial)
+        if sol is not None:
+            assert status.has_solution
+            _validated_plan(sc, box, prob, Status.FEASIBLE, sol, how)  # raises if invalid
+    assert decided >= 3  # the bounds do decide some of them
+
+
+def test_heuristic_packing_is_reproducible():
+    sc = cubes(8, 0.1, (0.2, 0.2, 0.2))
+    prob = build_problem(sc)
+    sol, how = heuristic_packing(prob, prob.boxes[0])
+    assert sol is not None and how == "greedy"
+    a = heuristic_packing(prob, prob.boxes[0], tries=10, seed=3)
+    assert a == heuristic_packing(prob, prob.boxes[0], tries=10, seed=3)
+
+
+@pytest.mark.parametrize("side,status,by", [(0.19, "infeasible", "volume"), (0.2, "feasible", "greedy")])
+def test_settle_box_without_the_solver(side, status, by):
+    sc = cubes(8, 0.1, (1, 1, 1))
+    st, plan, solved, why = settle_box(sc, (side, side, side), "cpsat", 5)
+    assert st.value == status and why == by and not solved
+    assert (plan is not None and plan.validated) == (status == "feasible")
