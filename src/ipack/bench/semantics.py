@@ -1,5 +1,10 @@
 """``ipack bench semantics``: density and aC of vanilla, knowledge-base and oracle constraints.
 
+Without a split it compares vanilla, the written rules (``knowledge:rules``, never fitted to
+any table) and the oracle on the bundled dev table. The learned model is fitted on that table,
+so it is scored only with ``--split`` (``ipack.bench.semantics_split``), on participants or
+classes the fit never saw.
+
 The oracle derives constraints from the evaluation preference table itself. It is an upper
 bound on what any constraint generator could reach on metric C, is clearly labelled, and lives
 only here: no generator in ``ipack.semantics`` ever reads a preference table.
@@ -21,7 +26,7 @@ from ipack.model import Constraints, NoStackOn, Scene
 from ipack.semantics import apply_generator
 from ipack.solve.minbox import minbox
 
-METHODS = ("vanilla", "knowledge", "oracle")
+METHODS = ("vanilla", "knowledge:rules", "oracle")
 
 
 def oracle_constraints(scene: Scene, prefs: PreferenceTable, theta: float) -> Constraints:
@@ -71,15 +76,15 @@ def run_semantics_bench(
                 bar.update(task, description=f"{sc.name} / {method}")
                 if method == "vanilla":
                     run = sc
-                elif method == "knowledge":
-                    run, _ = apply_generator(sc, "knowledge")
+                elif method == "knowledge:rules":
+                    run, _ = apply_generator(sc, "knowledge:rules")
                 else:
                     run = sc.with_constraints(oracle_constraints(sc, prefs, theta))
                 res = minbox(run, solver=solver, protocol=protocol)
                 row: dict[str, Any] = {
                     "scene": sc.name,
                     "method": method,
-                    "constraints": len(run.constraints),
+                    "constraints": run.constraints.n_hard,
                     "density": res.density,
                     "total_s": res.total_s,
                 }
@@ -103,7 +108,7 @@ def run_semantics_bench(
             "mean_constraints": statistics.mean(t["constraints"] for t in rows),
             "failed": sum(t["density"] is None for t in rows),
         }
-    v, k = summary["vanilla"]["median_density"], summary["knowledge"]["median_density"]
+    v, k = summary["vanilla"]["median_density"], summary["knowledge:rules"]["median_density"]
     return {
         "config": {
             "n": n,
@@ -152,4 +157,4 @@ def print_semantics(console: Console, report: dict[str, Any]) -> None:
     console.print(t)
     loss = report["knowledge_density_loss"]
     if loss is not None:
-        console.print(f"knowledge vs vanilla density loss: {loss:.1%}  (preferences: {cfg['prefs']})")
+        console.print(f"knowledge:rules vs vanilla density loss: {loss:.1%}  (preferences: {cfg['prefs']})")

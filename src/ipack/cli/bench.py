@@ -207,11 +207,40 @@ def bench_semantics(
     protocol: str = typer.Option("paper"),
     theta: float = typer.Option(0.4),
     prefs: Optional[str] = typer.Option(None, "--prefs", help="Evaluation preference CSV."),
+    split: Optional[str] = typer.Option(
+        None,
+        "--split",
+        help="participants | classes: refit the learned model per fold and score only unseen "
+        "participants (or unseen classes and participants); --n is then scenes per fold.",
+    ),
+    k: int = typer.Option(4, "--k", help="Classes held out per fold (--split classes)."),
+    folds: int = typer.Option(4, "--folds", help="Participant folds (--split participants)."),
     as_json: bool = JsonOpt,
 ) -> None:
-    """Vanilla vs knowledge-base vs oracle constraints: median density and aC."""
+    """Vanilla vs knowledge-base vs oracle constraints: median density and aC; with --split,
+    vanilla vs rules vs learned vs both on held-out participants or classes."""
     from ipack.bench.semantics import print_semantics, run_semantics_bench
 
+    if split is not None:
+        from ipack.bench.semantics_split import print_split, run_split_bench
+
+        rep = run_split_bench(
+            split,
+            n=n,
+            seed=seed,
+            k=k,
+            folds=folds,
+            solver=solver,
+            time_limit=time_limit,
+            protocol=protocol,
+            theta=theta,
+            progress=not as_json,
+        )
+        if as_json:
+            emit_json(rep)
+        else:
+            print_split(console, rep)
+        return
     report = run_semantics_bench(
         n=n,
         seed=seed,

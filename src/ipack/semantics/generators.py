@@ -12,6 +12,7 @@ from typing import Protocol
 from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
 from ipack.semantics.combine import MODES, derive_constraints
+from ipack.semantics.learned import StackingModel
 from ipack.semantics.matching import Match, Matcher, default_matcher
 from ipack.semantics.profile import Profile, profile
 
@@ -53,7 +54,8 @@ class KnowledgeGenerator:
     ``hardware=None`` turns hardware mode (unstable-stacking rules) on when the scene has
     padding, as the paper's hardware setting does. With ``preferences`` it also emits soft
     ``prefer_below`` pairs. ``mode`` combines the written rules and the learned stacking
-    model: ``both`` (default), ``rules`` or ``learned`` (see ``ipack.semantics.combine``).
+    model: ``both`` (default), ``rules`` or ``learned`` (see ``ipack.semantics.combine``);
+    ``model`` replaces the bundled stacking model (the benchmark passes one fitted per fold).
     """
 
     name = "knowledge"
@@ -64,6 +66,7 @@ class KnowledgeGenerator:
         hardware: bool | None = None,
         preferences: bool = True,
         mode: str = "both",
+        model: StackingModel | None = None,
     ):
         self.matcher = matcher or default_matcher()
         self.hardware = hardware
@@ -71,6 +74,7 @@ class KnowledgeGenerator:
         if mode not in MODES:
             raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
         self.mode = mode
+        self.model = model  # None: the bundled model
         self.name = "knowledge" if mode == "both" else f"knowledge:{mode}"
 
     def profiles(self, items: tuple[Item, ...]) -> list[Profile]:
@@ -79,7 +83,7 @@ class KnowledgeGenerator:
     def generate(self, scene: Scene) -> Derivation:
         profs = self.profiles(scene.items)
         hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
-        stacks, contacts, soft = derive_constraints(profs, self.mode, hardware, self.preferences)
+        stacks, contacts, soft = derive_constraints(profs, self.mode, hardware, self.preferences, self.model)
         d = Derivation(
             Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts), prefer_below=tuple(soft)),
             source=self.name,

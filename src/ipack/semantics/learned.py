@@ -26,9 +26,10 @@ from ipack.semantics.profile import Profile
 MODEL_FILE = "stacking_model.json"
 SOURCE = "knowledge"
 
-#: Hard ``no_stack_on`` where the model is this sure which of two items people put below
-#: (the other way round has P <= 1 - HARD_P, under the metric's threshold 0.4).
-HARD_P = 0.65
+#: Hard ``no_stack_on`` where the model is this sure which of two items people put below:
+#: the other way round has P <= 1 - HARD_P = 0.4, the threshold under which metric C counts a
+#: stacking as one people reject.
+HARD_P = 0.6
 #: Soft ``prefer_below`` from this probability on; weight grows with the margin over 0.5.
 SOFT_P = 0.55
 #: At most this many features are named in a learned constraint's reason.

@@ -1,0 +1,325 @@
+"""``ipack bench semantics --split participants|classes``: the learned stacking model scored
+only on people or classes its fit never saw (the model is refitted per fold on the training
+part; the bundled model is never used here).
+
+* ``participants``: the BoxED dev participants in ``folds`` groups; each fold fits on the
+  others' scenes and scores C with the table of its own participants.
+* ``classes``: leave-``k``-classes-out, every class held out once; each fold fits on the pairs
+  among the other classes, from one half of the participants, and scores C with the other
+  half's table, counting only stacked pairs that involve a held-out class (unseen people AND
+  unseen classes). Its scenes hold every held-out class plus training classes.
+
+Methods: vanilla (no constraints), rules (``knowledge:rules``), learned and both
+(``knowledge:learned`` / ``knowledge`` with the fold's model).
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from rich.console import Console
+from rich.progress import Progress
+from rich.table import Table
+
+from ipack.bench.instances import boxed_catalog, draw_scene
+from ipack.errors import IpackError
+from ipack.metrics import PreferenceTable, consistency
+from ipack.model import Scene
+from ipack.semantics import KnowledgeGenerator, apply_generator
+from ipack.semantics.fit_preferences import BOXED_NAMES, PairTable, dev_scenes, fit_model, pair_table
+from ipack.semantics.learned import StackingModel
+from ipack.solve.minbox import minbox
+
+SPLITS = ("participants", "classes")
+METHODS = ("vanilla", "rules", "learned", "both")
+
+
+@dataclass
+class Fold:
+    """One train/test split: the model fitted on the training part, the test table, scenes."""
+
+    name: str
+    model: StackingModel
+    test: PreferenceTable
+    scenes: list[Scene]
+    held_out: frozenset[str]  # classes scored (empty: all pairs count)
+    sizes: dict[str, Any]
+
+
+def _table(t: PairTable, source: str) -> PreferenceTable:
+    return PreferenceTable(
+        {k: c / n for k, (c, n) in t.items() if n}, {k: n for k, (_, n) in t.items()}, source
+    )
+
+
+def _catalog() -> tuple[Any, ...]:
+    # the names the fit profiled (a BoxED strawberry is one berry, not a punnet)
+    return tuple(replace(c, name=BOXED_NAMES.get(c.key, c.name)) for c in boxed_catalog())
+
+
+def participant_folds(folds: int, n: int, seed: int) -> list[Fold]:
+    """``folds`` disjoint participant groups; ``n`` 4 fragile + 5 other scenes per fold."""
+    scenes = dev_scenes()
+    rng = np.random.default_rng(seed)
+    people = [int(p) for p in rng.permutation(sorted({s.participant for s in scenes}))]
+    out = []
+    for f in range(folds):
+        test_p = set(people[f::folds])
+        train = [s for s in scenes if s.participant not in test_p]
+        test = [s for s in scenes if s.participant in test_p]
+        tr_t, te_t = pair_table(train), pair_table(test)
+        model = fit_model(tr_t, meta={"fold": f})
+        sizes = {
+            "train participants": len(set(people) - test_p),
+            "test participants": len(test_p),
+            "train scenes": len(train),
+            "test scenes (BoxED)": len(test),
+            "train instance pairs": sum(v[1] for v in tr_t.values()) // 2,
+            "test instance pairs": sum(v[1] for v in te_t.values()) // 2,
+        }
+        planned = [draw_scene(_catalog(), 4, 5, rng, f"p{f}-{k}", constrained=False) for k in range(n)]
+        out.append(
+            Fold(f"participants {f}", model, _table(te_t, f"fold {f} test"), planned, frozenset(), sizes)
+        )
+    return out
+
+
+def class_folds(k: int, n: int, seed: int) -> list[Fold]:
+    """Leave-``k``-classes-out (every class held out once), people split in halves."""
+    scenes = dev_scenes()
+    rng = np.random.default_rng(seed)
+    cat = _catalog()
+    classes = [str(c) for c in rng.permutation(sorted(c.key for c in cat))]
+    people = [int(p) for p in rng.permutation(sorted({s.participant for s in scenes}))]
+    half = set(people[::2])
+    n_folds = -(-len(classes) // k)
+    out = []
+    for f in range(n_folds):
+        held = frozenset(classes[f::n_folds])
+        fit_half = half if f % 2 == 0 else set(people) - half
+        train = [s for s in scenes if s.participant in fit_half]
+        test = [s for s in scenes if s.participant not in fit_half]
+        tr_t, te_t = pair_table(train), pair_table(test)
+        model = fit_model(tr_t, classes=set(classes) - held, meta={"fold": f})
+        seen = [c for c in cat if c.key not in held]
+        planned = []
+        for j in range(n):
+            picks = [c for c in cat if c.key in held]
+            picks += [seen[i] for i in rng.choice(len(seen), 9 - len(picks), replace=False)]
+            nf = sum(c.fragile for c in picks)  # draw_scene takes each pool whole
+            planned.append(draw_scene(tuple(picks), nf, len(picks) - nf, rng, f"c{f}-{j}", constrained=False))
+        sizes = {
+            "held-out classes": len(held),
+            "train classes": len(classes) - len(held),
+            "train participants": len(fit_half),
+            "test participants": len(set(people) - fit_half),
+            "train class pairs": model.meta["pairs"] // 2,
+            "train instance pairs": sum(v[1] for (a, b), v in tr_t.items() if a not in held and b not in held)
+            // 2,
+        }
+        out.append(
+            Fold(
+                f"classes {f}: {', '.join(sorted(held))}",
+                model,
+                _table(te_t, f"fold {f} test"),
+                planned,
+                held,
+                sizes,
+            )
+        )
+    return out
+
+
+def _runner(method: str, model: StackingModel) -> Callable[[Scene], Scene]:
+    if method == "vanilla":
+        return lambda sc: sc
+    gen = KnowledgeGenerator(mode="rules" if method == "rules" else method, model=model)
+    return lambda sc: apply_generator(sc, gen)[0]
+
+
+def trial(fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta: float) -> dict[str, Any]:
+    """Constraints of ``method`` (with the fold's model), min-box, density and the fold's C."""
+    run = _runner(method, fold.model)(sc)
+    res = minbox(run, solver=solver, protocol=protocol)
+    row: dict[str, Any] = {
+        "fold": fold.name,
+        "scene": sc.name,
+        "method": method,
+        "density": res.density,
+        "constraints": len(run.constraints),
+        "no_contact": len(run.constraints.no_contact),
+        "kept_upright": sum(it.upright and not o.upright for it, o in zip(run.items, sc.items)),
+        "C": None,
+        "by_class": {},
+    }
+    if res.plan is None:
+        return row
+    rep = consistency(run, res.plan, fold.test, theta=theta)
+    viol, row["by_class"] = scored_violations(fold, sc, rep.violations)
+    row |= {"C": len(viol), "N_o": rep.n_o, "unscored": len(rep.unscored)}
+    return row
+
+
+def scored_violations(
+    fold: Fold, sc: Scene, violations: list[tuple[str, str, float]]
+) -> tuple[list[tuple[str, str]], dict[str, int]]:
+    """The violations (lower, upper class) that count on this fold: all of them on a
+    participant fold; on a class fold only those involving a held-out class (pairs of
+    training classes were seen by the fit), also counted per held-out class."""
+    cls = {it.id: it.category or "" for it in sc.items}
+    viol = [(cls[lo], cls[up]) for lo, up, _ in violations]
+    if not fold.held_out:
+        return viol, {}
+    viol = [v for v in viol if v[0] in fold.held_out or v[1] in fold.held_out]
+    return viol, {c: sum(c in v for v in viol) for c in fold.held_out}
+
+
+def run_split_bench(
+    split: str,
+    n: int = 3,
+    seed: int = 0,
+    k: int = 4,
+    folds: int = 4,
+    solver: str = "cpsat",
+    time_limit: float = 30.0,
+    protocol: str = "paper",
+    theta: float = 0.4,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only."""
+    if split not in SPLITS:
+        raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
+    fs = participant_folds(folds, n, seed) if split == "participants" else class_folds(k, n, seed)
+    trials = []
+    with Progress(disable=not progress, transient=True) as bar:
+        task = bar.add_task("semantics", total=sum(len(f.scenes) for f in fs) * len(METHODS))
+        for fold in fs:
+            for sc in fold.scenes:
+                sc = sc.with_settings(time_limit=time_limit)
+                for m in METHODS:
+                    bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
+                    trials.append(trial(fold, sc, m, solver, protocol, theta))
+                    bar.advance(task)
+    return {
+        "config": {
+            "split": split,
+            "n": n,
+            "seed": seed,
+            "k": k,
+            "folds": len(fs),
+            "solver": solver,
+            "time_limit": time_limit,
+            "protocol": protocol,
+            "theta": theta,
+        },
+        "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
+        "trials": trials,
+        "summary": _summary(trials),
+        "by_class": _by_class(trials) if split == "classes" else {},
+    }
+
+
+def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    out: dict[str, dict[str, Any]] = {}
+    for m in METHODS:
+        rows = [t for t in trials if t["method"] == m]
+        dens = [t["density"] for t in rows if t["density"] is not None]
+        cs = [t["C"] for t in rows if t["C"] is not None]
+        out[m] = {
+            "aC": statistics.mean(cs) if cs else None,
+            "median_density": statistics.median(dens) if dens else None,
+            "mean_density": statistics.mean(dens) if dens else None,
+            "mean_constraints": statistics.mean(t["constraints"] for t in rows) if rows else None,
+            "failed": sum(t["density"] is None for t in rows),
+        }
+    # scenes where no method keeps items apart (chemical, wet) or upright (a tall bottle may not
+    # lie down): what the stacking constraints alone cost
+    apart = {(t["fold"], t["scene"]) for t in trials if t["no_contact"] or t["kept_upright"]}
+    for m in METHODS:
+        out[m]["density_loss"] = _loss(trials, m, set())
+        out[m]["density_loss_no_contact_free"] = _loss(trials, m, apart)
+    out["vanilla"]["scenes_without_no_contact"] = len({(t["fold"], t["scene"]) for t in trials} - apart)
+    return out
+
+
+def _loss(trials: list[dict[str, Any]], method: str, skip: set[tuple[str, str]]) -> float | None:
+    """1 - mean density of ``method`` / mean density of vanilla, over the scenes not in ``skip``
+    where both found a plan."""
+    dens: dict[str, dict[tuple[str, str], float]] = {"vanilla": {}, method: {}}
+    for t in trials:
+        key = (t["fold"], t["scene"])
+        if t["method"] in dens and t["density"] is not None and key not in skip:
+            dens[t["method"]][key] = t["density"]
+    common = set(dens["vanilla"]) & set(dens[method])
+    if not common:
+        return None
+    v = statistics.mean(dens["vanilla"][k] for k in common)
+    return 1 - statistics.mean(dens[method][k] for k in common) / v
+
+
+def _by_class(trials: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """Per held-out class: mean violations involving it per scene, per method."""
+    out: dict[str, dict[str, float]] = {}
+    classes = sorted({c for t in trials for c in t["by_class"]})
+    for c in classes:
+        out[c] = {}
+        for m in METHODS:
+            vals = [t["by_class"][c] for t in trials if t["method"] == m and c in t["by_class"]]
+            out[c][m] = statistics.mean(vals) if vals else float("nan")
+    return out
+
+
+def print_split(console: Console, report: dict[str, Any]) -> None:
+    """Split sizes, the method table and (classes split) per-class aC against vanilla."""
+    cfg = report["config"]
+    for f in report["folds"]:
+        sizes = ", ".join(f"{k} {v}" for k, v in f["sizes"].items())
+        console.print(f"{f['name']}: {sizes}; {f['scenes']} planned scenes", highlight=False)
+    t = Table(
+        title=f"bench semantics --split {cfg['split']}: {cfg['folds']} folds x {cfg['n']} scenes, seed "
+        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']} (scores on unseen "
+        + ("participants" if cfg["split"] == "participants" else "classes and participants")
+        + " only)",
+        title_justify="left",
+    )
+    for col in (
+        "method",
+        "aC",
+        "mean density",
+        "median density",
+        "density loss vs vanilla",
+        "... scenes without apart/upright",
+        "mean #constraints",
+        "failed",
+    ):
+        t.add_column(col)
+    f = lambda v, fmt: "-" if v is None else format(v, fmt)
+    for m, s in report["summary"].items():
+        t.add_row(
+            m,
+            f(s["aC"], ".2f"),
+            f(s["mean_density"], ".3f"),
+            f(s["median_density"], ".3f"),
+            f(s["density_loss"], ".1%"),
+            f(s["density_loss_no_contact_free"], ".1%"),
+            f(s["mean_constraints"], ".1f"),
+            str(s["failed"]),
+        )
+    console.print(t)
+    n_free = report["summary"]["vanilla"]["scenes_without_no_contact"]
+    console.print(
+        f"density loss = 1 - mean density / vanilla's on the same scenes; '... without apart/upright': "
+        f"the {n_free} scenes where no method keeps items apart (chemical, wet, raw meat) or upright"
+    )
+    if report["by_class"]:
+        bc = Table(title="per held-out class: violations involving it per scene", title_justify="left")
+        for col in ("class", *METHODS, "worse than vanilla"):
+            bc.add_column(col)
+        for c, row in report["by_class"].items():
+            worse = [m for m in METHODS[1:] if row[m] > row["vanilla"]]
+            bc.add_row(c, *(format(row[m], ".2f") for m in METHODS), ", ".join(worse) or "-")
+        console.print(bc)

@@ -1,0 +1,74 @@
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from ipack.bench.semantics_split import (
+    class_folds,
+    participant_folds,
+    run_split_bench,
+    scored_violations,
+    trial,
+)
+from ipack.cli.app import app
+from ipack.errors import IpackError
+from ipack.semantics.fit_preferences import dev_scenes
+
+
+def test_participant_folds_never_score_people_the_fit_saw():
+    folds = participant_folds(4, 1, seed=0)
+    people = {s.participant for s in dev_scenes()}
+    tested = [f.sizes["test participants"] for f in folds]
+    assert sum(tested) == len(people) == 44
+    for f in folds:
+        assert f.sizes["train participants"] + f.sizes["test participants"] == 44
+        assert not f.held_out and len(f.scenes) == 1 and len(f.scenes[0].items) == 9
+    # four different training parts give four different models
+    assert len({tuple(np.round(f.model.coef, 6)) for f in folds}) == 4
+
+
+def test_class_folds_hold_every_class_out_once():
+    folds = class_folds(4, 2, seed=0)
+    held = [c for f in folds for c in f.held_out]
+    assert len(folds) == 6 and len(held) == len(set(held)) == 24
+    for f in folds:
+        assert f.model.meta["classes"] == 20 and f.sizes["held-out classes"] == 4
+        for sc in f.scenes:
+            cats = [it.category for it in sc.items]
+            assert len(cats) == 9 and len(set(cats)) == 9 and f.held_out <= set(cats)
+        # fit and score on different people
+        assert f.sizes["train participants"] + f.sizes["test participants"] == 44
+
+
+def test_class_folds_score_only_pairs_with_a_held_out_class():
+    fold = class_folds(4, 1, seed=0)[0]
+    sc = fold.scenes[0]
+    ids = {it.category: it.id for it in sc.items}
+    held = sorted(fold.held_out)[0]
+    seen = [c for c in ids if c not in fold.held_out]
+    violations = [(ids[held], ids[seen[0]], 0.1), (ids[seen[0]], ids[seen[1]], 0.2)]
+    counted, by_class = scored_violations(fold, sc, violations)
+    assert counted == [(held, seen[0])]
+    assert by_class[held] == 1 and sum(by_class.values()) == 1
+    pfold = participant_folds(2, 1, seed=0)[0]
+    psc = pfold.scenes[0]
+    a, b, c = (it.id for it in psc.items[:3])
+    assert len(scored_violations(pfold, psc, [(a, b, 0.1), (b, c, 0.3)])[0]) == 2
+
+
+def test_one_trial_plans_and_scores_with_the_fold_model():
+    fold = class_folds(4, 1, seed=1)[2]
+    sc = fold.scenes[0].with_settings(time_limit=5)
+    row = trial(fold, sc, "learned", "cpsat", "paper", 0.4)
+    assert row["density"] is not None and 0 < row["density"] <= 1
+    # a violation between two held-out classes counts once in C and once for each class
+    per_class = sum(row["by_class"].values())
+    assert row["C"] is not None and row["C"] <= per_class <= 2 * row["C"]
+    assert set(row["by_class"]) == set(fold.held_out) and row["constraints"] > 0
+
+
+def test_unknown_split_is_one_clear_error():
+    with pytest.raises(IpackError, match="unknown split 'people'"):
+        run_split_bench("people")
+    res = CliRunner().invoke(app, ["bench", "semantics", "--split", "people"])
+    assert res.exit_code == 2 and "unknown split 'people'" in res.output
+    assert "Traceback" not in res.output

@@ -1,0 +1,55 @@
+import json
+
+import numpy as np
+import pytest
+
+from ipack.semantics.fit_preferences import (
+    boxed_profiles,
+    csv_table,
+    dev_scenes,
+    fit_model,
+    main,
+    pair_table,
+)
+from ipack.semantics.learned import StackingModel, default_model
+
+
+def test_pair_table_from_the_scenes_reproduces_the_dev_table():
+    ours, dev = pair_table(dev_scenes()), csv_table()
+    assert set(ours) == set(dev) and len(dev) == 552
+    for key, (k, n) in dev.items():
+        assert ours[key][1] == n
+        assert ours[key][0] / n == pytest.approx(k / n, abs=1e-4)
+
+
+def test_boxed_classes_are_profiled_through_the_knowledge_base():
+    prof = boxed_profiles()
+    assert len(prof) == 24 and all(p.match.class_id for p in prof.values())
+    assert prof["012_strawberry"].match.class_id == "strawberry_loose"  # one berry, not a punnet
+    assert prof["002_master_chef_can"].mass_source == "scene"
+
+
+def test_shipped_model_is_the_fit_of_the_dev_table():
+    m = fit_model(csv_table())
+    assert np.allclose(m.coef, default_model().coef, atol=1e-4)
+    assert np.allclose(m.scale, default_model().scale, atol=1e-4)
+
+
+def test_held_out_classes_never_reach_the_fit():
+    table = csv_table()
+    held = {"013_apple", "101_bread"}
+    keep = set(boxed_profiles()) - held
+    m = fit_model(table, classes=keep)
+    # rewrite every pair involving a held-out class: the model must not change
+    flipped = {k: ((v[1] - v[0], v[1]) if k[0] in held or k[1] in held else v) for k, v in table.items()}
+    m2 = fit_model(flipped, classes=keep)
+    assert np.allclose(m.coef, m2.coef) and m.meta["classes"] == 22
+    assert not np.allclose(m.coef, fit_model(flipped).coef)  # ... whereas a fit on all classes does
+
+
+def test_fit_script_writes_a_loadable_model(tmp_path, capsys):
+    out = tmp_path / "m.json"
+    main(["--out", str(out), "--c", "0.5"])
+
+    m = StackingModel.from_json(json.loads(out.read_text()))
+    assert m.meta["C"] == 0.5 and "552 ordered pairs" in capsys.readouterr().out

@@ -1,0 +1,119 @@
+import json
+from importlib import resources
+
+import numpy as np
+import pytest
+
+from ipack import Container, Item, Scene
+from ipack.errors import IpackError
+from ipack.semantics import KnowledgeGenerator, get_generator
+from ipack.semantics.combine import YIELDING_RULES, derive_constraints
+from ipack.semantics.features import BASE_SCORE, FEATURES, item_features
+from ipack.semantics.kb import Top, default_kb
+from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
+from ipack.semantics.profile import profile
+from ipack.semantics.rules import derive
+
+YOGURT = Item(id="yogurt", name="yogurt cup", dims=(0.07, 0.07, 0.09), mass=0.15)
+PEACH = Item(id="peach", name="peach", dims=(0.065, 0.065, 0.06), mass=0.15)
+PASTA = Item(id="pasta", name="bag of pasta", dims=(0.25, 0.15, 0.06), mass=0.5)
+CAN = Item(id="can", name="can of soup", dims=(0.066, 0.066, 0.101), mass=0.4)
+EGGS = Item(id="eggs", name="6 eggs in a carton", dims=(0.155, 0.105, 0.07))
+BLEACH = Item(id="bleach", name="Domestos bleach", dims=(0.098, 0.065, 0.25))
+APPLE = Item(id="apple", name="apple", dims=(0.075, 0.075, 0.075), mass=0.2)
+BREAD = Item(id="bread", name="sliced bread", dims=(0.26, 0.12, 0.12))
+
+
+def scene(*items):
+    return Scene(items=items, containers=[Container(id="b", dims=(0.6, 0.4, 0.4))])
+
+
+def hard(d):
+    return {(c.bottom, c.top): c for c in d.constraints.no_stack_on}
+
+
+def test_every_class_has_the_model_features():
+    kb = default_kb()
+    tops = {c.props.top for c in kb.classes.values()}
+    assert tops == set(Top)  # every base kind occurs in the knowledge base
+    assert kb.get("yogurt_cup").props.top is Top.LIDDED and kb.get("pasta_bag").props.top is Top.DEFORMABLE
+    assert BASE_SCORE[Top.LIDDED] < BASE_SCORE[Top.ROUND] < BASE_SCORE[Top.FLAT]
+    f = item_features(profile(YOGURT))
+    assert f.shape == (len(FEATURES),) and np.all(np.isfinite(f))
+
+
+def test_probabilities_are_complementary():
+    m = default_model()
+    a, b = profile(YOGURT), profile(PEACH)
+    assert m.p_below(a, b) + m.p_below(b, a) == pytest.approx(1.0)
+    assert sum(m.contributions(a, b).values()) == pytest.approx(m.score(a) - m.score(b))
+
+
+def test_unseen_classes_fruit_on_a_lidded_cup_and_a_can_on_bagged_pasta():
+    """Neither a yogurt cup nor a bag of pasta is a BoxED class: the features carry the model."""
+    d = KnowledgeGenerator(mode="learned").generate(scene(YOGURT, PEACH, PASTA, CAN))
+    stacks = hard(d)
+    peach_on_cup = stacks[("yogurt", "peach")]
+    assert peach_on_cup.rule == "learned_order" and peach_on_cup.source == "knowledge"
+    assert "P(person puts the yogurt cup above)" in peach_on_cup.reason
+    assert "the yogurt cup stands upright" in peach_on_cup.reason  # the features that drove it
+    assert ("peach", "yogurt") not in stacks  # the way round people accept stays allowed
+    can_on_pasta = stacks[("pasta", "can")]
+    assert "gives way" in can_on_pasta.reason and ("can", "pasta") not in stacks
+    p = float(peach_on_cup.reason.split("above) ")[1].split(";")[0])
+    assert p >= HARD_P
+    assert not d.constraints.no_contact  # learned only: no hygiene rules
+
+
+def test_soft_preferences_follow_the_model():
+    m = default_model()
+    hard_c, soft = derive_learned([profile(CAN), profile(PEACH)], m)
+    assert [(s.lower, s.upper) for s in soft] == [("can", "peach")]
+    assert soft[0].weight >= 1 and soft[0].rule == "learned_below"
+    assert m.p_below(profile(CAN), profile(PEACH)) > 0.5
+
+
+def test_rules_mode_is_the_written_rules_only():
+    sc = scene(EGGS, CAN, BREAD, BLEACH, APPLE)
+    profs = [profile(it) for it in sc.items]
+    stacks, contacts = derive(profs)
+    d = get_generator("knowledge:rules").generate(sc)
+    assert list(d.constraints.no_stack_on) == stacks and list(d.constraints.no_contact) == contacts
+    assert {s.rule for s in d.constraints.prefer_below} <= {"sturdy_below", "large_below"}
+    assert get_generator("knowledge:rules").name == "knowledge:rules"
+
+
+def test_both_keeps_safety_rules_and_lets_the_model_overrule_judgement_rules():
+    sc = scene(EGGS, CAN, BREAD, BLEACH, APPLE, YOGURT, PEACH, PASTA)
+    profs = [profile(it) for it in sc.items]
+    rules, contacts = derive(profs)
+    m = default_model()
+    stacks, cont, soft = derive_constraints(profs, "both", model=m)
+    kept = {(c.bottom, c.top, c.rule) for c in stacks}
+    by_id = {p.item.id: p for p in profs}
+    assert cont == contacts  # hygiene rules always hold
+    for c in rules:
+        overruled = c.rule in YIELDING_RULES and m.p_below(by_id[c.bottom], by_id[c.top]) >= HARD_P
+        assert ((c.bottom, c.top, c.rule) in kept) != overruled
+    learned, _ = derive_learned(profs, m)
+    pairs = {(c.bottom, c.top) for c in stacks}
+    assert all((c.bottom, c.top) in pairs for c in learned)
+    assert all(s.rule == "learned_below" for s in soft)
+    assert get_generator("knowledge").generate(sc).constraints.no_stack_on == tuple(stacks)
+
+
+def test_unknown_mode_is_one_clear_error():
+    with pytest.raises(IpackError, match="unknown knowledge mode 'bogus'"):
+        get_generator("knowledge:bogus")
+
+
+def test_bundled_model_file_is_valid_and_bad_files_are_rejected():
+    data = json.loads(resources.files("ipack.data").joinpath("stacking_model.json").read_text("utf-8"))
+    m = StackingModel.from_json(data)
+    assert m.features == FEATURES and "BoxED" in m.meta["data"]
+    with pytest.raises(IpackError, match="differ from ipack's"):
+        StackingModel.from_json({**data, "features": data["features"][:-1]})
+    with pytest.raises(IpackError, match="one value per feature"):
+        StackingModel.from_json({**data, "coef": data["coef"][:-1]})
+    with pytest.raises(IpackError, match="malformed"):
+        StackingModel.from_json({"features": data["features"]})
