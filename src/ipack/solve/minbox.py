@@ -31,19 +31,26 @@ from enum import Enum
 
 from pydantic import BaseModel, ConfigDict
 
-from ipack.errors import IpackError, ItemFitError, SceneError
+from ipack.errors import IpackError, ItemFitError, PlanInvalidError, SceneError
 from ipack.model import ConstraintDerivation, Container, Plan, Scene, Status
 from ipack.model.orientation import placed_dims
 from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
+from ipack.solve.bounds import heuristic_packing, infeasible_reason
+from ipack.solve.cpsat import CpSatBackend
+from ipack.solve.portfolio import race
 from ipack.solve.problem import Problem, build_problem, to_grid_down
+from ipack.solve.registry import get_backend
 from ipack.typed import Vec3
 from ipack.verify import check as check_plan
 
 PAPER_START = 0.5
 PAPER_MARGIN = 0.005
 PAPER_DENSITY_STOP = 0.01
+#: work (CP-SAT deterministic seconds) the paper protocol's final re-plan with the scene's
+#: objective may take (its checks only ask whether the items fit)
+PAPER_POLISH_S = 0.5
 
 
 class BoxShape(str, Enum):
@@ -83,7 +90,10 @@ class MinBoxCall(BaseModel):
     dims: Vec3
     status: Status
     seconds: float
-    solved: bool  # False when decided without a solver call (an item cannot fit)
+    solved: bool  # False when decided without a solver call (a bound or a heuristic packing)
+    #: what settled the box: a bound of ``ipack.solve.bounds`` (largest-item, volume, area,
+    #: pairwise, floor), a heuristic packing (greedy, local-search), or the solver / check by name
+    decided_by: str = ""
 
 
 class MinBoxResult(BaseModel):
@@ -269,10 +279,57 @@ def _grid_problem(scene: Scene, dims: Vec3) -> Problem | None:
         return None
 
 
-def _validated_plan(scene: Scene, dims: Vec3, prob: Problem, status: Status, sol: Solution) -> Plan:
+def _validated_plan(
+    scene: Scene, dims: Vec3, prob: Problem, status: Status, sol: Solution, name: str = "cpsat"
+) -> Plan:
     """A solver layout (on ``prob``'s grid) as a validated plan in a box of ``dims``."""
     boxed = scene.with_containers([Container(id="minbox", dims=dims)])
-    return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), "cpsat"))
+    return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), name))
+
+
+#: randomised heuristic restarts before the exact solver is called on a box
+LOCAL_SEARCH_TRIES = 24
+#: with two cores (``threads`` != 1, not deterministic): rounds of heuristic restarts run
+#: beside CP-SAT on a box the cheap checks left open (``ipack.solve.portfolio``)
+RACE_ROUNDS = 64
+
+
+def settle_box(
+    scene: Scene, dims: Vec3, name: str, time_limit: float, hint: Solution | None = None
+) -> tuple[Status, Plan | None, bool, str]:
+    """Does every item fit a box of ``dims``? Cheap proofs first (``ipack.solve.bounds``), then
+    the heuristic packings, then one feasibility solve of backend ``name`` seeded with ``hint``.
+    Returns (status, validated plan or None, whether the solver ran, what decided)."""
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
+    try:
+        prob = build_problem(boxed)
+    except ItemFitError:
+        return Status.INFEASIBLE, None, False, "largest-item"
+    box = prob.boxes[0]
+    why = infeasible_reason(prob, box)
+    if why is not None:
+        return Status.INFEASIBLE, None, False, why
+    sol, how = heuristic_packing(prob, box, LOCAL_SEARCH_TRIES, scene.settings.seed)
+    if sol is not None:
+        try:
+            return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
+        except PlanInvalidError:
+            pass  # a heuristic that breaks a rule proves nothing: the exact solver decides
+    backend = get_backend(name)
+    if isinstance(backend, CpSatBackend) and scene.settings.threads != 1 and not scene.settings.deterministic:
+        out, found = race(prob, box, time_limit, hint, RACE_ROUNDS, scene.settings.seed + 1)
+        if found is not None:
+            try:
+                plan = _validated_plan(scene, dims, prob, Status.FEASIBLE, found, "local-search")
+                return Status.FEASIBLE, plan, True, "local-search"
+            except PlanInvalidError:
+                out = out or backend.solve(prob, time_limit, hint)
+        assert out is not None
+    else:
+        out = backend.solve(prob, time_limit, hint)
+    if out.solution is None:
+        return out.status, None, True, name
+    return out.status, _validated_plan(scene, dims, prob, out.status, out.solution, name), True, name
 
 
 #: In one min-volume round every side of the box found may grow by this factor (the volume
@@ -380,14 +437,20 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth
     _note(res, f"box changed to honour the soft stacking preferences ({change})")
 
 
-def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget) -> None:
+def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget, cap: float | None = None) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
-    layout found; the search's feasibility plan stays if this finds nothing better."""
+    layout found; the search's feasibility plan stays if this finds nothing better. ``cap``
+    (None: a full call's limit) is a CP-SAT work budget in deterministic seconds, so the capped
+    re-plan gives the same layout under any load."""
     assert res.dims is not None and res.plan is not None
     if scene.settings.objective == "none" or budget.spent:
         return
     hint = _as_hint(scene, res.plan)
-    p = _plan_box(scene, res.dims, name, budget.limit(), hint, feasibility=False)
+    if cap is None:
+        p = _plan_box(scene, res.dims, name, budget.limit(), hint, feasibility=False)
+    else:
+        steady = scene.with_settings(deterministic=True)
+        p = _plan_box(steady, res.dims, name, min(cap, budget.limit()), hint, feasibility=False)
     if p.status.has_solution:
         res.plan = p
 
@@ -478,14 +541,17 @@ def minbox(
         d = fam.dims(a)
         tc = time.perf_counter()
         if not _fits_alone(scene, d):
-            status, p, solved = Status.INFEASIBLE, None, False
-        else:
-            use = hint if protocol is Protocol.IPACK and hints else None
-            p = _plan_box(scene, d, name, clock.limit(), use, check, feasibility=fast)
-            status, solved = p.status, True
-            if status.has_solution and check is None:
+            status, p, solved, why = Status.INFEASIBLE, None, False, "largest-item"
+        elif check is None:
+            status, p, solved, why = settle_box(scene, d, name, clock.limit(), hint if hints else None)
+            if p is not None:
                 hint = _as_hint(scene, p)
-        res.calls.append(MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc, solved=solved))
+        else:
+            p = _plan_box(scene, d, name, clock.limit(), None, check, feasibility=fast)
+            status, solved, why = p.status, True, "check"
+        res.calls.append(
+            MinBoxCall(dims=d, status=status, seconds=time.perf_counter() - tc, solved=solved, decided_by=why)
+        )
         stop = False
         if status.has_solution:
             dens = scene.item_volume / _volume(d)
@@ -521,8 +587,8 @@ def minbox(
             _shrink_volume(scene, res, clock, max_calls)
         else:
             _shrink_sides(scene, res, name, clock, tol, max_calls, check, fast)
-    if fast and check is None and res.plan is not None and res.dims is not None:
-        _polish(scene, res, name, clock)
+    if check is None and res.plan is not None and res.dims is not None:
+        _polish(scene, res, name, clock, None if fast else PAPER_POLISH_S)
         if name == "cpsat" and scene.constraints.prefer_below and prefer_growth > 0:
             before = res.dims
             _honour_preferences(scene, res, clock, prefer_growth, free)
