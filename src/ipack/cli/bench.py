@@ -22,14 +22,19 @@ PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 def bench_solvers(
     n: int = typer.Option(5, "--n", "--trials", help="Number of seeded random 9-item scenes."),
     seed: int = typer.Option(0),
-    solvers_: str = typer.Option("cpsat,scip", "--solvers", help="Comma-separated backends."),
-    time_limit: float = typer.Option(30.0, "--time-limit", help="Seconds per solve."),
+    solvers_: str = typer.Option(
+        "ipack,paper-milp,vanilla,paper-milp:none",
+        "--solvers",
+        "--methods",
+        help="Comma-separated methods (a bare backend name means <backend>:scene).",
+    ),
+    time_limit: float = typer.Option(10.0, "--time-limit", help="Seconds per solve (authors': 10)."),
     protocol: str = typer.Option("paper"),
     csv_path: Optional[Path] = typer.Option(None, "--csv", help="Write every trial here."),
     as_json: bool = JsonOpt,
 ) -> None:
-    """Min-box protocol on seeded random grocery scenes, every backend side by side
-    (serially, one thread per solve, so the timings compare)."""
+    """Min-box protocol on seeded random grocery scenes: ipack against the paper's MILP
+    (knowledge constraints on and off), serially, one thread per solve, so the timings compare."""
     from ipack.bench.solvers import print_report, run_solver_bench
 
     report = run_solver_bench(

@@ -97,7 +97,7 @@ class KnowledgeGenerator:
                 )
                 d.warnings.append(msg)
                 log.warning(msg)
-            elif p.props.upright or p.props.leaks:
+            elif p.props.upright:
                 d.upright.add(p.item.id)
         return d
 
