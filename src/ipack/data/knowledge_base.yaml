@@ -15,14 +15,17 @@
 #     rigidity      rigid | firm | soft          (how it dents / bruises)
 #     crush_kg      load on top it survives without damage, kg (0 = nothing may rest on it)
 #     breakable     glass / ceramic / shell that shatters
-#     stack_base    good | poor   (poor: round, irregular or squashy -- nothing rests stably on it)
+#     stack_base    good | poor   (poor: round, irregular, squashy or domed: nothing rests on it;
+#                   only a good base's flat top carries: a box's top, an upright cylinder's top)
 #     temperature   frozen | chilled | ambient
 #     wet           sheds condensation or liquid (frozen, chilled wet packs, raw meat juice)
 #     moisture_sensitive  damaged by moisture (bread, paper, cardboard of dry goods)
 #     contamination none | chemical | raw_meat
 #     food          edible (contamination rules protect food)
 #     ready_to_eat  eaten without cooking (raw-meat rule protects it)
-#     upright       must stay upright (open liquids, egg cartons, punnets)
+#     upright       must stay upright (open top or loose lid: oil, opened punnets,
+#                   cups, egg cartons); else a bottle or can may lie on its side, carrying nothing
+#     leaks         optional, default false: liquid that leaks when laid down (cleaning liquids): kept upright
 #     top           flat | lidded | deformable | round | uneven: what the upper face offers as a
 #                   base (lidded: film, foil or snap lid of a cup, tub, punnet or sealed tray --
 #                   not a base). Default: from shape, rigidity and stack_base (kb.py)
@@ -55,10 +58,10 @@ families:
   dry_bag:      {shape: bag, rigidity: firm, crush_kg: 8.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: false, upright: false}
   snack_bag:    {shape: bag, rigidity: soft, crush_kg: 0.2, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
   sweets:       {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
-  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false, packaging: bottle}
+  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false, leaks: true, packaging: bottle}
   cleaning_box: {shape: box, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: chemical, food: false, ready_to_eat: false, upright: false}
   toiletry:     {shape: irregular, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: bottle}
-  paper:        {shape: box, rigidity: soft, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: false, ready_to_eat: false, upright: false}
+  paper:        {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: false, ready_to_eat: false, upright: false}
   household:    {shape: box, rigidity: rigid, crush_kg: 5.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false}
   fragile_ware: {shape: irregular, rigidity: rigid, crush_kg: 1.0, breakable: true, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: loose}
   ball:         {shape: sphere, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: loose}
@@ -76,7 +79,7 @@ classes:
   - {id: plum, family: soft_fruit, aliases: [plums, pflaume, pflaumen, prune, prunes, zwetschgen], dims: [0.05, 0.05, 0.05], mass: [0.03, 0.08], shape: sphere}
   - {id: apricot, family: soft_fruit, aliases: [apricots, aprikose, aprikosen, abricot, abricots], dims: [0.045, 0.045, 0.045], mass: [0.03, 0.06], shape: sphere}
   - {id: avocado, family: soft_fruit, aliases: [avocados, avocat, avocats], dims: [0.10, 0.07, 0.07], mass: [0.15, 0.3]}
-  - {id: tomato, family: soft_fruit, aliases: [tomatoes, cherry tomatoes, vine tomatoes, tomate, tomaten, tomates], dims: [0.07, 0.07, 0.06], mass: [0.08, 0.5], ready_to_eat: true}
+  - {id: tomato, family: soft_fruit, aliases: [tomatoes, cherry tomatoes, vine tomatoes, tomate, tomaten, tomates], dims: [0.07, 0.07, 0.06], mass: [0.08, 0.5], ready_to_eat: true, upright: true}
   - {id: mango, family: soft_fruit, aliases: [mangos, mangoes, mangue], dims: [0.13, 0.09, 0.08], mass: [0.25, 0.5]}
   - {id: kiwi, family: soft_fruit, aliases: [kiwis, kiwifruit, kiwi fruit], dims: [0.07, 0.05, 0.05], mass: [0.07, 0.12]}
   - {id: fig, family: soft_fruit, aliases: [figs, feige, feigen, figue, figues], dims: [0.05, 0.05, 0.05], mass: [0.04, 0.07]}

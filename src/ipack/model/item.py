@@ -32,7 +32,8 @@ def kb_shape(name: str) -> tuple[Shape, bool] | None:
     if m.class_id is None or m.confidence < matcher.threshold:
         return None
     props = default_kb().get(m.class_id).props
-    return props.shape, props.stack_base == "good"
+    top = getattr(props, "top", None)  # flat | lidded | deformable | round | uneven
+    return props.shape, props.stack_base == "good" and (top is None or top.value == "flat")
 
 
 class Observation(BaseModel):

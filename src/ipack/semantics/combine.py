@@ -39,12 +39,12 @@ def derive_constraints(
         raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
     if mode == "rules":
         stacks, contacts = derive(profiles, hardware=hardware)
-        return stacks, contacts, derive_preferences(profiles) if preferences else []
+        return stacks, contacts, agreeing(derive_preferences(profiles) if preferences else [], stacks)
     model = model or default_model()
     learned_hard, learned_soft = derive_learned(profiles, model)
     soft = learned_soft if preferences else []
     if mode == "learned":
-        return learned_hard, [], soft
+        return learned_hard, [], agreeing(soft, learned_hard)
     stacks, contacts = derive(profiles, hardware=hardware)
     by_id = {p.item.id: p for p in profiles}
     kept = [
@@ -54,4 +54,12 @@ def derive_constraints(
     ]
     have = {(c.bottom, c.top) for c in kept}
     kept += [c for c in learned_hard if (c.bottom, c.top) not in have]
-    return kept, contacts, soft
+    return kept, contacts, agreeing(soft, kept)
+
+
+def agreeing(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow]:
+    """The preferences no hard rule contradicts: 'lower rather below upper' is dropped where
+    upper may not rest on lower (e.g. no 'toilet paper rather below eggs' when eggs may not
+    go on it)."""
+    forbidden = {(c.bottom, c.top) for c in hard}
+    return [c for c in soft if (c.lower, c.upper) not in forbidden]

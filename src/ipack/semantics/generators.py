@@ -97,7 +97,7 @@ class KnowledgeGenerator:
                 )
                 d.warnings.append(msg)
                 log.warning(msg)
-            elif p.props.upright:
+            elif p.props.upright or p.props.leaks:
                 d.upright.add(p.item.id)
         return d
 

@@ -115,6 +115,9 @@ class Properties(BaseModel):
     food: bool
     ready_to_eat: bool
     upright: bool
+    leaks: bool = Field(
+        False, description="Liquid that leaks when laid down (cleaning liquids): kept upright like upright."
+    )
     top: Top
     packaging: Packaging
 

@@ -61,7 +61,10 @@ def condensation(a: Profile, b: Profile) -> str | None:
     """Frozen or wet items make moisture-sensitive ones (bread, paper, cardboard) soggy."""
     if (a.props.temperature is Temperature.FROZEN or a.props.wet) and b.props.moisture_sensitive:
         kind = "frozen" if a.props.temperature is Temperature.FROZEN else "wet"
-        return f"condensation from {kind} {a.label} would make {b.label} soggy"
+        label = a.label
+        if label.lower().split()[0] in (kind, "chilled"):  # "frozen spinach": not "frozen frozen"
+            kind = ""
+        return f"condensation from {kind + ' ' if kind else ''}{label} would make {b.label} soggy"
     return None
 
 
