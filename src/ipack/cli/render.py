@@ -5,7 +5,7 @@ from __future__ import annotations
 from rich.console import Console
 from rich.table import Table
 
-from ipack.metrics import density
+from ipack.metrics import ConsistencyReport, density
 from ipack.model import Plan, Scene
 from ipack.model.orientation import PERMUTATIONS
 from ipack.solve.minbox import MinBoxResult
@@ -56,24 +56,56 @@ def print_plan(console: Console, scene: Scene, plan: Plan) -> None:
     )
 
 
+def _litres(d: tuple[float, ...]) -> str:
+    return f"{d[0] * d[1] * d[2] * 1000:.1f} L"
+
+
 def print_minbox(console: Console, res: MinBoxResult) -> None:
-    """Summary of a smallest-box search."""
+    """Summary of a smallest-box search: the family searched, every value with its unit."""
+    from ipack.solve.minbox import FAMILIES, BoxShape
+
     t = Table(
         title=f"min-box search ({res.solver}, shape {res.shape.value}, protocol {res.protocol.value})",
         title_justify="left",
     )
     t.add_column("quantity")
     t.add_column("value")
-    t.add_row("final box [mm]", _mm(res.dims) if res.dims else "none found")
+    t.add_row("searched", FAMILIES[res.shape])
+    box = "none found"
+    if res.dims:
+        own = res.plan is not None and res.plan.container is None and res.plan.container_id
+        box = f"{_mm(res.dims)} mm ({_litres(res.dims)})" + (f", the scene's '{own}'" if own else "")
+    t.add_row("final box", box)
     t.add_row("density", f"{res.density:.3f}" if res.density is not None else "-")
-    t.add_row("lower bound [mm]", _mm(res.lower_bound_dims))
+    t.add_row("lower bound", f"{_mm(res.lower_bound_dims)} mm ({_litres(res.lower_bound_dims)})")
     t.add_row("volume gap to bound", f"{res.gap:.1%}" if res.gap is not None else "-")
-    if res.infeasible_below:
+    if res.infeasible_below and res.shape is not BoxShape.FREE:  # free: the family's, not the result's
         proof = "proven" if res.infeasible_below_proven else "not proven (time limit)"
-        t.add_row("largest infeasible [mm]", f"{_mm(res.infeasible_below)} ({proof})")
+        t.add_row("largest infeasible", f"{_mm(res.infeasible_below)} mm ({proof})")
     t.add_row("solver calls", str(res.solver_calls))
-    t.add_row("total time [s]", f"{res.total_s:.2f}")
-    t.add_row("time per call [s]", f"{res.per_call_s:.3f}")
+    t.add_row("total time", f"{res.total_s:.2f} s")
+    t.add_row("time per call", f"{res.per_call_s:.3f} s")
     console.print(t)
     if res.message:
-        console.print(res.message)
+        console.print(res.message, highlight=False, markup=False)
+
+
+def print_score(console: Console, rep: ConsistencyReport, dens: float | None) -> None:
+    """C, N_o and density; how each item got its preference class; violations (P to the
+    table's four decimals) and the stacked pairs that could not be scored."""
+    console.print(
+        f"C = {rep.c}   N_o = {rep.n_o}   density = "
+        f"{'-' if dens is None else format(dens, '.3f')}   (theta {rep.theta:g})"
+    )
+    if rep.matches:
+        console.print("preference classes:")
+        for m in rep.matches.values():
+            console.print(f"  {m.describe()}", highlight=False, markup=False)
+    for a, b, v in rep.violations:
+        console.print(f"  - '{b}' above '{a}': P = {v:.4f} < {rep.theta:g}", highlight=False)
+    if rep.unscored:
+        console.print(
+            f"[yellow]{len(rep.unscored)} stacked pair(s) not scored[/] (no class or not in the table):"
+        )
+        for (lo, up), (a, b) in zip(rep.unscored_items or rep.unscored, rep.unscored):
+            console.print(f"  - '{up}' above '{lo}' ({b} above {a})", highlight=False, markup=False)

@@ -60,6 +60,10 @@ def view(
     plan_obj = load_plan(plan_path)
     scene = _scene_for(plan_obj, scene_path)
     _check_plan_matches(plan_obj, scene)
+    if scene_path is None:
+        from ipack.cli.checks import warn_no_scene
+
+        warn_no_scene("the viewer", masses=False)
     console.print(f"wrote {write_view(plan_obj, output, scene)}", highlight=False)
     if png is not None:
         from ipack.viz import draw_plan
@@ -107,6 +111,10 @@ def export(
     plan_obj = load_plan(plan_path)
     scene = _scene_for(plan_obj, scene_path)
     _check_plan_matches(plan_obj, scene)
+    if scene_path is None:
+        from ipack.cli.checks import warn_no_scene
+
+        warn_no_scene(f"the {fmt} export", masses=fmt != "moveit")
     if fmt == "mjcf":
         text = to_mjcf(plan_obj, scene, origin=o, free=not fixed)
     elif fmt == "moveit":

@@ -12,7 +12,7 @@ from ipack.cli.common import console, err_console
 from ipack.errors import IpackError, MissingDependencyError
 
 survey_app = typer.Typer(no_args_is_help=True, help="Human packing-preference survey.")
-prefs_app = typer.Typer(no_args_is_help=True, help="Preference tables: import and merge.")
+prefs_app = typer.Typer(no_args_is_help=True, help="Preference tables: classes, import and merge.")
 
 
 @survey_app.command("serve")
@@ -73,6 +73,30 @@ def survey_export(
     store.counts().write(output)
     st = store.stats()
     console.print(f"wrote {output} from {st['responses']} responses", highlight=False)
+
+
+@prefs_app.command("classes")
+def prefs_classes(
+    prefs: Optional[Path] = typer.Option(
+        None, "--prefs", help="Preference CSV (default: the bundled BoxED dev table)."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Machine-readable JSON on stdout."),
+) -> None:
+    """List the preference table's classes and the knowledge-base class each one stands for
+    (how 'ipack score' maps items to classes)."""
+    from ipack.cli.common import emit_json
+    from ipack.metrics import load_preferences
+    from ipack.metrics.classes import preference_classes
+
+    table = load_preferences(prefs)
+    rows = preference_classes(table.classes)
+    if as_json:
+        emit_json([r.__dict__ for r in rows])
+        return
+    console.print(f"{len(rows)} classes in {table.source}:", highlight=False)
+    for r in rows:
+        kb = f"{r.kb_class} ({r.family})" if r.kb_class else "no knowledge-base class"
+        console.print(f"  {r.id:24s} {r.name!r:30s} -> {kb}", highlight=False, markup=False)
 
 
 @prefs_app.command("import-boxed")
