@@ -7,7 +7,7 @@ from functools import lru_cache
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from ipack.typed import Length, Mass
+from ipack.typed import Int32, Length, Mass
 
 
 class Shape(str, Enum):
@@ -80,6 +80,7 @@ class Item(BaseModel):
         None,
         ge=0,
         le=2,
+        strict=True,
         description="For cylinders: the item axis (0 = l, 1 = w, 2 = h) the cylinder runs along; "
         "None: the side that differs from the other two (the round cross-section).",
     )
@@ -92,7 +93,7 @@ class Item(BaseModel):
     volume: Length | None = Field(
         None, description="True volume in m^3 (e.g. convex hull) for density; default l*w*h."
     )
-    allowed_orientations: tuple[int, ...] | None = Field(
+    allowed_orientations: tuple[Int32, ...] | None = Field(
         None, description="Subset of orientation indices 0..5 (see ipack.model.orientation)."
     )
     upright: bool = Field(False, description="Keep the item's own h axis vertical.")
@@ -186,7 +187,12 @@ class Container(BaseModel):
     dims: tuple[Length, Length, Length] = Field(description="Inner [L, W, H] in metres.")
     max_mass: Mass | None = Field(None, description="Maximum total item mass, kg.")
     cost: float | None = Field(
-        None, ge=0, allow_inf_nan=False, description="Selection cost; default: inner volume."
+        None,
+        ge=0,
+        le=1e12,
+        allow_inf_nan=False,
+        strict=True,
+        description="Selection cost; default: inner volume.",
     )
 
     @property
