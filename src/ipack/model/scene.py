@@ -10,7 +10,11 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ipack.model.constraints import Constraints
 from ipack.model.item import Container, Item
 from ipack.model.orientation import ALL_ORIENTATIONS, UPRIGHT_ORIENTATIONS, placed_dims
-from ipack.typed import DEFAULT_GRID, Length, NonNegLength
+from ipack.typed import DEFAULT_GRID, Int32, Length, NonNegLength
+
+#: Bounds the backends accept: CP-SAT takes 32-bit worker counts and seeds; no solve runs 10^6 s.
+MAX_TIME_LIMIT = 1e6
+MAX_THREADS = 1024
 
 
 class OrientationPolicy(str, Enum):
@@ -50,11 +54,20 @@ class Settings(BaseModel):
         description="How far (metres) the centre of an item's footprint must lie inside the "
         "rectangle spanned by its supported patches; 0 allows the centre on the edge.",
     )
-    time_limit: float = Field(30.0, gt=0, allow_inf_nan=False, description="Seconds per solve.")
+    time_limit: float = Field(
+        30.0,
+        gt=0,
+        le=MAX_TIME_LIMIT,
+        allow_inf_nan=False,
+        strict=True,
+        description="Seconds per solve (at most 10^6).",
+    )
     solver: str = Field("cpsat", description="Backend name: cpsat, scip or greedy.")
-    grid: Length = Field(DEFAULT_GRID, description="Integer grid of the cpsat backend, metres.")
-    threads: int = Field(0, ge=0, description="Solver threads; 0 = all cores (at most 8).")
-    seed: int = Field(0, ge=0, description="Random seed handed to the solver.")
+    grid: Length = Field(
+        DEFAULT_GRID, ge=1e-5, le=1.0, description="Integer grid of the cpsat backend, metres (1e-5 to 1)."
+    )
+    threads: Int32 = Field(0, le=MAX_THREADS, description="Solver threads; 0 = all cores (at most 8).")
+    seed: Int32 = Field(0, description="Random seed handed to the solver (0 to 2^31 - 1).")
     deterministic: bool = Field(
         False,
         description="Reproducible solves: cpsat runs one worker and stops on a work budget "

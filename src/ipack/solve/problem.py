@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ipack.errors import ItemFitError, SceneError
+from ipack.errors import ItemFitError, SceneError, short
 from ipack.model import Container, Scene
 from ipack.model.orientation import placed_dims
 
@@ -237,10 +237,25 @@ def _check_fit(prob: Problem, conts: tuple[Container, ...]) -> None:
     """Raise ItemFitError naming the first item that fits no container."""
     for it, src in zip(prob.items, prob.scene.items, strict=True):
         if not any(prob.fits(it, b) for b in prob.boxes):
-            names = ", ".join(f"'{c.id}' {list(c.dims)}" for c in conts)
             pad = prob.scene.settings.padding
             extra = f" with padding {pad} m" if pad else ""
+            kept = {b.id for b in prob.boxes}
+            by_mass = [
+                c
+                for c in conts
+                if c.id not in kept
+                and prob.fits(it, GridBox(c.id, tuple(to_grid_down(v, prob.grid) for v in c.dims), 0.0, 0))  # type: ignore[arg-type]
+            ]
+            if by_mass:
+                mass = prob.scene.total_mass or 0.0
+                limits = ", ".join(f"'{short(c.id)}' (max_mass {c.max_mass} kg)" for c in by_mass[:5])
+                raise ItemFitError(
+                    f"item '{short(src.id)}' with dims {list(src.dims)} m fits only containers that "
+                    f"max_mass excludes: {limits}; the items weigh {mass:.3f} kg in all"
+                )
+            names = ", ".join(f"'{short(c.id)}' {list(c.dims)}" for c in conts[:10])
+            more = f" and {len(conts) - 10} more" if len(conts) > 10 else ""
             raise ItemFitError(
-                f"item '{src.id}' with dims {list(src.dims)} m fits no container in any allowed "
-                f"orientation{extra} (containers: {names})"
+                f"item '{short(src.id)}' with dims {list(src.dims)} m fits no container in any allowed "
+                f"orientation{extra} (containers: {names}{more})"
             )
