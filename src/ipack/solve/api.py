@@ -9,7 +9,7 @@ from ipack.model.orientation import placed_dims, quat_wxyz
 from ipack.solve.base import Solution, SolveResult
 from ipack.solve.greedy import greedy_solution
 from ipack.solve.problem import Problem, build_problem
-from ipack.solve.registry import available, get_backend
+from ipack.solve.registry import backend_for, get_backend
 from ipack.verify import check
 
 
@@ -60,15 +60,17 @@ def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str)
     )
 
 
-def explain_infeasible(scene: Scene, prob: Problem, seconds: float) -> tuple[list[Constraint], str]:
-    """A small set of scene constraints that cannot hold together, found by CP-SAT
-    assumption cores in the largest container and shrunk by deletion filtering."""
-    if "cpsat" not in available() or not prob.boxes:
-        return [], "no conflict analysis available (needs ortools)"
-    from ipack.solve.cpsat import CpSatBackend
-
+def explain_infeasible(
+    scene: Scene, prob: Problem, seconds: float, solver: str | None = None
+) -> tuple[list[Constraint], str]:
+    """A small set of scene constraints that cannot hold together in the largest container,
+    found by a backend that explains conflicts (``solver`` if it does; CP-SAT: assumption
+    cores shrunk by deletion filtering)."""
+    explainer = backend_for("explain_conflicts", solver)
+    if explainer is None or not prob.boxes:
+        return [], "no conflict analysis available (no installed solver explains conflicts)"
     box = max(prob.boxes, key=lambda b: b.dims[0] * b.dims[1] * b.dims[2])
-    keys = CpSatBackend().conflict(prob, box, seconds)
+    keys = explainer.conflict(prob, box, seconds)
     if keys is None:
         return [], "conflict analysis did not finish within the time limit"
     if not keys:
@@ -109,7 +111,7 @@ def plan(
     backend = get_backend(name)
     prob = build_problem(scene)
     th = time.perf_counter()
-    if hint is None and name != "greedy" and backend.capabilities.hints:
+    if hint is None and backend.capabilities.hints:
         hint, _ = greedy_solution(prob)
     heuristic_s = time.perf_counter() - th
     ts = time.perf_counter()
@@ -118,6 +120,9 @@ def plan(
     solve_s = time.perf_counter() - ts
     if res.solution is not None:
         out = solution_to_plan(scene, prob, res, name)
+        if prob.prefer and not backend.capabilities.soft_preferences:
+            note = f"solver '{name}' ignores soft preferences ({len(prob.prefer)} prefer_below)"
+            out.message = f"{out.message}; {note}" if out.message else note
     else:
         conflict: list[Constraint] = []
         msg = res.message or (
@@ -126,7 +131,7 @@ def plan(
             else "no packing found within the time limit"
         )
         if res.status is Status.INFEASIBLE and explain:
-            conflict, why = explain_infeasible(scene, prob, max(1.0, limit))
+            conflict, why = explain_infeasible(scene, prob, max(1.0, limit), name)
             msg = f"{msg}; {why}"
         out = Plan(
             scene_name=scene.name,

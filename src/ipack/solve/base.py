@@ -7,12 +7,14 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from ipack.errors import MissingDependencyError
+from ipack.errors import MissingDependencyError, SolverError
 from ipack.model import Status
-from ipack.solve.problem import Problem
+from ipack.solve.problem import GridBox, Problem
 
 #: item index -> (orientation index, (x, y, z) min corner in grid units)
 Layout = dict[int, tuple[int, tuple[float, float, float]]]
+#: a problem-level constraint key: ("stack", index into no_stack) or ("contact", index)
+ConstraintKey = tuple[str, int]
 
 
 @dataclass(frozen=True)
@@ -39,14 +41,25 @@ class SolveResult:
 
 @dataclass(frozen=True)
 class Capabilities:
-    """What a backend supports."""
+    """What a backend does; code reads these instead of checking backend names, and the
+    capability tests (tests/solve/test_capabilities.py) check every backend does what it
+    declares."""
 
     rotations: bool = True
     multi_container: bool = True
+    #: ``solve`` stops within its time limit
     time_limit: bool = True
+    #: an ``infeasible`` status is a proof (an incomplete method reports ``unknown``)
     proves_infeasibility: bool = True
     support: bool = True
+    #: ``solve`` starts from a given layout (``hint``)
     hints: bool = True
+    #: ``solve`` weighs soft ``prefer_below`` preferences (fewest reversed, then items low)
+    soft_preferences: bool = False
+    #: ``min_volume``: the smallest box inside a container in one solve
+    min_volume: bool = False
+    #: ``conflict``: a small set of constraints that cannot hold together
+    explain_conflicts: bool = False
     #: support may bridge several flat tops by area share (False: a stricter linear rule, one
     #: top per item covering sqrt(min_support) of each side)
     bridging: bool = True
@@ -85,3 +98,28 @@ class SolverBackend(ABC):
 
         Objectives, lexicographic: container cost rank, then the sum of bottom z.
         """
+
+    def min_volume(
+        self,
+        prob: Problem,
+        box: GridBox,
+        seconds: float,
+        hint: Solution | None = None,
+        max_volume: int | None = None,
+        keep_preferences: bool = False,
+    ) -> tuple[Status, Solution | None, tuple[int, int, int] | None]:
+        """Smallest-volume box inside ``box`` that holds every item: (status, a packing, its
+        sides in grid units). Only backends whose capabilities declare ``min_volume``."""
+        raise SolverError(f"solver '{self.name}' cannot minimise a box's volume; {_who('min_volume')}")
+
+    def conflict(self, prob: Problem, box: GridBox, seconds: float) -> list[ConstraintKey] | None:
+        """A small set of constraints infeasible in ``box`` ([]: infeasible without any; None:
+        undecided). Only backends whose capabilities declare ``explain_conflicts``."""
+        raise SolverError(f"solver '{self.name}' cannot explain conflicts; {_who('explain_conflicts')}")
+
+
+def _who(capability: str) -> str:
+    from ipack.solve.registry import capable
+
+    names = capable(capability, installed=False)
+    return f"solvers that can: {', '.join(names)}" if names else "no solver can"

@@ -341,7 +341,7 @@ class CpSatBackend(SolverBackend):
 
     name = "cpsat"
     description = "OR-Tools CP-SAT on an integer grid (default)"
-    capabilities = Capabilities()
+    capabilities = Capabilities(soft_preferences=True, min_volume=True, explain_conflicts=True)
     requires = "ortools"
     extra = "cpsat"
 

@@ -177,7 +177,7 @@ class GreedyBackend(SolverBackend):
 
     name = "greedy"
     description = "constructive extreme-point heuristic (bottom-back-left)"
-    capabilities = Capabilities(proves_infeasibility=False, time_limit=False)
+    capabilities = Capabilities(proves_infeasibility=False, time_limit=False, hints=False)
 
     def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
         sol, per_box = greedy_solution(prob)

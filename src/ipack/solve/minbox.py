@@ -349,7 +349,7 @@ def _volume_round(
     """One CP-SAT min-volume solve (records the call): every side within ``caps`` (metres), at
     most ``growth`` times the volume of the box found, seeded with its layout. Returns the
     status, the box, its validated plan and whether a side reached its cap (None: no packing)."""
-    from ipack.solve.cpsat import CpSatBackend
+    from ipack.solve.registry import get_backend
 
     assert res.dims is not None and res.plan is not None
     tc = time.perf_counter()
@@ -359,7 +359,7 @@ def _volume_round(
     g = scene.settings.grid
     current = [to_grid_down(v, g) for v in res.dims]
     allowed = int(current[0] * current[1] * current[2] * growth)
-    status, sol, sides = CpSatBackend().min_volume(
+    status, sol, sides = get_backend(res.solver).min_volume(
         prob,
         prob.boxes[0],
         budget.limit(),
@@ -582,14 +582,17 @@ def minbox(
             a = (lo + hi) / 2
     else:
         res.message = f"stopped after {max_calls} calls"
+    from ipack.solve.registry import capable
+
+    volume_solves = name in capable("min_volume")  # one solve minimises the box volume
     if free and res.dims is not None:
-        if protocol is Protocol.IPACK and check is None and name == "cpsat":
+        if protocol is Protocol.IPACK and check is None and volume_solves:
             _shrink_volume(scene, res, clock, max_calls)
         else:
             _shrink_sides(scene, res, name, clock, tol, max_calls, check, fast)
     if check is None and res.plan is not None and res.dims is not None:
         _polish(scene, res, name, clock, None if fast else PAPER_POLISH_S)
-        if name == "cpsat" and scene.constraints.prefer_below and prefer_growth > 0:
+        if volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
             before = res.dims
             _honour_preferences(scene, res, clock, prefer_growth, free)
             if res.dims != before:

@@ -14,12 +14,51 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from ipack.errors import SolverError
 from ipack.model import Status
 from ipack.solve.base import Capabilities, Solution, SolverBackend, SolveResult
 from ipack.solve.problem import Problem
 from ipack.solve.registry import register
 
-_STATUS = {"optimal": Status.OPTIMAL, "infeasible": Status.INFEASIBLE}
+#: Every status SCIP reports (``Model.getStatus``): a proof, or a limit / interruption whose
+#: outcome is ``feasible`` with an incumbent and ``unknown`` without one (None here).
+_STATUS: dict[str, Status | None] = {
+    "optimal": Status.OPTIMAL,
+    "infeasible": Status.INFEASIBLE,
+    # every variable is bounded: "infeasible or unbounded" can only be infeasible
+    "inforunbd": Status.INFEASIBLE,
+    **dict.fromkeys(
+        (
+            "timelimit",
+            "nodelimit",
+            "totalnodelimit",
+            "stallnodelimit",
+            "gaplimit",
+            "memlimit",
+            "sollimit",
+            "bestsollimit",
+            "restartlimit",
+            "primallimit",
+            "duallimit",
+            "userinterrupt",
+            "terminate",
+            "unknown",
+        )
+    ),
+}
+
+
+def scip_status(raw: str, has_solution: bool) -> Status:
+    """ipack's status for SCIP's ``raw`` status; an unbounded model (a formulation error: every
+    variable is bounded) or a status SCIP did not document is a SolverError naming it."""
+    if raw == "unbounded":
+        raise SolverError("SCIP reports the model unbounded: a formulation error (every variable is bounded)")
+    if raw not in _STATUS:
+        raise SolverError(f"SCIP ended with status '{raw}', which ipack cannot interpret")
+    status = _STATUS[raw]
+    if status is None:
+        return Status.FEASIBLE if has_solution else Status.UNKNOWN
+    return status
 
 
 def _snap(v: float) -> float:
@@ -178,7 +217,7 @@ class ScipBackend(SolverBackend):
         m.optimize()
         raw = m.getStatus()
         has = m.getNSols() > 0
-        status = _STATUS.get(raw, Status.FEASIBLE if has else Status.UNKNOWN)
+        status = scip_status(raw, has)
         if status is Status.INFEASIBLE or not has:
             for b in boxes:
                 per_box[b.id] = status
