@@ -116,6 +116,11 @@ class Plan(BaseModel):
         (), description="When infeasible: a small set of constraints that cannot hold together."
     )
     message: str = ""
+    found_by: str = Field(
+        "",
+        description="Which stage found the layout: the backend's name, or 'greedy' (or 'hint') when "
+        "the backend found nothing within the limit and the validated heuristic layout is kept.",
+    )
     validated: bool = Field(False, description="True once ipack.verify passed on this plan.")
     derivation: ConstraintDerivation | None = Field(
         None, description="The generated constraints behind this plan (None: not planned by ipack.plan)."

@@ -6,11 +6,14 @@ import time
 
 from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
 from ipack.model.orientation import placed_dims, quat_wxyz
-from ipack.solve.base import Solution, SolveResult
+from ipack.solve.base import Solution, SolverBackend, SolveResult
 from ipack.solve.greedy import greedy_solution
 from ipack.solve.problem import Problem, build_problem
 from ipack.solve.registry import backend_for, get_backend
 from ipack.verify import check
+
+#: Least time (s) worth handing to a backend; with less left the heuristic layout is returned.
+MIN_SOLVE_S = 0.05
 
 
 def _r(v: float) -> float:
@@ -93,6 +96,37 @@ def explain_infeasible(
     return found, f"these constraints cannot all hold in '{box.id}' (the largest container)"
 
 
+def _exact(
+    backend: SolverBackend, prob: Problem, limit: float, t0: float, hint: Solution | None
+) -> SolveResult:
+    """The backend's solve with what is left of ``limit`` once every earlier stage (reduction,
+    heuristic) is counted; nothing left: ``unknown`` at once (deterministic runs use the whole
+    budget: their limit is work, not the clock)."""
+    if prob.scene.settings.deterministic:
+        return backend.solve(prob, limit, hint)
+    spent = time.perf_counter() - t0
+    left = limit - spent
+    if left < MIN_SOLVE_S:
+        return SolveResult(
+            Status.UNKNOWN,
+            message=f"the {limit:g} s time limit was spent before the solve "
+            f"(reduction and heuristic took {spent:.2f} s)",
+        )
+    return backend.solve(prob, left, hint)
+
+
+def keep_heuristic(res: SolveResult, hint: Solution, name: str, stage: str) -> tuple[SolveResult, str]:
+    """When the backend returns no packing but the heuristic (or a given hint) has one, keep
+    that layout as ``feasible`` (it is validated like any plan) and say which stage found it."""
+    why = res.message or (
+        "found no packing within the time limit"
+        if res.status is not Status.INFEASIBLE
+        else "reported infeasible, contradicted by the heuristic layout"
+    )
+    msg = f"{name} {why}; returning the {stage} layout"
+    return SolveResult(Status.FEASIBLE, hint, msg, res.per_box, res.calls), stage
+
+
 def plan(
     scene: Scene,
     solver: str | None = None,
@@ -111,13 +145,16 @@ def plan(
     backend = get_backend(name)
     prob = build_problem(scene)
     th = time.perf_counter()
+    given_hint = hint is not None
     if hint is None and backend.capabilities.hints:
         hint, _ = greedy_solution(prob)
     heuristic_s = time.perf_counter() - th
     ts = time.perf_counter()
-    budget = limit if scene.settings.deterministic else max(0.01, limit - heuristic_s)
-    res = backend.solve(prob, budget, hint)
+    res = _exact(backend, prob, limit, t0, hint)
     solve_s = time.perf_counter() - ts
+    found_by = name
+    if res.solution is None and hint is not None:
+        res, found_by = keep_heuristic(res, hint, name, "hint" if given_hint else "greedy")
     if res.solution is not None:
         out = solution_to_plan(scene, prob, res, name)
         if prob.prefer and not backend.capabilities.soft_preferences:
@@ -142,6 +179,7 @@ def plan(
             conflict=tuple(c.describe() for c in conflict),
         )
     tv = time.perf_counter()
+    out.found_by = found_by if out.status.has_solution else ""
     out = check(scene, out)
     validate_s = time.perf_counter() - tv
     out.timings = Timings(
