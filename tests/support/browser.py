@@ -29,6 +29,9 @@ ARGS = [
 ]
 
 
+#: a guard against a hung page, not a speed claim: software WebGL on a loaded 2-core machine
+#: takes most of a minute to open the viewer's 4 MB page
+PAGE_TIMEOUT_MS = 240_000
 INSTALL_HINT = "apt-get install chromium; .ci/run installs it"
 
 
@@ -64,6 +67,8 @@ def browser_page() -> Iterator[tuple[Any, list[tuple[str, str]]]]:
         b = p.chromium.launch(executable_path=path, args=ARGS)
         try:
             page = b.new_page(viewport={"width": 1280, "height": 800})
+            page.set_default_timeout(PAGE_TIMEOUT_MS)
+            page.set_default_navigation_timeout(PAGE_TIMEOUT_MS)
             problems: list[tuple[str, str]] = []
             page.on("console", lambda m: problems.append((m.type, m.text)) if m.type == "error" else None)
             page.on("pageerror", lambda e: problems.append(("pageerror", str(e))))

@@ -33,6 +33,12 @@ def test_viewer_renders_every_item_without_console_errors(demo, tmp_path):
         for it in scene.items:
             assert it.label in legend
         assert page.locator(f"#{VIEW_DIV} .slider-container").count() == 1
+        # the slider sits below the 3D scene (it used to cover its bottom and the y label)
+        scene_box = page.locator(f"#{VIEW_DIV} #scene").bounding_box()
+        slider_box = page.locator(f"#{VIEW_DIV} .slider-container").bounding_box()
+        assert slider_box["y"] >= scene_box["y"] + scene_box["height"] - 1
+        titles = page.evaluate(f"document.getElementById('{VIEW_DIV}').layout.scene.yaxis.title.text")
+        assert titles == "y [mm]"
         # step back to 3 items with the slider's own restyle: only 3 meshes stay visible
         page.evaluate(f"""(() => {{ const d = document.getElementById('{VIEW_DIV}');
             return Plotly.restyle(d, d.layout.sliders[0].steps[3].args[0]); }})()""")

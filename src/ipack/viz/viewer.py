@@ -25,6 +25,9 @@ __all__ = [
 VIEW_DIV = "ipack-view"
 #: room below the 3D scene for the step slider (px), so it never covers the axes
 SLIDER_MARGIN = 140
+#: looking from the front-right and above, as the PNG (matplotlib's azimuth -60, elevation 30),
+#: far enough that the whole box stays inside the scene
+CAMERA_EYE = {"x": 1.05, "y": -1.8, "z": 1.2}
 
 
 def constraint_notes(plan: Plan, item_id: str) -> list[str]:
@@ -146,6 +149,7 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
         title=title,
         scene={
             "aspectmode": "data",
+            "camera": {"eye": CAMERA_EYE},
             "xaxis_title": "x [mm]",
             "yaxis_title": "y [mm]",
             "zaxis_title": "z [mm]",
