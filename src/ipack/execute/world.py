@@ -59,6 +59,7 @@ class SimWorld:
         self.containers: dict[str, ContainerBody] = {}
         self.walls: dict[str, list] = {}  # container id -> [(centre, half extents)]
         self.time = 0.0
+        self._cam: tuple | None = None  # (width, height, fov, eye, target, up) of ``camera``
 
     def close(self) -> None:
         self.pb.disconnect(self.cid)
@@ -179,7 +180,10 @@ class SimWorld:
         return Camera(K=K, width=width, height=height, depth_scale=0.0001, T_world_camera=T)
 
     def render(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(rgb uint8, depth metres along the optical axis, segmentation body ids)."""
+        """(rgb uint8, depth metres along the optical axis, segmentation body ids) of the
+        camera set up last by ``camera``."""
+        if self._cam is None:
+            raise RuntimeError("no camera: call SimWorld.camera() before rendering")
         width, height, fov, eye, target, up = self._cam
         near, far = 0.05, 3.0
         view = self.p.computeViewMatrix(eye, target, list(up))
