@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
 from ipack.bench.semantics_split import (
     class_folds,
@@ -9,9 +8,9 @@ from ipack.bench.semantics_split import (
     scored_violations,
     trial,
 )
-from ipack.cli.app import app
 from ipack.errors import IpackError
 from ipack.semantics.fit_preferences import dev_scenes
+from tests.conftest import run_cli
 
 
 def test_participant_folds_never_score_people_the_fit_saw():
@@ -69,6 +68,5 @@ def test_one_trial_plans_and_scores_with_the_fold_model():
 def test_unknown_split_is_one_clear_error():
     with pytest.raises(IpackError, match="unknown split 'people'"):
         run_split_bench("people")
-    res = CliRunner().invoke(app, ["bench", "semantics", "--split", "people"])
-    assert res.exit_code == 2 and "unknown split 'people'" in res.output
-    assert "Traceback" not in res.output
+    r = run_cli("bench", "semantics", "--split", "people")
+    assert r.returncode == 2 and "unknown split 'people'" in r.stderr and "Traceback" not in r.stderr
