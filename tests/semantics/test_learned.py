@@ -117,3 +117,23 @@ def test_bundled_model_file_is_valid_and_bad_files_are_rejected():
         StackingModel.from_json({**data, "coef": data["coef"][:-1]})
     with pytest.raises(IpackError, match="malformed"):
         StackingModel.from_json({"features": data["features"]})
+
+
+def test_constraints_command_shows_probability_and_features(tmp_path):
+    from tests.conftest import run_cli
+
+    path = tmp_path / "s.yaml"
+    path.write_text(
+        "items:\n"
+        "  - {id: yogurt, name: yogurt cup, dims: [0.07, 0.07, 0.09], mass: 0.15}\n"
+        "  - {id: peach, name: peach, dims: [0.065, 0.065, 0.06], mass: 0.15}\n"
+        "  - {id: pasta, name: bag of pasta, dims: [0.25, 0.15, 0.06], mass: 0.5}\n"
+        "  - {id: soup, name: can of tomato soup, dims: [0.066, 0.066, 0.101], mass: 0.35}\n"
+        "containers:\n  - {id: box, dims: [0.4, 0.3, 0.25]}\n"
+    )
+    r = run_cli("constraints", str(path), "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)["constraints"]["no_stack_on"]
+    learned = {(c["bottom"], c["top"]): c["reason"] for c in out if c["rule"] == "learned_order"}
+    assert "P(person puts the yogurt cup above) 0." in learned[("yogurt", "peach")]
+    assert "gives way under a load" in learned[("pasta", "soup")]
