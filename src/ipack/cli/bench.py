@@ -162,6 +162,27 @@ def bench_paper(
     )
 
 
+@app.command("stability")
+def bench_stability(
+    n: int = typer.Option(50, "--n", min=1, help="Seeded 9-item grocery scenes."),
+    seed: int = typer.Option(0, "--seed"),
+    methods: str = typer.Option("ipack,vanilla,greedy,py3dbp", "--methods", help="Comma-separated methods."),
+    time_limit: float = typer.Option(5.0, "--time-limit", help="Seconds per solver call."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """Do the plans stand? Each method's min-box plan settles 2 s in PyBullet with real shapes;
+    prints the share of plans with a moving item and of items moved (extra ipack[sim])."""
+    from ipack.bench.stability import run_stability, stability_table
+
+    names = [m.strip() for m in methods.split(",") if m.strip()]
+    trials, rows = run_stability(n=n, seed=seed, methods=names, time_limit=time_limit)
+    if as_json:
+        emit_json({"rows": [r.__dict__ for r in rows], "trials": [t.__dict__ for t in trials]})
+        return
+    title = f"{n} grocery scenes, seed {seed}, {time_limit:g} s per call"
+    console.print(stability_table(rows, trials, title), markup=False, highlight=False)
+
+
 @app.command("scale")
 def bench_scale(
     sizes: str = typer.Option("6,8,10,12,16,20,30", "--sizes"),

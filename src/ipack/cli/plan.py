@@ -186,21 +186,41 @@ def minbox(
 def validate(
     scene_path: Path = typer.Argument(..., metavar="SCENE"),
     plan_path: Path = typer.Argument(..., metavar="PLAN"),
+    physics: bool = typer.Option(
+        False,
+        "--physics",
+        help="Also rebuild the plan in PyBullet with real shapes and masses, settle 2 s and list "
+        "every item that moves > 2 cm or tips > 20 deg (extra ipack[sim]).",
+    ),
     as_json: bool = JsonOpt,
 ) -> None:
-    """Re-check PLAN against SCENE independently of any solver (exit 1 if invalid)."""
+    """Re-check PLAN against SCENE independently of any solver (exit 1 if invalid or, with
+    --physics, if an item moves)."""
     from ipack.verify import validate as check
 
-    rep = check(load_scene(scene_path), load_plan(plan_path))
+    scene, plan_ = load_scene(scene_path), load_plan(plan_path)
+    rep = check(scene, plan_)
+    moved = None
+    if physics:
+        from ipack.verify.physics import settle
+
+        moved = settle(scene, plan_)
     if as_json:
-        emit_json({"ok": rep.ok, "violations": [v.__dict__ for v in rep.violations]})
-    elif rep.ok:
-        console.print("[green]valid[/]")
+        out: dict = {"ok": rep.ok, "violations": [v.__dict__ for v in rep.violations]}
+        if moved is not None:
+            out["physics"] = {"ok": moved.ok, "movers": [m.__dict__ for m in moved.movers]}
+        emit_json(out)
     else:
-        console.print(f"[red]invalid[/]: {len(rep.violations)} violation(s)")
-        for v in rep.violations:
-            console.print(f"  - [{v.kind}] {v.message}")
-    if not rep.ok:
+        if rep.ok:
+            console.print("[green]valid[/]")
+        else:
+            console.print(f"[red]invalid[/]: {len(rep.violations)} violation(s)")
+            for v in rep.violations:
+                console.print(f"  - [{v.kind}] {v.message}")
+        if moved is not None:
+            colour = "green" if moved.ok else "red"
+            console.print(f"[{colour}]physics[/]: {moved.summary()}", highlight=False)
+    if not rep.ok or (moved is not None and not moved.ok):
         raise typer.Exit(1)
 
 

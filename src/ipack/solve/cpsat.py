@@ -155,7 +155,8 @@ class _Builder:
         bools, ors = self.obool[i]
         if len(ors) == 1:
             return ors[0][1][0] * ors[0][1][1]
-        return sum(b * d[0] * d[1] for (_, b), (_, d) in zip(bools, ors))
+        lits: list[Any] = [b for _, b in bools]
+        return sum(b * (d[0] * d[1]) for b, (_, d) in zip(lits, ors))
 
     def _support(self, stack_idx: dict, contact: dict) -> None:
         """Support that stands: i rests on the floor, or on the flat tops of items j (``sup``)

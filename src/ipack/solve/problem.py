@@ -192,8 +192,8 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     boxes = tuple(
         GridBox(
             c.id,
-            tuple(to_grid_down(v, g) for v in c.dims),
-            c.effective_cost,  # type: ignore
+            tuple(to_grid_down(v, g) for v in c.dims),  # type: ignore[arg-type]
+            c.effective_cost,
             ranks[c.effective_cost],
         )
         for c in ordered
@@ -212,10 +212,10 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     )
     hard = set(no_stack)
     prefer: dict[tuple[int, int], int] = {}
-    for c in scene.constraints.prefer_below:
-        lo, up = idx[c.lower], idx[c.upper]
+    for pb in scene.constraints.prefer_below:
+        lo, up = idx[pb.lower], idx[pb.upper]
         if (lo, up) not in prefer and (lo, up) not in hard and (up, lo) not in hard:
-            prefer[(lo, up)] = c.weight  # a hard rule on the pair makes the preference moot
+            prefer[(lo, up)] = pb.weight  # a hard rule on the pair makes the preference moot
     prob = Problem(
         scene,
         g,

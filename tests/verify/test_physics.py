@@ -1,0 +1,84 @@
+"""The physics check in real PyBullet: stable plans stand, unstable ones are caught."""
+
+import json
+
+import pytest
+
+from ipack import Container, Item, Scene
+from ipack.model import Shape, save_json
+from ipack.solve import plan as solve
+from tests.conftest import run_cli
+from tests.verify.test_validator import make_plan
+
+pytest.importorskip("pybullet")
+
+from ipack.verify.physics import cylinder_vertices, item_mass, settle
+
+BOX = Container(id="box", dims=(0.3, 0.2, 0.3))
+
+
+def _scene(*items: Item) -> Scene:
+    return Scene(items=items, containers=[BOX])
+
+
+def test_a_solved_plan_with_real_shapes_stands():
+    items = [
+        Item(id="can", name="can of beans", dims=(0.074, 0.074, 0.11), mass=0.45),
+        Item(id="cereal", name="cereal box", dims=(0.2, 0.07, 0.28), mass=0.5),
+        Item(id="apple", name="apple", dims=(0.075, 0.075, 0.075), mass=0.2),
+        Item(id="butter", name="butter", dims=(0.103, 0.053, 0.024), mass=0.25),
+    ]
+    sc = _scene(*items)
+    p = solve(sc, time_limit=5)
+    rep = settle(sc, p)
+    assert rep.ok, rep.summary()
+    assert rep.items == 4 and set(rep.moved) == {it.id for it in items}
+
+
+def test_an_overhanging_box_tips():
+    base = Item(id="base", dims=(0.1, 0.1, 0.1), mass=0.5)
+    board = Item(id="board", dims=(0.2, 0.1, 0.02), mass=0.5)
+    sc = _scene(base, board)
+    p = make_plan(sc, [("base", (0, 0, 0), 0), ("board", (0.07, 0, 0.1), 0)], box=BOX)  # 70 % over air
+    rep = settle(sc, p)
+    assert [m.item_id for m in rep.movers] == ["board"]
+    assert "board" in rep.summary()
+
+
+def test_a_box_on_a_lying_can_does_not_stand():
+    can = Item(id="can", dims=(0.08, 0.08, 0.2), shape=Shape.CYLINDER, mass=0.4)  # lies along x
+    box = Item(id="box", dims=(0.12, 0.1, 0.03), mass=1.0)
+    sc = _scene(can, box)
+    # the box centre 2 cm off the can's crest (still over its bounding box): it rolls away
+    p = make_plan(sc, [("can", (0.05, 0.05, 0), 5), ("box", (0.08, 0.06, 0.08), 0)], box=BOX)
+    assert sc.item("can").placed_axis(5) == 0
+    rep = settle(sc, p)
+    assert rep.movers, rep.summary()
+
+
+def test_shapes_and_masses():
+    verts = cylinder_vertices((0.2, 0.08, 0.06), 0)
+    xs, ys, zs = zip(*verts)
+    assert max(xs) == pytest.approx(0.1) and max(ys) == pytest.approx(0.04) and max(zs) == pytest.approx(0.03)
+    assert item_mass(Item(id="a", dims=(0.1, 0.1, 0.1), mass=0.7)) == 0.7
+    assert item_mass(Item(id="a", dims=(0.1, 0.1, 0.1))) == pytest.approx(0.4)  # 1 l at 400 kg/m^3
+
+
+def test_cli_validate_physics_exit_codes(tmp_path):
+    base = Item(id="base", dims=(0.1, 0.1, 0.1), mass=0.5)
+    board = Item(id="board", dims=(0.2, 0.1, 0.02), mass=0.5)
+    sc = _scene(base, board)
+    save_json(sc, tmp_path / "scene.json")
+    save_json(
+        make_plan(sc, [("base", (0, 0, 0), 0), ("board", (0.07, 0, 0.1), 0)], box=BOX), tmp_path / "bad.json"
+    )
+    save_json(
+        make_plan(sc, [("base", (0, 0, 0), 0), ("board", (0.0, 0, 0.1), 0)], box=BOX), tmp_path / "ok.json"
+    )
+    bad = run_cli("validate", str(tmp_path / "scene.json"), str(tmp_path / "bad.json"), "--physics", "--json")
+    assert bad.returncode == 1, bad.stderr
+    out = json.loads(bad.stdout)
+    assert not out["physics"]["ok"] and out["physics"]["movers"][0]["item_id"] == "board"
+    ok = run_cli("validate", str(tmp_path / "scene.json"), str(tmp_path / "ok.json"), "--physics")
+    assert ok.returncode == 1 and "physics" in ok.stdout  # valid geometry? no: 50 % support -> invalid
+    assert "all 2 items stand" in ok.stdout
