@@ -97,7 +97,7 @@ def test_outputs(tmp_path):
     for f in files:
         assert f.exists() and f.stat().st_size > 0
     s = summarize(trials, ["greedy", "row"])
-    assert s["greedy"]["ok"] == 1 and "mean_density" in s["row"]
+    assert s["greedy"].ok == 1 and s["row"].mean_density is not None
     table = table_markdown(s)
     assert table.count("\n") == 6  # header, rule, two rows, blank, density bound (no ipack)
     bound = sum(it.volume for it in paper_scenes(1, 0)[0].items) / sum(

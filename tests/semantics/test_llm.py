@@ -52,7 +52,7 @@ def test_correct_constraints_parsed(llm_server, monkeypatch, proto):
     scene, d = apply_generator(SCENE, spec)
     assert _pairs(d) == ({("eggs", "milk")}, {frozenset(("peas", "bread"))})
     assert all(c.source.startswith("llm:") for c in d.constraints.all())
-    assert len(scene.constraints) == 2
+    assert scene.constraints.n_hard == 2
     req = llm_server.requests[-1]
     assert req["path"] == ("/v1/chat/completions" if proto == "openai" else "/v1/messages")
     body = req["body"]

@@ -102,6 +102,8 @@ def test_minbox_constraints_score(base, demo):
     bad = dict(p, placements=p["placements"][:-1])  # a plan that leaves an item out
     r = httpx.post(f"{base}/v1/score", json={"scene": demo_body(demo), "plan": bad})
     assert r.status_code == 200 and r.json()["valid"] is False
+    missing = p["placements"][-1]["item_id"]  # structured findings, not str(dataclass)
+    assert any(missing in q["items"] and q["kind"] and q["message"] for q in r.json()["problems"])
 
 
 def test_api_key(demo):

@@ -14,33 +14,43 @@ import statistics
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
+from enum import StrEnum
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from pydantic import BaseModel, Field
 from rich.progress import Progress
 
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.metrics import PreferenceTable, consistency, load_preferences
 from ipack.model import Scene
-from ipack.solve.minbox import minbox
+from ipack.pipeline import minbox
+from ipack.typed import Vec3
 
 
-@dataclass
-class Trial:
+class TrialStatus(StrEnum):
+    """How a trial ended."""
+
+    OK = "ok"
+    NO_BOX = "no-box"  # the search found no box that holds the items
+    ERROR = "error"  # the method failed (message in ``Trial.error``)
+
+
+class Trial(BaseModel):
     """Everything measured for one (instance, method)."""
 
     instance: str
     method: str
     n_items: int
-    status: str  # ok | no-box | error
+    status: TrialStatus = TrialStatus.OK
     density: float | None = None
     C: int | None = None
     N_o: int | None = None
     unscored: int | None = None
-    time_per_box_s: float | None = None  # whole search, the paper's "time per box"
+    time_per_box_s: float | None = Field(None, description="The whole search: the paper's time per box.")
     per_call_s: float | None = None
     max_call_s: float | None = None
     total_s: float = 0.0
@@ -48,11 +58,37 @@ class Trial:
     timed_out_calls: int = 0
     validated: bool | None = None
     constraints: int = 0
-    dims: tuple[float, float, float] | None = None
-    #: the items' volumes over their bounding boxes' volumes: no box that holds the bounding
-    #: boxes without overlap reaches a higher density (a property of the instance)
-    density_bound: float | None = None
+    dims: Vec3 | None = None
+    density_bound: float | None = Field(
+        None,
+        description="The items' volumes over their bounding boxes' volumes: no box that holds the "
+        "bounding boxes without overlap reaches a higher density (a property of the instance).",
+    )
     error: str = ""
+
+
+class MethodSummary(BaseModel):
+    """Means and medians over one method's successful trials; failures counted."""
+
+    trials: int
+    ok: int
+    failed: int
+    validated: int
+    mean_density: float | None = None
+    median_density: float | None = None
+    mean_C: float | None = None
+    median_C: float | None = None
+    mean_N_o: float | None = None
+    median_N_o: float | None = None
+    mean_time_per_box_s: float | None = None
+    median_time_per_box_s: float | None = None
+    mean_per_call_s: float | None = None
+    median_per_call_s: float | None = None
+    mean_calls: float | None = None
+    median_calls: float | None = None
+    aC: float | None = Field(None, description="Mean C (the paper's aC).")
+    mean_density_bound: float | None = None
+    unscored: int = 0
 
 
 @dataclass(frozen=True)
@@ -94,15 +130,14 @@ def run_trial(spec: TrialSpec) -> Trial:
         instance=scene.name,
         method=spec.method,
         n_items=len(scene.items),
-        status="ok",
         density_bound=density_bound(scene),
     )
     try:
         method = get_method(spec.method)
-        run = method.prepare(scene)
-        trial.constraints = len(run.constraints)
+        run = method.base(scene)
         res = minbox(
             run,
+            method.generator,
             solver=None if method.external else method.backend,
             protocol=spec.protocol,
             shape=spec.shape,
@@ -110,19 +145,21 @@ def run_trial(spec: TrialSpec) -> Trial:
             prefer_growth=spec.prefer_growth,
             budget=spec.budget,
         )
+        if res.derivation is not None:
+            trial.constraints = run.constraints.merged(res.derivation.generated).n_hard
         trial.calls = res.solver_calls
         trial.per_call_s = res.per_call_s
         trial.max_call_s = max((c.seconds for c in res.calls if c.solved), default=None)
         trial.timed_out_calls = sum(c.status.value == "unknown" for c in res.calls)
         if res.plan is None:
-            trial.status = "no-box"
+            trial.status = TrialStatus.NO_BOX
         else:
             trial.density, trial.dims = res.density, res.dims
             trial.validated = res.plan.validated
             rep = consistency(run, res.plan, _prefs(spec.prefs), theta=spec.theta, strict=False)
             trial.C, trial.N_o, trial.unscored = rep.c, rep.n_o, len(rep.unscored)
     except (IpackError, ImportError) as e:
-        trial.status, trial.error = "error", f"{type(e).__name__}: {e}"
+        trial.status, trial.error = TrialStatus.ERROR, f"{type(e).__name__}: {e}"
     trial.total_s = time.perf_counter() - t0
     trial.time_per_box_s = trial.total_s
     return trial
@@ -217,29 +254,28 @@ def _ray_map(
             ray.shutdown()
 
 
-def _stats(xs: list[float]) -> tuple[float | None, float | None]:
-    xs = [x for x in xs if x is not None]
+def _stats(values: Sequence[float | None]) -> tuple[float | None, float | None]:
+    xs = [x for x in values if x is not None]
     return (statistics.mean(xs), statistics.median(xs)) if xs else (None, None)
 
 
-def summarize(trials: Sequence[Trial], methods: Sequence[str]) -> dict[str, dict[str, Any]]:
+def summarize(trials: Sequence[Trial], methods: Sequence[str]) -> dict[str, MethodSummary]:
     """Mean and median of every metric per method; failures counted."""
-    out: dict[str, dict[str, Any]] = {}
+    out: dict[str, MethodSummary] = {}
     for m in methods:
         rows = [t for t in trials if t.method == m]
-        ok = [t for t in rows if t.status == "ok"]
-        s: dict[str, Any] = {
+        ok = [t for t in rows if t.status is TrialStatus.OK]
+        s: dict[str, float | None] = {
             "trials": len(rows),
             "ok": len(ok),
             "failed": len(rows) - len(ok),
             "validated": sum(bool(t.validated) for t in ok),
+            "mean_density_bound": _stats([t.density_bound for t in rows])[0],
+            "unscored": sum(t.unscored or 0 for t in ok),
         }
         for key in ("density", "C", "N_o", "time_per_box_s", "per_call_s", "calls"):
             s[f"mean_{key}"], s[f"median_{key}"] = _stats([getattr(t, key) for t in ok])
-        s["aC"] = s["mean_C"]
-        s["mean_density_bound"], _ = _stats([t.density_bound for t in rows])
-        s["unscored"] = sum(t.unscored or 0 for t in ok)
-        out[m] = s
+        out[m] = MethodSummary.model_validate(s | {"aC": s["mean_C"]})
     return out
 
 
@@ -247,7 +283,7 @@ def _fmt(v: Any, spec: str) -> str:
     return "-" if v is None else format(v, spec)
 
 
-def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
+def table_markdown(summary: dict[str, MethodSummary], title: str = "") -> str:
     """The layout of the paper's Table I (means over trials; medians in brackets)."""
     lines = [f"**{title}**", ""] if title else []
     lines += [
@@ -256,20 +292,20 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
     ]
     for m, s in summary.items():
         lines.append(
-            f"| {m} | {_fmt(s['mean_density'], '.3f')} ({_fmt(s['median_density'], '.3f')}) "
-            f"| {_fmt(s['aC'], '.2f')} | {_fmt(s['mean_N_o'], '.1f')} "
-            f"| {_fmt(s['mean_time_per_box_s'], '.3f')} ({_fmt(s['median_time_per_box_s'], '.3f')})"
-            f" | {s['validated']}/{s['ok']} | {s['failed']} |"
+            f"| {m} | {_fmt(s.mean_density, '.3f')} ({_fmt(s.median_density, '.3f')}) "
+            f"| {_fmt(s.aC, '.2f')} | {_fmt(s.mean_N_o, '.1f')} "
+            f"| {_fmt(s.mean_time_per_box_s, '.3f')} ({_fmt(s.median_time_per_box_s, '.3f')})"
+            f" | {s.validated}/{s.ok} | {s.failed} |"
         )
     ref = summary.get("ipack")
-    if ref and ref.get("mean_density") and ref.get("mean_time_per_box_s"):
+    if ref and ref.mean_density and ref.mean_time_per_box_s:
         parts = []
         for m, s in summary.items():
-            if m == "ipack" or not s.get("mean_density") or not s.get("mean_time_per_box_s"):
+            if m == "ipack" or not s.mean_density or not s.mean_time_per_box_s:
                 continue
             parts.append(
-                f"{m}: density x{ref['mean_density'] / s['mean_density']:.2f}, "
-                f"time x{s['mean_time_per_box_s'] / ref['mean_time_per_box_s']:.3g}"
+                f"{m}: density x{ref.mean_density / s.mean_density:.2f}, "
+                f"time x{s.mean_time_per_box_s / ref.mean_time_per_box_s:.3g}"
             )
         if parts:
             lines += [
@@ -277,9 +313,7 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
                 "ipack against each method (ipack's mean density over the method's; the "
                 "method's mean time over ipack's): " + "; ".join(parts) + ".",
             ]
-    bounds = {
-        round(s["mean_density_bound"], 3) for s in summary.values() if s.get("mean_density_bound") is not None
-    }
+    bounds = {round(s.mean_density_bound, 3) for s in summary.values() if s.mean_density_bound is not None}
     if len(bounds) == 1:
         lines += [
             "",
@@ -291,7 +325,7 @@ def table_markdown(summary: dict[str, dict[str, Any]], title: str = "") -> str:
 
 def write_csv(trials: Sequence[Trial], path: Path) -> None:
     """Every trial, one row each."""
-    rows = [asdict(t) for t in trials]
+    rows = [t.model_dump() for t in trials]
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["instance"])
         w.writeheader()
@@ -327,7 +361,7 @@ def scaling_markdown(trials: Sequence[Trial], methods: Sequence[str]) -> str:
     ]
     for m in methods:
         for n in sorted({t.n_items for t in trials if t.method == m}):
-            ok = [t for t in trials if t.method == m and t.n_items == n and t.status == "ok"]
+            ok = [t for t in trials if t.method == m and t.n_items == n and t.status is TrialStatus.OK]
             rows = [t for t in trials if t.method == m and t.n_items == n]
             dens, _ = _stats([t.density for t in ok])
             ac, _ = _stats([t.C for t in ok])

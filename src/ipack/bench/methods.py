@@ -26,12 +26,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ipack.bench.paper_milp import paper_milp_plan
-from ipack.errors import IpackError, MissingDependencyError
+from ipack.errors import IpackError, MissingDependencyError, PlanInvalidError
 from ipack.model import Constraints, Item, Placement, Plan, Scene, Status
 from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims, quat_wxyz
-from ipack.semantics import apply_generator
+from ipack.pipeline import derive
 from ipack.solve import plan as solve_plan
-from ipack.verify import validate
+from ipack.verify import check
 
 #: An external packer: items and inner box dims (m) -> [(item_id, min corner (m), placed dims
 #: (m))] for every item, or None when it cannot pack them all.
@@ -57,14 +57,18 @@ class Method:
         """True when the method plans by itself (packer or planner), not an ipack backend."""
         return self.packer is not None or self.planner is not None
 
+    @property
+    def generator(self) -> str | None:
+        """The constraint generator ``ipack.minbox`` runs for this method (None: none)."""
+        return None if self.constraints in ("none", "scene") else self.constraints
+
+    def base(self, scene: Scene) -> Scene:
+        """The scene before generation: without its own constraints for ``none``."""
+        return scene.with_constraints(Constraints()) if self.constraints == "none" else scene
+
     def prepare(self, scene: Scene) -> Scene:
         """The scene this method solves (constraints added or removed)."""
-        if self.constraints == "none":
-            return scene.with_constraints(Constraints())
-        if self.constraints == "scene":
-            return scene
-        out, _ = apply_generator(scene, self.constraints)
-        return out
+        return derive(self.base(scene), self.generator)[0]
 
     def check(self, scene: Scene) -> Plan:
         """Plan ``scene`` (one container). External packers are validated, never trusted."""
@@ -150,18 +154,17 @@ def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
         constraints=scene.constraints,
     )
     plan.timings.solve_s = plan.timings.total_s = took
-    rep = validate(scene, plan)
-    if not rep.ok:
+    try:
+        return check(scene, plan)
+    except PlanInvalidError as e:
         # an invalid packing (floating, overlapping, outside) does not show that the box is
         # big enough: the search treats the box as not packed, like any other method's failure
         return Plan(
             status=Status.UNKNOWN,
             solver=name,
             constraints=scene.constraints,
-            message=f"packer's plan failed validation: {rep.summary()}",
+            message=f"packer's plan failed validation: {e}",
         )
-    plan.validated = True
-    return plan
 
 
 def py3dbp_packer(

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ipack.bench.harness import Trial
+from ipack.bench.harness import Trial, TrialStatus
 
 
 def _plt():  # type: ignore[no-untyped-def]
@@ -47,7 +47,9 @@ def time_per_method(trials: Sequence[Trial], methods: Sequence[str], path: Path)
     """Box plot of the time per box per method on a log scale."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
-    data = [[t.time_per_box_s for t in trials if t.method == m and t.status == "ok"] for m in methods]
+    data = [
+        [t.time_per_box_s for t in trials if t.method == m and t.status is TrialStatus.OK] for m in methods
+    ]
     ax.boxplot([d or [float("nan")] for d in data], tick_labels=list(methods))
     ax.set_yscale("log")
     ax.set_ylabel("time per box [s] (log)")

@@ -94,9 +94,9 @@ def _bench_run(
     if as_json:
         emit_json(
             {
-                "summary": summarize(trials, names),
+                "summary": {m: s.model_dump(mode="json") for m, s in summarize(trials, names).items()},
                 "files": [str(f) for f in files],
-                "trials": [t.__dict__ for t in trials],
+                "trials": [t.model_dump(mode="json") for t in trials],
             }
         )
         return
@@ -398,9 +398,9 @@ def bench_llms(
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "table.md").write_text(md, encoding="utf-8")
-        (out / "trials.json").write_text(json.dumps(report, indent=2, default=str), encoding="utf-8")
+        (out / "trials.json").write_text(report.model_dump_json(indent=2), encoding="utf-8")
     if as_json:
-        emit_json(report)
+        emit_json(report.model_dump(mode="json"))
         return
     console.print(
         f"[bold]bench llms[/]: {trials} trials, set {dataset}, seed {seed}; "
@@ -408,6 +408,6 @@ def bench_llms(
         highlight=False,
     )
     sys.stdout.write(md)
-    for m, s in report["summary"].items():
-        for e in s["errors"]:
+    for m, s in report.summary.items():
+        for e in s.errors:
             err_console.print(f"{m}: {e}", highlight=False, markup=False, soft_wrap=True)

@@ -82,7 +82,7 @@ def constraints_cmd(
         )
     for w in d.warnings:
         console.print(f"[yellow]warning[/]: {w}", highlight=False)
-    console.print(f"[bold]{len(d.constraints)} constraints[/] from '{generator}':")
+    console.print(f"[bold]{d.constraints.n_hard} constraints[/] from '{generator}':")
     for c in d.constraints.all():
         console.print(f"  - {c.describe()} (rule {c.rule})", highlight=False, markup=False)
     if d.constraints.prefer_below:
@@ -292,7 +292,8 @@ def demo(
         console.print(
             f"[bold]ipack demo[/]: {len(scene.items)} groceries, "
             f"{len(scene.containers)} candidate boxes; the offline knowledge base "
-            f"derived {len(d.generated)} product-integrity constraints:"
+            f"derived {d.generated.n_hard} product-integrity constraints"
+            f" and {d.generated.n_soft} soft preferences:"
         )
         for c in result.constraints.all():
             console.print(f"  - {c.describe()}", highlight=False, markup=False)

@@ -51,7 +51,8 @@ def print_plan(console: Console, scene: Scene, plan: Plan) -> None:
     console.print(
         f"status [bold]{plan.status.value}[/] by {plan.solver}; container "
         f"'{plan.container_id}'; density {d:.3f}; sum z {plan.objective.sum_z:.3f} m; "
-        f"{len(plan.constraints)} constraints; validated: {plan.validated}; "
+        f"{plan.constraints.n_hard} constraints, {plan.constraints.n_soft} soft preferences; "
+        f"validated: {plan.validated}; "
         f"{plan.timings.total_s:.2f} s"
     )
 

@@ -91,8 +91,19 @@ class Constraints(BaseModel):
         """Every hard constraint, no_stack_on first (soft preferences are not included)."""
         return [*self.no_stack_on, *self.no_contact]
 
-    def __len__(self) -> int:
+    @property
+    def n_hard(self) -> int:
+        """Number of hard constraints (no_stack_on and no_contact)."""
         return len(self.no_stack_on) + len(self.no_contact)
+
+    @property
+    def n_soft(self) -> int:
+        """Number of soft preferences (prefer_below)."""
+        return len(self.prefer_below)
+
+    def __len__(self) -> int:
+        """Every entry, hard constraints and soft preferences alike (``n_hard``, ``n_soft``)."""
+        return self.n_hard + self.n_soft
 
     def merged(self, other: Constraints) -> Constraints:
         """Union of two constraint sets (order kept, exact duplicates removed)."""

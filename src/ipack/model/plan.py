@@ -121,7 +121,11 @@ class Plan(BaseModel):
         description="Which stage found the layout: the backend's name, or 'greedy' (or 'hint') when "
         "the backend found nothing within the limit and the validated heuristic layout is kept.",
     )
-    validated: bool = Field(False, description="True once ipack.verify passed on this plan.")
+    validated: bool = Field(
+        False,
+        frozen=True,  # not assignable: ipack.verify.check returns the validated copy
+        description="True once ipack.verify passed on this plan (set by ipack.verify.check only).",
+    )
     derivation: ConstraintDerivation | None = Field(
         None, description="The generated constraints behind this plan (None: not planned by ipack.plan)."
     )

@@ -82,14 +82,30 @@ class ScoreRequest(BaseModel):
     theta: float = Field(0.4, ge=0.0, le=1.0)
 
 
+class StackViolation(BaseModel):
+    """A stacked pair the preference table says people avoid: ``upper`` above ``lower``."""
+
+    lower: str
+    upper: str
+    p: float = Field(description="P(lower below upper) in the table, under the threshold theta.")
+
+
+class Problem(BaseModel):
+    """One validator finding: its kind, the items involved and a readable message."""
+
+    kind: str
+    items: list[str]
+    message: str
+
+
 class ScoreResponse(BaseModel):
     C: int
     N_o: int
     density: float | None
-    violations: list[tuple[str, str, float]]
+    violations: list[StackViolation]
     unscored: list[tuple[str, str]]
     valid: bool
-    problems: list[str]
+    problems: list[Problem]
 
 
 class Health(BaseModel):
@@ -290,10 +306,13 @@ def create_app(config: ServiceConfig | None = None) -> Any:
                 C=c.c,
                 N_o=c.n_o,
                 density=dens,
-                violations=c.violations,
+                violations=[StackViolation(lower=a, upper=b, p=v) for a, b, v in c.violations],
                 unscored=c.unscored,
                 valid=rep.ok,
-                problems=[str(v) for v in rep.violations][:100],
+                problems=[
+                    Problem(kind=v.kind, items=list(v.items), message=v.message)
+                    for v in rep.violations[:100]
+                ],
             )
 
         return await run(work)

@@ -79,7 +79,7 @@ def explain_infeasible(
     if not keys:
         return [], (
             f"the items do not fit into '{box.id}' even without constraints"
-            if len(scene.constraints)
+            if scene.constraints.n_hard
             else "the items do not fit together"
         )
     stack_pairs = {prob.no_stack[k] for kind, k in keys if kind == "stack"}
