@@ -48,9 +48,9 @@ from ipack.verify import check as check_plan
 PAPER_START = 0.5
 PAPER_MARGIN = 0.005
 PAPER_DENSITY_STOP = 0.01
-#: work (CP-SAT deterministic seconds) the paper protocol's final re-plan with the scene's
-#: objective may take (its checks only ask whether the items fit)
-PAPER_POLISH_S = 0.5
+#: seconds the paper protocol's final re-plan with the scene's objective may take (its checks
+#: only ask whether the items fit); only a proven optimum replaces the feasibility plan
+PAPER_POLISH_S = 1.0
 
 
 class BoxShape(str, Enum):
@@ -439,18 +439,17 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth
 
 def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget, cap: float | None = None) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
-    layout found; the search's feasibility plan stays if this finds nothing better. ``cap``
-    (None: a full call's limit) is a CP-SAT work budget in deterministic seconds, so the capped
-    re-plan gives the same layout under any load."""
+    layout found; the search's feasibility plan stays if this finds nothing better. With a
+    ``cap`` (seconds; None: a full call's limit) only a proven optimum replaces it, so the
+    outcome does not depend on how far a capped solve got under the machine's load."""
     assert res.dims is not None and res.plan is not None
     if scene.settings.objective == "none" or budget.spent:
         return
     hint = _as_hint(scene, res.plan)
-    if cap is None:
-        p = _plan_box(scene, res.dims, name, budget.limit(), hint, feasibility=False)
-    else:
-        steady = scene.with_settings(deterministic=True)
-        p = _plan_box(steady, res.dims, name, min(cap, budget.limit()), hint, feasibility=False)
+    limit = budget.limit() if cap is None else min(cap, budget.limit())
+    p = _plan_box(scene, res.dims, name, limit, hint, feasibility=False)
+    if cap is not None and p.status is not Status.OPTIMAL:
+        return
     if p.status.has_solution:
         res.plan = p
 
