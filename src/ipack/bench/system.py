@@ -60,7 +60,7 @@ def run_system_bench(
 ) -> dict[str, Any]:
     from ipack.errors import IpackError
     from ipack.execute import run_episode
-    from ipack.semantics import apply_generator
+    from ipack.pipeline import derive
 
     rows = []
     for n in sizes:
@@ -68,7 +68,7 @@ def run_system_bench(
             rng = np.random.default_rng(seed * 100003 + n * 101 + t)
             sc = system_scene(n, rng, f"system-{n}-{t}")
             sc = sc.with_containers(list(SYSTEM_BOXES[:containers]))
-            sc, _ = apply_generator(sc, constraints)
+            sc, _ = derive(sc, constraints)  # run_episode plans the robot's scene of it
             t0 = time.perf_counter()
             try:
                 res, ep = run_episode(sc, seed=seed * 1000 + t, debug_attach=debug_attach)
