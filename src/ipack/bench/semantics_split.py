@@ -150,7 +150,7 @@ def trial(fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta:
         "scene": sc.name,
         "method": method,
         "density": res.density,
-        "constraints": len(run.constraints),
+        "constraints": run.constraints.n_hard,
         "no_contact": len(run.constraints.no_contact),
         "kept_upright": sum(it.upright and not o.upright for it, o in zip(run.items, sc.items)),
         "C": None,
@@ -293,7 +293,7 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
         "median density",
         "density loss vs vanilla",
         "... scenes without apart/upright",
-        "mean #constraints",
+        "mean #hard constraints",
         "failed",
     ):
         t.add_column(col)
