@@ -16,6 +16,7 @@ from ipack.errors import (
     MissingDependencyError,
     PlanInvalidError,
     SceneError,
+    SimulationError,
     SolverError,
 )
 from ipack.model import (
@@ -61,6 +62,7 @@ __all__ = [
     "PreferBelow",
     "Scene",
     "SceneError",
+    "SimulationError",
     "SolverError",
     "Settings",
     "Status",

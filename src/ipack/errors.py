@@ -53,5 +53,9 @@ class PlanInvalidError(IpackError):
         self.violations = violations or []
 
 
+class SimulationError(IpackError):
+    """The simulator or the robot failed (not the input's fault: CLI exit 1, REST 500)."""
+
+
 class ProviderError(IpackError):
     """A constraint generator / LLM provider failed."""

@@ -189,3 +189,11 @@ def test_score_command(tmp_path):
     # the knowledge base keeps the can off the bread, so C is 0
     assert run_cli("plan", str(scene), "-o", str(plan)).returncode == 0
     assert json.loads(run_cli("score", str(scene), str(plan), "--json").stdout)["C"] == 0
+
+
+def test_exit_codes_follow_the_error_hierarchy():
+    from ipack.cli.app import exit_code
+    from ipack.errors import InfeasibleError, PlanInvalidError, SceneError, SimulationError, SolverError
+
+    assert [exit_code(e("x")) for e in (SceneError, SolverError)] == [2, 2]  # the input's fault
+    assert [exit_code(e("x")) for e in (InfeasibleError, SimulationError, PlanInvalidError)] == [1, 1, 1]

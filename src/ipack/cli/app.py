@@ -15,7 +15,7 @@ from typer.core import TyperArgument, TyperOption
 
 from ipack.cli import bench, plan, robot, service, survey
 from ipack.cli.common import err_console
-from ipack.errors import IpackError
+from ipack.errors import InfeasibleError, IpackError, PlanInvalidError, SimulationError
 
 try:  # typer >= 0.25 vendors click: its usage errors derive from TyperException
     from typer import TyperException as UsageError
@@ -81,6 +81,12 @@ def _fail(message: str, code: int, as_json: bool) -> None:
     sys.exit(code)
 
 
+def exit_code(e: IpackError) -> int:
+    """2 for bad input; 1 when the input is fine but no plan exists, the simulator failed or a
+    plan failed validation (a bug), as for an infeasible plan."""
+    return 1 if isinstance(e, (InfeasibleError, SimulationError, PlanInvalidError)) else 2
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app; an ipack error is one line (JSON under --json) and exit 2, a
     usage error JSON under --json too."""
@@ -93,7 +99,7 @@ def main(argv: list[str] | None = None) -> None:
             return
         code = cmd.main(args=args, prog_name="ipack", standalone_mode=False)
     except IpackError as e:
-        _fail(str(e), 2, as_json)
+        _fail(str(e), exit_code(e), as_json)
     except UsageError as e:  # raised only without standalone mode, i.e. under --json
         _fail(e.format_message(), e.exit_code, as_json)
     except typer.Abort:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any, Optional
 import typer
 
 from ipack.cli.common import ConstraintsOpt, JsonOpt, console, emit_json, err_console, finish, warn
-from ipack.errors import IpackError
+from ipack.errors import InfeasibleError, IpackError
 from ipack.model import ConstraintDerivation, Plan, Scene, load_plan, load_scene, save_json
 
 if TYPE_CHECKING:
@@ -251,7 +251,7 @@ def _plan_to_execute(scene: Scene, plan_path: Path | None, derivation: Constrain
     if plan_path is None:
         the_plan = solve_plan(scene)  # constraints already derived (before sim_scene)
         if not the_plan.status.has_solution:
-            raise IpackError(f"no plan to execute: {the_plan.message}")
+            raise InfeasibleError(f"no plan to execute: {the_plan.message}", list(the_plan.conflict))
         the_plan.derivation = derivation
         return the_plan
     the_plan = load_plan(plan_path)

@@ -25,6 +25,7 @@ from ipack.errors import (
     PlanInvalidError,
     ProviderError,
     SceneError,
+    SimulationError,
 )
 from ipack.model import Constraints, Plan, Scene
 from ipack.service.generators import DEFAULT_GENERATORS, GeneratorPolicy, check_operator_specs
@@ -217,7 +218,7 @@ def create_app(config: ServiceConfig | None = None) -> Any:
             code = 502
         elif isinstance(exc, MissingDependencyError):
             code = 501
-        elif isinstance(exc, PlanInvalidError):
+        elif isinstance(exc, (PlanInvalidError, SimulationError)):  # ipack's fault, not the client's
             code = 500
         else:
             code = 422
@@ -310,8 +311,7 @@ def create_app(config: ServiceConfig | None = None) -> Any:
                 unscored=c.unscored,
                 valid=rep.ok,
                 problems=[
-                    Problem(kind=v.kind, items=list(v.items), message=v.message)
-                    for v in rep.violations[:100]
+                    Problem(kind=v.kind, items=list(v.items), message=v.message) for v in rep.violations[:100]
                 ],
             )
 
