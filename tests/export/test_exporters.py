@@ -7,10 +7,11 @@ import json
 import numpy as np
 import pytest
 
-from ipack.solve import plan
 from ipack.export import from_collision_objects, to_collision_objects, to_mjcf, to_pybullet_primitives
-from ipack.model.orientation import rotation_matrix
+from ipack.model import Shape
+from ipack.model.orientation import matrix_from_quat_wxyz, rotation_matrix
 from ipack.semantics import apply_generator
+from ipack.solve import plan
 
 
 @pytest.fixture(scope="module")
@@ -32,9 +33,14 @@ def test_mjcf_loads_in_mujoco_with_planned_poses(packed):
         gid = model.body(f"item_{pl.item_id}").geomadr[0]
         centre = data.geom_xpos[gid]
         xmat = data.geom_xmat[gid].reshape(3, 3)
-        extents = np.abs(xmat) @ (2 * model.geom_size[gid])  # world AABB of the box geom
         np.testing.assert_allclose(centre, np.add(pl.center, origin), atol=1e-9)
-        np.testing.assert_allclose(extents, pl.dims, atol=1e-6)
+        if pl.shape is Shape.CYLINDER:  # drawn as a cylinder along its recorded axis
+            assert model.geom_type[gid] == mujoco.mjtGeom.mjGEOM_CYLINDER
+            assert abs(xmat[pl.cylinder_axis, 2]) == pytest.approx(1.0)
+            assert 2 * model.geom_size[gid][1] == pytest.approx(pl.dims[pl.cylinder_axis])
+        else:
+            extents = np.abs(xmat) @ (2 * model.geom_size[gid])  # world AABB of the box geom
+            np.testing.assert_allclose(extents, pl.dims, atol=1e-6)
         assert model.body_mass[model.body(f"item_{pl.item_id}").id] == pytest.approx(
             scene.item(pl.item_id).mass
         )
@@ -78,9 +84,28 @@ def test_pybullet_primitives_use_xyzw(packed):
     scene, p = packed
     rows = to_pybullet_primitives(p, scene)
     for r, pl in zip(rows, sorted(p.placements, key=lambda q: q.order)):
-        w, x, y, z = pl.quat_wxyz
-        assert r["baseOrientation"] == [x, y, z, w] and r["id"] == pl.item_id
-        assert r["halfExtents"] == [d / 2 for d in scene.item(pl.item_id).dims]
+        assert r["id"] == pl.item_id
+        x, y, z, w = r["baseOrientation"]
+        if pl.shape is Shape.CYLINDER:  # the body's z turned onto the cylinder's axis
+            assert r["shape"] == "GEOM_CYLINDER" and r["height"] == pytest.approx(pl.dims[pl.cylinder_axis])
+            assert abs(matrix_from_quat_wxyz((w, x, y, z))[pl.cylinder_axis, 2]) == pytest.approx(1.0)
+        else:
+            assert r["shape"] == "GEOM_BOX" and (w, x, y, z) == pl.quat_wxyz
+            assert r["halfExtents"] == [d / 2 for d in scene.item(pl.item_id).dims]
+    assert {r["shape"] for r in rows} == {"GEOM_BOX", "GEOM_CYLINDER"}  # the demo's cans and bottle
+
+
+def test_spheres_export_as_spheres():
+    from ipack import Container, Item, Scene
+
+    sc = Scene(
+        items=[Item(id="ball", name="tennis ball", dims=(0.065, 0.065, 0.065))],
+        containers=[Container(id="box", dims=(0.1, 0.1, 0.1))],
+    )
+    p = plan(sc)
+    assert p.placements[0].shape is Shape.SPHERE
+    assert to_pybullet_primitives(p, sc)[0]["shape"] == "GEOM_SPHERE"
+    assert 'type="sphere"' in to_mjcf(p, sc)
 
 
 def test_export_cli(tmp_path, demo):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ipack.export.shapes import primitive
 from ipack.model import Plan, Scene
 
 BOX = 1  # shape_msgs/SolidPrimitive.BOX
@@ -73,18 +74,27 @@ def from_collision_objects(
 def to_pybullet_primitives(
     plan: Plan, scene: Scene, origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
 ) -> list[dict[str, Any]]:
-    """Arguments for ``createCollisionShape(GEOM_BOX, halfExtents=...)`` and
-    ``createMultiBody(baseMass, basePosition, baseOrientation)`` (orientation x, y, z, w)."""
+    """Arguments for ``createCollisionShape`` (GEOM_BOX with ``halfExtents``; GEOM_CYLINDER with
+    ``radius`` and ``height`` along the body's z, which ``baseOrientation`` turns onto the
+    cylinder's axis; GEOM_SPHERE with ``radius``) and ``createMultiBody(baseMass, basePosition,
+    baseOrientation)`` (orientation x, y, z, w)."""
     ox, oy, oz = origin
     out = []
     for p in sorted(plan.placements, key=lambda q: q.order):
         it = scene.item(p.item_id)
-        w, x, y, z = p.quat_wxyz
+        prim = primitive(it, p)
+        w, x, y, z = prim.quat_wxyz
+        geom: dict[str, Any]
+        if prim.kind == "cylinder":
+            geom = {"shape": "GEOM_CYLINDER", "radius": prim.size[0], "height": prim.size[1]}
+        elif prim.kind == "sphere":
+            geom = {"shape": "GEOM_SPHERE", "radius": prim.size[0]}
+        else:
+            geom = {"shape": "GEOM_BOX", "halfExtents": [d / 2 for d in it.dims]}
         out.append(
             {
                 "id": it.id,
-                "shape": "GEOM_BOX",
-                "halfExtents": [d / 2 for d in it.dims],
+                **geom,
                 "baseMass": it.mass if it.mass is not None else 0.2,
                 "basePosition": [ox + p.center[0], oy + p.center[1], oz + p.center[2]],
                 "baseOrientation": [x, y, z, w],

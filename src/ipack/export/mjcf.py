@@ -1,11 +1,13 @@
-"""MJCF (MuJoCo XML) of a plan: one body per item with a box geom (own dims, rotated by the
-placement quaternion, MuJoCo order w x y z), optional free joints, and the container's walls."""
+"""MJCF (MuJoCo XML) of a plan: one body per item (rotated by the placement quaternion, MuJoCo
+order w x y z) with a box, cylinder (along the item's axis) or sphere geom as its shape
+(``ipack.export.shapes``), optional free joints, and the container's walls."""
 
 from __future__ import annotations
 
 import re
 from xml.sax.saxutils import quoteattr
 
+from ipack.export.shapes import primitive
 from ipack.model import Plan, Scene
 
 WALL = 0.005  # wall thickness of the exported container, metres
@@ -67,10 +69,16 @@ def to_mjcf(
         )
         if free:
             out.append("      <freejoint/>")
-        out.append(
-            f'      <geom type="box" size="{" ".join(map(_f, half))}" '
-            f'mass="{_f(mass)}" friction="0.8 0.01 0.001"/>'
-        )
+        prim = primitive(it, p)
+        if prim.kind == "box":
+            geom = f'type="box" size="{" ".join(map(_f, half))}"'
+        elif prim.kind == "cylinder":  # MuJoCo cylinders run along the geom's z
+            r, length = prim.size
+            quat = " ".join(map(_f, prim.local_quat_wxyz))
+            geom = f'type="cylinder" size="{_f(r)} {_f(length / 2)}" quat="{quat}"'
+        else:
+            geom = f'type="sphere" size="{_f(prim.size[0])}"'
+        out.append(f'      <geom {geom} mass="{_f(mass)}" friction="0.8 0.01 0.001"/>')
         out.append("    </body>")
     out += ["  </worldbody>", "</mujoco>", ""]
     return "\n".join(out)
