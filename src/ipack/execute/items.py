@@ -18,14 +18,7 @@ def sim_geometry(item: Item) -> tuple[str, tuple[float, float, float]]:
     assumes): round-section items whose axis is their shortest side (tins, tubs) become
     upright cylinders, near-round items spheres, everything else boxes (e.g. a bottle lying
     on its side is simulated by its bounding box, which cannot roll)."""
-    shape = item.shape
-    if shape is None:
-        from ipack.semantics import match_name
-        from ipack.semantics.kb import default_kb
-
-        m = match_name(item.name or item.id)
-        if m.class_id is not None:
-            shape = default_kb().get(m.class_id).props.shape  # type: ignore[assignment]
+    shape = item.resolved_shape  # the planner's and the physics check's shape
     d = sorted(item.dims, reverse=True)
     if shape is not None and shape.value == "sphere" and d[2] >= 0.8 * d[0]:
         s = float(np.mean(d))
