@@ -31,6 +31,7 @@ from ipack.model import Constraints, Plan, Scene
 from ipack.service.generators import DEFAULT_GENERATORS, GeneratorPolicy, check_operator_specs
 from ipack.service.guard import install_guards, tokens_equal
 from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
+from ipack.verify import ViolationKind
 
 T = TypeVar("T")
 
@@ -94,7 +95,7 @@ class StackViolation(BaseModel):
 class Problem(BaseModel):
     """One validator finding: its kind, the items involved and a readable message."""
 
-    kind: str
+    kind: ViolationKind
     items: list[str]
     message: str
 

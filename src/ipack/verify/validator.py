@@ -14,6 +14,7 @@ It shares no code with the solvers. Geometry follows the scene's documented sema
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 import numpy as np
 
@@ -23,11 +24,33 @@ from ipack.model.orientation import matrix_from_quat_wxyz, placed_dims
 from ipack.typed import GEOM_TOL
 
 
+class ViolationKind(StrEnum):
+    """Which rule a plan breaks (compares equal to its name as a string)."""
+
+    CONSTRAINT_DROPPED = "constraint_dropped"
+    STATUS = "status"
+    CONTAINER = "container"
+    DUPLICATE = "duplicate"
+    UNKNOWN_ITEM = "unknown_item"
+    MISSING = "missing"
+    ORIENTATION = "orientation"
+    DIMS = "dims"
+    POSE = "pose"
+    SHAPE = "shape"
+    CONTAINMENT = "containment"
+    OVERLAP = "overlap"
+    NO_CONTACT = "no_contact"
+    NO_STACK_ON = "no_stack_on"
+    SUPPORT = "support"
+    MASS = "mass"
+    ORDER = "order"
+
+
 @dataclass(frozen=True)
 class Violation:
     """One broken rule: which kind, which items, and a readable message."""
 
-    kind: str
+    kind: ViolationKind
     items: tuple[str, ...]
     message: str
 
@@ -42,8 +65,8 @@ class Report:
     def ok(self) -> bool:
         return not self.violations
 
-    def add(self, kind: str, items: tuple[str, ...], message: str) -> None:
-        self.violations.append(Violation(kind, items, message))
+    def add(self, kind: ViolationKind | str, items: tuple[str, ...], message: str) -> None:
+        self.violations.append(Violation(ViolationKind(kind), items, message))
 
     def summary(self, limit: int = 5) -> str:
         """The first few violation messages on one line."""
