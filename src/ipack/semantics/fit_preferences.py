@@ -127,11 +127,9 @@ def fit_model(
 ) -> StackingModel:
     """Fit P(a below b) on the pairs of ``table`` among ``classes`` (all if None)."""
     try:
-        from sklearn.linear_model import LogisticRegression
+        from sklearn.linear_model import LogisticRegression  # type: ignore[import-untyped]
     except ImportError:
-        raise MissingDependencyError(
-            'fitting the stacking model needs scikit-learn: pip install -e ".[fit]"'
-        ) from None
+        raise MissingDependencyError("scikit-learn", "fit", "fitting the stacking model") from None
     profiles = profiles or boxed_profiles()
     used = sorted(set(profiles) if classes is None else set(profiles) & classes)
     f = np.array([item_features(profiles[k]) for k in used])

@@ -160,6 +160,8 @@ UNKNOWN = Properties(
     food=True,
     ready_to_eat=True,
     upright=False,
+    top=Top.UNEVEN,
+    packaging=Packaging.LOOSE,
 )
 
 
@@ -205,4 +207,7 @@ def parse_kb(data: dict[str, Any], origin: str = "knowledge base") -> KnowledgeB
 def default_kb() -> KnowledgeBase:
     """The bundled knowledge base."""
     text = resources.files("ipack.data").joinpath("knowledge_base.yaml").read_text("utf-8")
-    return parse_kb(yaml.safe_load(text), "knowledge_base.yaml")
+    # the C loader when PyYAML has it: the pure-Python one takes about 1 s for this file,
+    # paid by the first plan of every process
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return parse_kb(yaml.load(text, Loader=loader), "knowledge_base.yaml")
