@@ -160,8 +160,6 @@ UNKNOWN = Properties(
     food=True,
     ready_to_eat=True,
     upright=False,
-    top=Top.UNEVEN,
-    packaging=Packaging.LOOSE,
 )
 
 
