@@ -160,6 +160,8 @@ UNKNOWN = Properties(
     food=True,
     ready_to_eat=True,
     upright=False,
+    top=Top.UNEVEN,
+    packaging=Packaging.LOOSE,
 )
 
 
