@@ -77,7 +77,7 @@ def test_correct_constraints_parsed(llm_server, monkeypatch, proto):
             "unknown item id 'caviar'",
         ),
         ({"json": {**GOOD, "no_contact": [{"a": "milk", "b": "milk", "reason": "x"}]}}, "with itself"),
-        ({"json": {"no_stack_on": []}}, "Field required"),
+        ({"json": {**GOOD, "no_contact": "none"}}, "Input should be a valid list"),  # left out: []
         ({"text": json.dumps(GOOD)[:40], "finish": "length"}, "finish_reason=length"),
     ],
 )

@@ -109,17 +109,23 @@ def _schema_errors(e: ValidationError) -> list[str]:
 def parse_constraints(text: str, ids: list[str], source: str, hardware: bool, gap: float) -> Parsed:
     """Validate a constraint answer against the scene's item ``ids``.
 
-    Rejected (AnswerInvalid): invalid JSON, schema mismatch, unknown ids, self-pairs,
-    unstable-stacking pairs outside hardware mode are ignored with a warning. Exact repeats
+    Rejected (AnswerInvalid): invalid JSON, schema mismatch, unknown ids, self-pairs. A list
+    left out is read as empty, and unstable-stacking pairs outside hardware mode are ignored,
+    each with a warning. Exact repeats
     and pairs listed in two lists are kept once, with a warning naming them."""
     data = extract_json(text)
+    warnings: list[str] = []
+    if isinstance(data, dict):  # a left-out list is an empty one (models drop empty keys)
+        for key in ConstraintAnswer.model_fields:
+            if key not in data:
+                data[key] = []
+                warnings.append(f"{source}: the answer leaves out '{key}'; read as an empty list")
     try:
         ans = ConstraintAnswer.model_validate(data)
     except ValidationError as e:
         raise AnswerInvalid(_schema_errors(e)) from None
     known = set(ids)
     errors: list[str] = []
-    warnings: list[str] = []
 
     def check(kind: str, k: int, x: str, y: str, fx: str, fy: str) -> bool:
         ok = True
