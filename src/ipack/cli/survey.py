@@ -52,7 +52,7 @@ def survey_serve(
     )
     if token is None:
         err_console.print(
-            f"admin: http://{host}:{port}/admin/?token={web.state.admin_token}",
+            f"admin: http://{host}:{port}/admin/ (log in with the token {web.state.admin_token})",
             highlight=False,
             soft_wrap=True,
         )
