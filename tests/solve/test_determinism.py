@@ -67,8 +67,9 @@ def test_a_deterministic_solve_stopped_by_the_clock_is_an_error(monkeypatch: pyt
 
 
 def test_the_safety_net_is_far_beyond_the_work_budget():
-    assert cpsat.deterministic_safety_net(0.5) >= 40 * 0.5
-    assert cpsat.deterministic_safety_net(0.01) >= 60
+    # a min-volume solve took 56x its deterministic time in wall-clock seconds at load 15
+    assert cpsat.deterministic_safety_net(5.0) >= 100 * 5.0
+    assert cpsat.deterministic_safety_net(0.01) >= 300
 
 
 def test_a_deterministic_search_budget_counts_work_not_seconds():

@@ -27,8 +27,9 @@ def _threads(requested: int) -> int:
 def deterministic_safety_net(seconds: float) -> float:
     """Wall-clock seconds after which a deterministic solve of ``seconds`` deterministic
     seconds is stopped anyway (and reported as an error): far beyond what the work takes on a
-    loaded machine (model loading and presolve can take 40x their deterministic time)."""
-    return max(120.0, 50.0 * seconds)
+    loaded machine (model loading and presolve take up to 40x their deterministic time on an
+    idle 2-core machine, 56x were measured at load 15)."""
+    return max(600.0, 200.0 * seconds)
 
 
 class _Builder:
