@@ -299,7 +299,9 @@ def settle_box(
 ) -> tuple[Status, Plan | None, bool, str]:
     """Does every item fit a box of ``dims``? Cheap proofs first (``ipack.solve.bounds``), then
     the heuristic packings, then one feasibility solve of backend ``name`` seeded with ``hint``.
-    Returns (status, validated plan or None, whether the solver ran, what decided)."""
+    Returns (status, validated plan or None, whether the solver ran, what decided). The time
+    the cheap steps take counts against ``time_limit`` (unless solves are deterministic)."""
+    t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
         prob = build_problem(boxed)
@@ -315,6 +317,8 @@ def settle_box(
             return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
         except PlanInvalidError:
             pass  # a heuristic that breaks a rule proves nothing: the exact solver decides
+    if not scene.settings.deterministic:
+        time_limit = max(0.01, time_limit - (time.perf_counter() - t0))
     backend = get_backend(name)
     if isinstance(backend, CpSatBackend) and scene.settings.threads != 1 and not scene.settings.deterministic:
         out, found = race(prob, box, time_limit, hint, RACE_ROUNDS, scene.settings.seed + 1)
