@@ -7,7 +7,7 @@ import pytest
 from ipack import Container, Item, Scene
 from ipack.errors import IpackError
 from ipack.semantics import KnowledgeGenerator, get_generator
-from ipack.semantics.combine import YIELDING_RULES, derive_constraints
+from ipack.semantics.combine import JUDGEMENT_RULES, derive_constraints
 from ipack.semantics.features import BASE_SCORE, FEATURES, item_features
 from ipack.semantics.kb import Top, default_kb
 from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
@@ -83,23 +83,34 @@ def test_rules_mode_is_the_written_rules_only():
     assert get_generator("knowledge:rules").name == "knowledge:rules"
 
 
-def test_both_keeps_safety_rules_and_lets_the_model_overrule_judgement_rules():
+def test_both_keeps_every_rule_and_adds_the_learned_constraints():
     sc = scene(EGGS, CAN, BREAD, BLEACH, APPLE, YOGURT, PEACH, PASTA)
     profs = [profile(it) for it in sc.items]
     rules, contacts = derive(profs)
     m = default_model()
     stacks, cont, soft = derive_constraints(profs, "both", model=m)
-    kept = {(c.bottom, c.top, c.rule) for c in stacks}
-    by_id = {p.item.id: p for p in profs}
-    assert cont == contacts  # hygiene rules always hold
-    for c in rules:
-        overruled = c.rule in YIELDING_RULES and m.p_below(by_id[c.bottom], by_id[c.top]) >= HARD_P
-        assert ((c.bottom, c.top, c.rule) in kept) != overruled
-    learned, _ = derive_learned(profs, m)
     pairs = {(c.bottom, c.top) for c in stacks}
-    assert all((c.bottom, c.top) in pairs for c in learned)
+    assert cont == contacts and all((c.bottom, c.top) in pairs for c in rules)  # rules win
+    learned, _ = derive_learned(profs, m)
+    assert all((c.bottom, c.top) in pairs for c in learned) and len(stacks) > len(rules)
     assert all(s.rule == "learned_below" for s in soft)
     assert get_generator("knowledge").generate(sc).constraints.no_stack_on == tuple(stacks)
+
+
+def test_judgement_rules_can_be_let_yield_to_a_confident_model():
+    sc = scene(EGGS, CAN, BREAD, BLEACH, APPLE, YOGURT, PEACH, PASTA)
+    profs = [profile(it) for it in sc.items]
+    rules, _ = derive(profs)
+    m = default_model()
+    stacks, _, _ = derive_constraints(profs, "both", model=m, yielding=JUDGEMENT_RULES)
+    kept = {(c.bottom, c.top, c.rule) for c in stacks}
+    by_id = {p.item.id: p for p in profs}
+    overruled = 0
+    for c in rules:
+        drop = c.rule in JUDGEMENT_RULES and m.p_below(by_id[c.bottom], by_id[c.top]) >= HARD_P
+        overruled += drop
+        assert ((c.bottom, c.top, c.rule) in kept) != drop
+    assert overruled > 0  # the scene exercises the branch
 
 
 def test_unknown_mode_is_one_clear_error():

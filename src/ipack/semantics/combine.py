@@ -6,10 +6,12 @@ Modes: ``rules`` (the written rules only, ipack's behaviour before the model), `
 * hygiene rules (``condensation``, ``chemical_near_food``, ``raw_meat_near_ready``), the crush
   limit (``heavy_on_fragile``) and the hardware-mode stability rules always hold: the data say
   nothing about them, and no preference may damage a product;
-* the judgement rules ``hard_on_soft`` and ``poor_base`` yield to the model where they
-  disagree with it confidently: a rule forbidding ``top`` on ``bottom`` is dropped when the
-  model gives P(bottom below top) >= ``HARD_P`` (people put ``top`` there);
-* every learned hard constraint is added (it forbids only the way round people reject);
+* so do the stacking rules ``hard_on_soft`` and ``poor_base``: where the model says people
+  put ``top`` on ``bottom`` and a rule forbids it, the rule wins (letting the model overrule
+  them, ``yielding=JUDGEMENT_RULES``, scored worse on held-out participants: aC 0.50 against
+  0.20 for the rules alone, ``bench semantics --split participants --n 5 --seed 1``);
+* every learned hard constraint is added (it forbids only the way round people reject; where
+  a rule forbids the other way, the two items do not stack at all);
 * soft ``prefer_below`` come from the model alone (they replace ``sturdy_below`` and
   ``large_below``, which order items by a hand-written base score).
 """
@@ -23,8 +25,8 @@ from ipack.semantics.profile import Profile
 from ipack.semantics.rules import derive, derive_preferences
 
 MODES = ("both", "rules", "learned")
-#: rules that encode a judgement about what people accept, which the model may overrule
-YIELDING_RULES = frozenset({"hard_on_soft", "poor_base"})
+#: stacking rules the model could overrule (``derive_constraints(yielding=...)``; off by default)
+JUDGEMENT_RULES = frozenset({"hard_on_soft", "poor_base"})
 
 
 def derive_constraints(
@@ -33,8 +35,11 @@ def derive_constraints(
     hardware: bool = False,
     preferences: bool = True,
     model: StackingModel | None = None,
+    yielding: frozenset[str] = frozenset(),
 ) -> tuple[list[NoStackOn], list[NoContact], list[PreferBelow]]:
-    """Hard stacking constraints, no-contact constraints and soft preferences for ``mode``."""
+    """Hard stacking constraints, no-contact constraints and soft preferences for ``mode``;
+    in ``both`` a rule named in ``yielding`` is dropped where the model gives P(bottom below
+    top) >= ``HARD_P``."""
     if mode not in MODES:
         raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
     if mode == "rules":
@@ -48,9 +53,7 @@ def derive_constraints(
     stacks, contacts = derive(profiles, hardware=hardware)
     by_id = {p.item.id: p for p in profiles}
     kept = [
-        c
-        for c in stacks
-        if c.rule not in YIELDING_RULES or model.p_below(by_id[c.bottom], by_id[c.top]) < HARD_P
+        c for c in stacks if c.rule not in yielding or model.p_below(by_id[c.bottom], by_id[c.top]) < HARD_P
     ]
     have = {(c.bottom, c.top) for c in kept}
     kept += [c for c in learned_hard if (c.bottom, c.top) not in have]
