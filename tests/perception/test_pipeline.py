@@ -8,9 +8,9 @@ import numpy as np
 from PIL import Image
 
 from ipack import load_scene
-from ipack.solve import plan
 from ipack.perception import perceive, write_depth
 from ipack.perception.synthetic import Solid, look_down_camera, render
+from ipack.solve import plan
 from tests.conftest import run_cli
 
 SOLIDS = [

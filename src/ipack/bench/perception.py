@@ -31,7 +31,8 @@ def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26, gap:
         x, y, yaw = rng.uniform(-region, region), rng.uniform(-region, region), rng.uniform(-1.5, 1.5)
         r = np.hypot(dims[0], dims[1]) / 2
         if all(np.hypot(x - s.x, y - s.y) > r + np.hypot(s.dims[0], s.dims[1]) / 2 + gap for s in out):
-            col = tuple(int(c) for c in rng.integers(30, 230, 3))
+            red, green, blue = (int(c) for c in rng.integers(30, 230, 3))
+            col = (red, green, blue)
             out.append(Solid(x, y, 0.0 if cyl else yaw, dims, "cylinder" if cyl else "box", col))
     return out
 
@@ -116,3 +117,156 @@ def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
             f"{mm(r['max_dims_error_m'])} |"
         )
     return f"{scenes} scenes x {items} items ({rep['config']['camera']})\n" + "\n".join(lines) + "\n"
+
+
+REALISTIC_TILTS = (0.0, 15.0, 30.0, 45.0, 60.0)
+REALISTIC_NOISES = ("clean", "low", "realistic", "high")
+
+
+def evaluate_realistic(frame: Any, noise: str, seed: int) -> dict[str, Any]:
+    """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
+    frame with sensor noise; match detections to the true items by mask IoU >= 0.5."""
+    import time
+
+    from ipack.errors import IpackError
+    from ipack.perception.pipeline import perceive
+    from ipack.perception.sensor import NOISE_LEVELS, apply_noise
+
+    rng = np.random.default_rng(seed)
+    level = NOISE_LEVELS[noise]
+    depth = apply_noise(frame.depth, level, rng, frame.dark, frame.shiny)
+    rgb = frame.rgb
+    if level.k > 0:
+        rgb = np.clip(rgb + rng.normal(0, 3.0, rgb.shape), 0, 255).astype(np.uint8)
+    cam = Camera(K=frame.camera.K, width=frame.camera.width, height=frame.camera.height, depth_scale=0.001)
+    t0, c0 = time.perf_counter(), time.process_time()
+    try:
+        res = perceive(rgb, depth, cam)
+        dets, items = res.detections, res.scene.items
+    except IpackError:
+        dets, items = [], []
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
+    from ipack.perception.room import silhouettes
+
+    truth = [frame.seg == k for k in range(len(frame.items))]
+    seen = [t.sum() / max(int(s.sum()), 1) for t, s in zip(truth, silhouettes(frame))]
+    required = {
+        k
+        for k, m in enumerate(truth)
+        if m.sum() >= 200 and not (m[0].any() or m[-1].any() or m[:, 0].any() or m[:, -1].any())
+    }
+    pairs = sorted(
+        ((mask_iou(d.mask, t), i, k) for i, d in enumerate(dets) for k, t in enumerate(truth) if t.any()),
+        reverse=True,
+    )
+    used_d: set[int] = set()
+    used_t: set[int] = set()
+    ious, errors, errors_visible = [], [], []
+    for iou, i, k in pairs:
+        if iou < 0.5 or i in used_d or k in used_t:
+            continue
+        used_d.add(i)
+        used_t.add(k)
+        if k in required:
+            ious.append(iou)
+            got, true = items[i].dims, frame.items[k].dims
+            errors.append(max(abs(got[0] - true[0]), abs(got[1] - true[1]), abs(got[2] - true[2])))
+            if seen[k] >= 0.9:
+                errors_visible.append(errors[-1])
+    return {
+        "tp": len(used_t & required),
+        "required": len(required),
+        "detections": len(dets),
+        "phantoms": len(dets) - len(used_d),
+        "ious": ious,
+        "errors": errors,
+        "errors_visible": errors_visible,
+        "seconds": seconds,
+        "cpu_seconds": cpu,
+    }
+
+
+def _row(label: str, results: list[dict[str, Any]]) -> dict[str, Any]:
+    tp = sum(r["tp"] for r in results)
+    req = sum(r["required"] for r in results)
+    det = sum(r["detections"] for r in results)
+    ph = sum(r["phantoms"] for r in results)
+    errs = [e for r in results for e in r["errors"]]
+    vis = [e for r in results for e in r["errors_visible"]]
+    ious = [e for r in results for e in r["ious"]]
+    return {
+        "row": label,
+        "frames": len(results),
+        "items": req,
+        "recall": tp / req if req else None,
+        "precision": (det - ph) / det if det else None,
+        "phantoms_per_10_frames": 10 * ph / len(results) if results else None,
+        "mean_mask_iou": float(np.mean(ious)) if ious else None,
+        "median_dims_error_m": statistics.median(errs) if errs else None,
+        "p90_dims_error_m": float(np.quantile(errs, 0.9)) if errs else None,
+        "visible_items": len(vis),
+        "median_dims_error_visible_m": statistics.median(vis) if vis else None,
+        "p90_dims_error_visible_m": float(np.quantile(vis, 0.9)) if vis else None,
+        "median_seconds": statistics.median(r["seconds"] for r in results) if results else None,
+        "median_cpu_seconds": statistics.median(r["cpu_seconds"] for r in results) if results else None,
+    }
+
+
+def run_realistic_bench(frames: int = 10, seed: int = 0) -> dict[str, Any]:
+    """Recall, phantoms, mask IoU, dims error and time per frame on PyBullet-rendered rooms,
+    one factor at a time around 45 degrees / realistic noise / clutter: by tilt, by noise
+    level, by clutter."""
+    from ipack.perception.room import realistic_frame
+
+    cache: dict[tuple[float, bool, str], list[dict[str, Any]]] = {}
+
+    def cell(tilt: float, clutter: bool, noise: str) -> list[dict[str, Any]]:
+        key = (tilt, clutter, noise)
+        if key not in cache:
+            out = []
+            for i in range(frames):
+                fr = rendered.get((tilt, clutter, i)) or realistic_frame(seed * 1000 + i, tilt, clutter)
+                rendered[(tilt, clutter, i)] = fr
+                out.append(evaluate_realistic(fr, noise, seed * 1000 + i))
+            cache[key] = out
+        return cache[key]
+
+    rendered: dict[tuple[float, bool, int], Any] = {}
+    rows = [_row(f"tilt {t:.0f} deg", cell(t, True, "realistic")) for t in REALISTIC_TILTS]
+    rows += [_row(f"noise {n}", cell(45.0, True, n)) for n in REALISTIC_NOISES]
+    rows += [_row(f"clutter {c}", cell(45.0, c == "cluttered", "realistic")) for c in ("sparse", "cluttered")]
+    return {
+        "config": {
+            "frames": frames,
+            "seed": seed,
+            "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
+            "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
+        },
+        "rows": rows,
+    }
+
+
+def realistic_markdown(rep: dict[str, Any]) -> str:
+    """The realistic bench as a markdown table (dims error and times in mm and s)."""
+
+    def f(v: float | None, k: float = 1.0, d: int = 1) -> str:
+        return "-" if v is None else f"{v * k:.{d}f}"
+
+    lines = [
+        "| row | frames | items | recall | precision | phantoms / 10 frames | mask IoU | "
+        "dims error median / p90 [mm] | same, items >= 90 % visible [mm] | s / frame (wall) | "
+        "s / frame (CPU) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rep["rows"]:
+        lines.append(
+            f"| {r['row']} | {r['frames']} | {r['items']} | {f(r['recall'], d=3)} | "
+            f"{f(r['precision'], d=3)} | "
+            f"{f(r['phantoms_per_10_frames'])} | {f(r['mean_mask_iou'], d=3)} | "
+            f"{f(r['median_dims_error_m'], 1000)} / {f(r['p90_dims_error_m'], 1000)} | "
+            f"{f(r['median_dims_error_visible_m'], 1000)} / {f(r['p90_dims_error_visible_m'], 1000)} "
+            f"({r['visible_items']}) | "
+            f"{f(r['median_seconds'], d=2)} | {f(r['median_cpu_seconds'], d=2)} |"
+        )
+    c = rep["config"]
+    return f"{c['camera']}; rows vary one factor around: {c['default']}\n" + "\n".join(lines) + "\n"

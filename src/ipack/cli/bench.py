@@ -325,10 +325,23 @@ def bench_perception(
     ),
     seed: int = typer.Option(0, "--seed"),
     as_json: bool = JsonOpt,
+    realistic: bool = typer.Option(
+        False, "--realistic", help="PyBullet-rendered rooms with sensor noise, by tilt, noise and clutter."
+    ),
+    frames: int = typer.Option(10, "--frames", min=1, help="--realistic: frames per row."),
 ) -> None:
     """Recall, precision and dims error of the depth detector against depth noise."""
-    from ipack.bench.perception import perception_markdown, run_perception_bench
+    from ipack.bench.perception import perception_markdown, realistic_markdown, run_perception_bench
 
+    if realistic:
+        from ipack.bench.perception import run_realistic_bench
+
+        rep = run_realistic_bench(frames, seed)
+        if as_json:
+            emit_json(rep)
+        else:
+            sys.stdout.write(realistic_markdown(rep))
+        return
     levels = tuple(float(v) for v in noise.split(","))
     rep = run_perception_bench(scenes, items, levels, seed)
     if as_json:

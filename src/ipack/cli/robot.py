@@ -138,8 +138,11 @@ def _perceive_files(
     vlm: str | None,
     containers: Path | None,
     options: dict[str, Any] | None = None,
+    roi: str | None = None,
+    names: str | None = None,
 ) -> Perception:
     from ipack.perception import Camera, perceive, read_depth, read_rgb
+    from ipack.perception.support import roi_mask
 
     cam = Camera.from_json(intrinsics)
     conts = None
@@ -154,6 +157,8 @@ def _perceive_files(
         containers=conts,
         name=rgb.stem,
         detector_options=options,
+        roi=roi_mask(roi, cam.width, cam.height) if roi else None,
+        names=names,
     )
 
 
@@ -169,6 +174,15 @@ VlmOpt = typer.Option(
 )
 ContainersOpt = typer.Option(
     None, "--containers", help="Scene file whose containers to use (default: the demo's two boxes)."
+)
+RoiOpt = typer.Option(
+    None, "--roi", help="Region of interest: pixel polygon 'x,y x,y x,y ...' or a mask image (non-zero = in)."
+)
+NamesOpt = typer.Option(
+    None,
+    "--names",
+    help="Item names in the order of the annotated image's numbers, e.g. 'cracker box, soup can, -' "
+    "('-' = not an item).",
 )
 
 
@@ -199,10 +213,12 @@ def perceive(
     annotated: Optional[Path] = typer.Option(
         None, "--annotated", help="Annotated PNG (default: next to -o)."
     ),
+    roi: Optional[str] = RoiOpt,
+    names: Optional[str] = NamesOpt,
 ) -> None:
     """Detect, measure and name the items of an RGB-D frame; write a plannable scene."""
     options = _detector_options(detector, detector_model, segmenter, segmenter_model)
-    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers, options)
+    res = _perceive_files(rgb, depth, intrinsics, detector, vlm, containers, options, roi, names)
     save_json(res.scene, output)
     ann = annotated or output.with_name(output.stem + "_annotated.png")
     ann.write_bytes(res.annotated_png)

@@ -34,7 +34,9 @@ def annotate(
     img = rgb.astype(float).copy()
     nums = numbers or list(range(1, len(boxes) + 1))
     for k, m in enumerate(masks or []):
-        img[m] = 0.6 * img[m] + 0.4 * np.array(PALETTE[k % len(PALETTE)])
+        x0, y0, x1, y1 = boxes[k] if k < len(boxes) else (0, 0, m.shape[1], m.shape[0])
+        sub, mm = img[y0:y1, x0:x1], m[y0:y1, x0:x1]
+        sub[mm] = 0.6 * sub[mm] + 0.4 * np.array(PALETTE[k % len(PALETTE)])
     im = Image.fromarray(img.clip(0, 255).astype(np.uint8))
     draw = ImageDraw.Draw(im)
     try:

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -76,10 +78,8 @@ class Camera:
         return out
 
     def rays(self) -> np.ndarray:
-        """(H, W, 3) camera-frame directions with z = 1 through pixel centres."""
-        u, v = np.meshgrid(np.arange(self.width) + 0.5, np.arange(self.height) + 0.5)
-        fx, fy, cx, cy = self.K[0, 0], self.K[1, 1], self.K[0, 2], self.K[1, 2]
-        return np.stack([(u - cx) / fx, (v - cy) / fy, np.ones_like(u)], axis=-1)
+        """(H, W, 3) camera-frame directions with z = 1 through pixel centres (read-only)."""
+        return _rays(self.width, self.height, *(float(v) for v in self.K[:2].ravel()))
 
     def backproject(self, depth_m: np.ndarray) -> np.ndarray:
         """(H, W, 3) camera-frame points; NaN where depth is 0 or not finite."""
@@ -92,6 +92,14 @@ class Camera:
         """(N, 2) pixel coordinates of camera-frame points."""
         p = points_cam @ self.K.T
         return p[:, :2] / p[:, 2:3]
+
+
+@lru_cache(maxsize=8)
+def _rays(width: int, height: int, fx: float, s: float, cx: float, _: float, fy: float, cy: float) -> Any:
+    u, v = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    r = np.stack([(u - cx - s * (v - cy) / fy) / fx, (v - cy) / fy, np.ones_like(u)], axis=-1)
+    r.flags.writeable = False
+    return r
 
 
 def read_rgb(path: str | Path) -> np.ndarray:

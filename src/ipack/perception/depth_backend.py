@@ -1,6 +1,6 @@
-"""The classical ``depth`` detector: no weights. Fit the table plane in the point cloud
-(RANSAC + least squares), keep what stands above it, split it into connected regions and
-return one instance mask per region, with the table frame it found."""
+"""The classical ``depth`` detector's data types and plane helpers (no weights); the
+detector itself is ``ipack.perception.instances`` (workspace in ``support``, segmentation in
+``segment``)."""
 
 from __future__ import annotations
 
@@ -86,39 +86,11 @@ def detect(
     min_pixels: int = 150,
     plane: Plane | None = None,
     max_height: float | None = None,
+    rgb: np.ndarray | None = None,
 ) -> tuple[list[Detection], Plane]:
-    """Instance masks of everything standing more than ``min_height`` (or 4 sigma of the
-    table's depth noise, if larger) above the table."""
-    from scipy import ndimage
+    """Instance masks of the items standing on the support plane (see
+    ``ipack.perception.instances``) and that plane."""
+    from ipack.perception.instances import segment_frame
 
-    pts = camera.backproject(depth_m)
-    flat = pts.reshape(-1, 3)
-    plane = plane or fit_plane(flat)
-    h = plane.height(pts)
-    hv = h[np.isfinite(h)]
-    near = hv[np.abs(hv) < 0.02]
-    sigma = 1.4826 * float(np.median(np.abs(near - np.median(near)))) if len(near) else 0.0
-    threshold = max(min_height, 4.0 * sigma)  # above the table's own depth noise
-    fg = np.nan_to_num(h, nan=-1.0) > threshold
-    if max_height is not None:  # ignore what hangs above, e.g. an arm or a lifted item
-        fg &= np.nan_to_num(h, nan=np.inf) <= max_height
-    fg = ndimage.binary_opening(fg, iterations=1)
-    # split regions where depth jumps (touching items at different heights)
-    jump = np.zeros_like(fg)
-    hz = np.nan_to_num(h, nan=0.0)
-    jump[:, 1:] |= np.abs(np.diff(hz, axis=1)) > 0.02
-    jump[1:, :] |= np.abs(np.diff(hz, axis=0)) > 0.02
-    labels, n = ndimage.label(fg & ~jump)
-    out = []
-    for k, sl in enumerate(ndimage.find_objects(labels), start=1):
-        if sl is None:
-            continue
-        m = labels == k
-        m = ndimage.binary_dilation(m, iterations=1) & fg  # give back the jump pixels
-        if m.sum() < min_pixels:
-            continue
-        ys, xs = np.nonzero(m)
-        out.append(
-            Detection(mask=m, box=(int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1))
-        )
-    return out, plane
+    dets, ws = segment_frame(depth_m, camera, rgb, None, min_height, min_pixels, plane, max_height)
+    return dets, ws.plane

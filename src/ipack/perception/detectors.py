@@ -10,6 +10,7 @@ import numpy as np
 from ipack.errors import IpackError
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection, Plane, detect
+from ipack.perception.support import Workspace
 
 
 class Detector(Protocol):
@@ -21,7 +22,7 @@ class Detector(Protocol):
 
 
 class DepthDetector:
-    """Table plane + connected regions above it; needs no weights."""
+    """Support plane + watershed instances standing on it; needs no weights."""
 
     name = "depth"
 
@@ -31,8 +32,16 @@ class DepthDetector:
     def detect(
         self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, plane: Plane | None
     ) -> list[Detection]:
-        dets, _ = detect(depth_m, camera, self.min_height, self.min_pixels, plane)
+        dets, _ = detect(depth_m, camera, self.min_height, self.min_pixels, plane, rgb=rgb)
         return dets
+
+    def detect_frame(
+        self, rgb: np.ndarray, depth_m: np.ndarray, camera: Camera, roi: np.ndarray | None = None
+    ) -> tuple[list[Detection], Workspace]:
+        """Instances and the workspace they were found in (support plane, warnings)."""
+        from ipack.perception.instances import segment_frame
+
+        return segment_frame(depth_m, camera, rgb, roi, self.min_height, self.min_pixels)
 
 
 def _grounding_dino(**kw: Any) -> Detector:

@@ -60,6 +60,21 @@ def min_area_rect(xy: np.ndarray) -> tuple[float, float, float, tuple[float, flo
     return float(ext[0]), float(ext[1]), float(a), (float(centre[0]), float(centre[1]))
 
 
+def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
+    """The points of the largest connected patch of the footprint (4 mm cells, 8-connected):
+    drops stray points a few centimetres away (noise, mixed pixels)."""
+    from scipy import ndimage
+
+    ij = np.floor((xy - xy.min(axis=0)) / cell).astype(int)
+    occ = np.zeros(tuple(ij.max(axis=0) + 1), bool)
+    occ[ij[:, 0], ij[:, 1]] = True
+    lab, n = ndimage.label(occ, structure=np.ones((3, 3)))
+    if n <= 1:
+        return xy
+    counts = np.bincount(lab[ij[:, 0], ij[:, 1]], minlength=n + 1)
+    return xy[lab[ij[:, 0], ij[:, 1]] == int(np.argmax(counts))]
+
+
 def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     """Footprint rectangle of the points' xy (outliers trimmed) and the height of their top:
     the median of the points within ``top_window`` below the 90th percentile of z (robust to
@@ -69,9 +84,80 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     z = points_w[:, 2]
     q90 = float(np.quantile(z, 0.9))
     height = float(np.median(z[z >= q90 - top_window]))
-    xy = points_w[:, :2]
+    L, W, yaw, centre = footprint(points_w[:, :2])
+    return Measured(dims=(L, W, height), centre=centre, yaw=yaw, points=len(points_w))
+
+
+def footprint(xy: np.ndarray) -> tuple[float, float, float, tuple[float, float]]:
+    """Minimum-area rectangle of the main patch of ``xy`` (0.5 % farthest points trimmed)."""
+    xy = main_blob(xy)
     med = np.median(xy, axis=0)
     r = np.linalg.norm(xy - med, axis=1)
-    xy = xy[r <= np.quantile(r, 0.995) + 1e-9]
-    L, W, yaw, centre = min_area_rect(xy)
-    return Measured(dims=(L, W, height), centre=centre, yaw=yaw, points=len(points_w))
+    return min_area_rect(xy[r <= np.quantile(r, 0.995) + 1e-9])
+
+
+def occluding_edges(depth_m: np.ndarray, jump: float = 0.02) -> np.ndarray:
+    """Pixels within 2 px of a depth discontinuity: where mixed (flying) pixels are, whose
+    positions slide along the ray and would widen a footprint."""
+    from scipy import ndimage
+
+    d = np.where(depth_m > 0, depth_m, np.nan)
+    hi = ndimage.maximum_filter(np.nan_to_num(d, nan=0.0), 5)
+    lo = -ndimage.maximum_filter(-np.nan_to_num(d, nan=np.inf), 5)
+    return (hi - lo > jump) & (depth_m > 0)
+
+
+def _core(mask: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """The mask less its occluding-edge pixels (unless that leaves too little)."""
+    core = mask & ~edge
+    return core if core.sum() >= max(30, 0.3 * mask.sum()) else mask
+
+
+def _over(xy: np.ndarray, m: Measured, margin: float = 0.01) -> float:
+    """Share of the points ``xy`` over the footprint rectangle of ``m``."""
+    c, s = np.cos(m.yaw), np.sin(m.yaw)
+    loc = (xy - np.array(m.centre)) @ np.array([[c, -s], [s, c]])
+    inside = (np.abs(loc[:, 0]) <= m.dims[0] / 2 + margin) & (np.abs(loc[:, 1]) <= m.dims[1] / 2 + margin)
+    return float(inside.mean()) if len(xy) else 0.0
+
+
+def measure_instances(
+    depth_m: np.ndarray, masks: list[np.ndarray], camera: Camera, T_world_camera: np.ndarray
+) -> tuple[list[Measured | None], list[int | None]]:
+    """Measure every mask; an item whose footprint lies over a lower item's footprint (and whose
+    lowest points are not below that item's top) rests on it: its height is counted from that
+    top. Returns the measurements and, per item, the index of the item it rests on."""
+    cloud = camera.backproject(depth_m)
+    R, t = T_world_camera[:3, :3], T_world_camera[:3, 3]
+    edge = occluding_edges(depth_m)
+    pts = [(lambda q: q[np.isfinite(q).all(axis=1)] @ R.T + t)(cloud[_core(m, edge)]) for m in masks]
+    out: list[Measured | None] = [measure(p) if len(p) >= 10 else None for p in pts]
+    on: list[int | None] = [None] * len(masks)
+    tops = [m.dims[2] if m is not None else 0.0 for m in out]
+    for a, ma in enumerate(list(out)):
+        if ma is None:
+            continue
+        low = float(np.quantile(pts[a][:, 2], 0.05))
+        below = [
+            b
+            for b, mb in enumerate(out)
+            if b != a and mb is not None and tops[b] < tops[a] - 0.01 and low > tops[b] - 0.03
+        ]
+        below = [b for b in below if _over(pts[a][:, :2], out[b]) > 0.75]  # type: ignore[arg-type]
+        below = [b for b in below if ma.dims[0] * ma.dims[1] < 1.2 * out[b].dims[0] * out[b].dims[1]]  # type: ignore[union-attr]
+        if below:
+            b = max(below, key=lambda k: tops[k])
+            own = pts[a][pts[a][:, 2] > tops[b] + 0.01]  # not the support's top around its base
+            mine = measure(own) if len(own) >= 10 else ma
+            out[a] = Measured(
+                dims=(mine.dims[0], mine.dims[1], ma.dims[2] - tops[b]),
+                centre=mine.centre,
+                yaw=mine.yaw,
+                points=ma.points,
+            )
+            on[a] = b
+    for a, b in enumerate(on):  # a support extends at least under what rests on it
+        if b is not None and (mb := out[b]) is not None:
+            L, W, yaw, centre = footprint(np.concatenate([pts[b][:, :2], pts[a][:, :2]]))
+            out[b] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
+    return out, on

@@ -13,10 +13,12 @@ from ipack.errors import IpackError
 from ipack.model import Container, Item, Observation, Scene
 from ipack.perception.annotate import annotate
 from ipack.perception.camera import Camera
-from ipack.perception.depth_backend import Detection, fit_plane, table_frame
-from ipack.perception.detectors import get_detector
-from ipack.perception.geometry import Measured, measure, world_points
+from ipack.perception.depth_backend import Detection
+from ipack.perception.detectors import DepthDetector, get_detector
+from ipack.perception.geometry import Measured, measure_instances
+from ipack.perception.naming import SKIP, parse_names, size_conflict
 from ipack.perception.rle import encode
+from ipack.perception.support import Workspace, find_workspace
 
 log = logging.getLogger("ipack.perception")
 
@@ -73,6 +75,74 @@ def _snap(measured: tuple[float, float, float], standard: tuple[float, float, fl
     return all(abs(x - y) <= STANDARD_TOLERANCE * y for x, y in zip(a, b))
 
 
+def _floating(mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace) -> bool:
+    """The region's lowest points are well above the table and the table is seen right below
+    them (so nothing hides a support): it hangs above the table, e.g. an arm."""
+    from ipack.perception.geometry import world_points
+
+    T = ws.T_world_camera
+    pw = world_points(depth_m, mask, camera, T)
+    if len(pw) < 10 or float(np.quantile(pw[:, 2], 0.03)) < 0.04:
+        return False
+    rim = pw[pw[:, 2] <= np.quantile(pw[:, 2], 0.03) + 0.01].copy()
+    rim[:, 2] = 0.0
+    cam = (rim - T[:3, 3]) @ T[:3, :3]  # world -> camera
+    uv = np.floor(camera.project(cam[cam[:, 2] > 0])).astype(int)
+    ok = (uv[:, 0] >= 0) & (uv[:, 0] < camera.width) & (uv[:, 1] >= 0) & (uv[:, 1] < camera.height)
+    u, v = uv[ok, 0], uv[ok, 1]
+    if not len(u):
+        return False
+    table = np.abs(np.nan_to_num(ws.height[v, u], nan=1.0)) < 0.015
+    return float((table & ~mask[v, u]).mean()) > 0.5
+
+
+def _fits_some(dims: tuple[float, float, float], containers: list[Container]) -> bool:
+    a = sorted(dims)
+    return any(all(x <= y + 0.01 for x, y in zip(a, sorted(c.dims))) for c in containers)
+
+
+def _detect(
+    rgb: np.ndarray,
+    depth_m: np.ndarray,
+    camera: Camera,
+    detector: str,
+    options: dict | None,
+    roi: np.ndarray | None,
+) -> tuple[list[Detection], Workspace]:
+    det = get_detector(detector, **(options or {}))
+    if isinstance(det, DepthDetector):
+        return det.detect_frame(rgb, depth_m, camera, roi)
+    ws = find_workspace(depth_m, camera, roi)
+    dets = det.detect(rgb, depth_m, camera, ws.plane)
+    if roi is not None:
+        dets = [d for d in dets if (d.mask & roi).sum() > 0.5 * d.mask.sum()]
+    return dets, ws
+
+
+def _measured_items(
+    dets: list[Detection], depth_m: np.ndarray, camera: Camera, ws: Workspace, containers: list[Container]
+) -> tuple[list[Detection], list[Measured], list[int | None], list[str]]:
+    """Measure the detections; drop those too small to measure or larger than any container
+    (each with a warning). Returns the kept detections, measurements, supports, warnings."""
+    measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera)
+    keep, warnings = [], []
+    for k, (d, m) in enumerate(zip(dets, measured)):
+        if m is None:
+            warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
+        elif on[k] is None and _floating(d.mask, depth_m, camera, ws):
+            warnings.append(f"a region at pixels {d.box} hangs above the table (an arm?): left out")
+        elif not _fits_some(m.dims, containers):
+            dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
+            warnings.append(
+                f"a region at pixels {d.box} ({dims} mm) is larger than any container: not an item, left out"
+            )
+        else:
+            keep.append(k)
+    index = {k: i for i, k in enumerate(keep)}
+    sup = [index.get(on[k]) if on[k] is not None else None for k in keep]  # type: ignore[arg-type]
+    return [dets[k] for k in keep], [measured[k] for k in keep], sup, warnings  # type: ignore[misc]
+
+
 def perceive(
     rgb: np.ndarray,
     depth_m: np.ndarray,
@@ -84,26 +154,29 @@ def perceive(
     padding: float = 0.005,
     name: str = "perceived",
     detector_options: dict | None = None,
+    roi: np.ndarray | None = None,
+    names: str | list[str] | None = None,
 ) -> Perception:
-    """Detect and measure the items of one frame; returns a plannable Scene."""
+    """Detect and measure the items of one frame; returns a plannable Scene. ``names`` name the
+    items in the order of the annotated image's numbers ('-' = not an item)."""
     if rgb.shape[:2] != depth_m.shape:
         raise IpackError(
             f"colour image is {rgb.shape[1]}x{rgb.shape[0]} but depth is "
             f"{depth_m.shape[1]}x{depth_m.shape[0]}"
         )
-    plane = fit_plane(camera.backproject(depth_m).reshape(-1, 3))
-    T = camera.T_world_camera if camera.T_world_camera is not None else table_frame(plane)
-    dets = get_detector(detector, **(detector_options or {})).detect(rgb, depth_m, camera, plane)
-    warnings: list[str] = []
-    measured: list[Measured | None] = []
-    for k, d in enumerate(dets):
-        try:
-            measured.append(measure(world_points(depth_m, d.mask, camera, T)))
-        except ValueError:
-            measured.append(None)
-            warnings.append(f"region {k + 1}: too few depth points to measure; skipped")
+    if vlm and names is not None:
+        raise IpackError("give either --vlm or --names, not both")
+    if containers is None:
+        from ipack.model.io import demo_scene
+
+        containers = list(demo_scene().containers)
+    dets, ws = _detect(rgb, depth_m, camera, detector, detector_options, roi)
+    depth = ws.depth if ws.depth is not None else depth_m
+    dets, measured, resting_on, warnings = _measured_items(dets, depth, camera, ws, containers)
+    warnings = ws.warnings + warnings
     numbers = list(range(1, len(dets) + 1))
-    png = annotate(rgb, [d.box for d in dets], [d.mask for d in dets], numbers)
+    given = parse_names(names, len(dets))
+    png = annotate(rgb, [d.box for d in dets], [d.mask for d in dets], numbers, given)
     chosen: dict[int, object] = {}
     stats: dict = {}
     if vlm:
@@ -113,13 +186,21 @@ def perceive(
         chosen = {s.number: s for s in seen}
     items = []
     for k, (d, m) in enumerate(zip(dets, measured), start=1):
-        if m is None or (vlm and k not in chosen):
+        user = given[k - 1] if given else ""
+        if (vlm and k not in chosen) or user.lower() in SKIP:
             continue
         v = chosen.get(k)
-        label = getattr(v, "name", "") or f"object {k}"
+        label = getattr(v, "name", "") or user or f"object {k}"
+        named = v is not None or bool(user)
         sources: dict[str, list[float] | float | str] = {"depth_dims": [round(x, 4) for x in m.dims]}
+        if resting_on[k - 1] is not None:
+            sources["rests_on"] = f"item{resting_on[k - 1] + 1}"  # type: ignore[operator]
         dims = m.dims
-        kb_dims, kb_mass, family = _kb_estimate(label) if v is not None else (None, None, "")
+        kb_dims, kb_mass, family = _kb_estimate(label) if named else (None, None, "")
+        conflict = size_conflict(m.dims, kb_dims, label) if kb_dims is not None else None
+        if conflict:
+            sources["size_conflict"] = conflict
+            warnings.append(f"item{k} ({label}): {conflict}")
         if v is not None:
             sources["vlm_dims"] = list(v.dims)  # type: ignore[attr-defined]
             sources["vlm_mass"] = v.mass  # type: ignore[attr-defined]
@@ -139,7 +220,7 @@ def perceive(
         else:
             mass, msrc = float(np.prod(dims)) * DEFAULT_DENSITY, "volume_estimate"
         sources["mass_used"] = msrc
-        conf = float(getattr(v, "confidence", 0.5 if not vlm else 1.0))
+        conf = float(getattr(v, "confidence", 0.5 if not vlm else 1.0)) * (0.5 if conflict else 1.0)
         touches = d.box[0] <= 0 or d.box[1] <= 0 or d.box[2] >= camera.width or d.box[3] >= camera.height
         if touches:
             conf *= 0.5
@@ -157,18 +238,14 @@ def perceive(
         items.append(
             Item(
                 id=f"item{k}",
-                name=label if v is not None else "",
-                dims=tuple(round(max(x, 0.005), 4) for x in dims),  # type: ignore[arg-type]
+                name=label if named else "",
+                dims=tuple(round(max(x, 0.005), 4) for x in dims),
                 mass=max(round(mass, 4), 0.001),
                 observed=obs,
             )
         )
     if not items:
         raise IpackError("no items found in the frame" + (" (the VLM selected none)" if vlm else ""))
-    if containers is None:
-        from ipack.model.io import demo_scene
-
-        containers = list(demo_scene().containers)
     scene = Scene(name=name, items=items, containers=containers).with_settings(
         padding=padding, orientation="stable"
     )

@@ -1,0 +1,167 @@
+"""The ``depth`` detector end to end: clean the depth, find the workspace, over-segment what
+stands on the support plane and merge the over-segments into instances."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ipack.perception.camera import Camera
+from ipack.perception.depth_backend import Detection, Plane
+from ipack.perception.segment import _fill, cues, isolated_pixels, merge, oversegment
+from ipack.perception.support import ITEM_MAX_HEIGHT, Workspace, _basis, find_workspace, inside_extent
+
+
+def segment_frame(
+    depth_m: np.ndarray,
+    camera: Camera,
+    rgb: np.ndarray | None = None,
+    roi: np.ndarray | None = None,
+    min_height: float = 0.008,
+    min_pixels: int = 150,
+    plane: Plane | None = None,
+    max_height: float | None = None,
+) -> tuple[list[Detection], Workspace]:
+    """Instance masks of the items standing on the support plane, and the workspace found."""
+    from scipy import ndimage
+
+    depth = np.where(np.isfinite(depth_m) & (depth_m > 0), depth_m, 0.0)
+    depth = np.where(isolated_pixels(depth), 0.0, depth)
+    ws = find_workspace(
+        depth,
+        camera,
+        roi,
+        min_height,
+        ITEM_MAX_HEIGHT if max_height is None else max_height,
+        min_pixels,
+        plane,
+    )
+    ws.depth = depth
+    fg = ws.foreground
+    near = ndimage.binary_closing(fg, iterations=10) | ndimage.binary_fill_holes(fg)
+    holes = (depth <= 0) & near & ndimage.binary_dilation(fg, iterations=10)
+    if roi is not None:
+        holes &= roi
+    region = fg | holes
+    lab = np.zeros(depth.shape, int)
+    if region.any():
+        ys, xs = np.nonzero(region)
+        sl = (slice(max(ys.min() - 8, 0), ys.max() + 9), slice(max(xs.min() - 8, 0), xs.max() + 9))
+        dz = _fill(depth[sl], fg[sl])
+        pts = (camera.rays()[sl] * dz[..., None]).copy()
+        c = cues(dz, pts, region[sl], None if rgb is None else rgb[sl], fg[sl])
+        merged = merge(oversegment(region[sl], c), c, min_pixels)
+        merged = join_split_supports(merged, np.nan_to_num(ws.height[sl]), c.lab)
+        lab[sl] = absorb_fragments(merged, fg[sl], min_pixels)
+    out = []
+    below = np.nan_to_num(ws.height, nan=0.0) < -0.06
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        m = lab[sl] == k
+        if int((m & fg[sl]).sum()) < min_pixels:
+            continue
+        pts_k = (camera.rays()[sl][m & fg[sl]] * depth[sl][m & fg[sl]][:, None]) @ _basis(ws.plane.n)
+        if (~inside_extent(pts_k, ws.extent)).mean() > 0.5:
+            ws.warnings.append(
+                f"a structure at pixels {_box(sl)} stands mostly outside the table: not an item, left out"
+            )
+            continue
+        if _rises_from_below(lab == k, depth, below):
+            ws.warnings.append(
+                f"a structure at pixels {_box(sl)} continues below the table: not an item, left out"
+            )
+            continue
+        full = np.zeros(lab.shape, bool)
+        full[sl] = m
+        out.append(Detection(mask=full, box=(sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)))
+    return out, ws
+
+
+def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray) -> np.ndarray:
+    """Rejoin the pieces of one item's top that an item standing on it cuts apart: regions
+    that border the same higher region, lie at the same height (within 1.5 cm) and have the
+    same colour."""
+    from scipy import ndimage
+
+    from ipack.perception.segment import COLOUR_CLOSE
+
+    n = int(lab.max())
+    if n < 3:
+        return lab
+    idx = np.arange(1, n + 1)
+    top = np.asarray(ndimage.median(height, lab, idx))
+    col = np.stack([np.asarray(ndimage.mean(colour[..., k], lab, idx)) for k in range(3)], 1)
+    parent = list(range(n + 1))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        grown = tuple(slice(max(s.start - 2, 0), s.stop + 2) for s in sl)
+        m = lab[grown] == k
+        ring = lab[grown][ndimage.binary_dilation(m, iterations=2) & ~m]
+        nbs = [int(j) for j in np.unique(ring) if j > 0 and j != k and top[j - 1] < top[k - 1] - 0.015]
+        for a in nbs:
+            for b in nbs:
+                if a < b and abs(top[a - 1] - top[b - 1]) < 0.015:
+                    ca, cb = col[a - 1], col[b - 1]
+                    if np.hypot(*(ca[1:] - cb[1:])) + 0.25 * abs(ca[0] - cb[0]) < COLOUR_CLOSE:
+                        parent[root(b)] = root(a)
+    roots = np.array([root(k) for k in range(n + 1)])
+    _, out = np.unique(roots[lab], return_inverse=True)
+    return out.reshape(lab.shape)
+
+
+def _box(sl: tuple[slice, ...]) -> tuple[int, int, int, int]:
+    return (sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)
+
+
+def _rises_from_below(mask: np.ndarray, depth: np.ndarray, below: np.ndarray) -> bool:
+    """The region's surface continues (no depth jump) into pixels well below the table plane:
+    a robot base, a chair back or a shelf beside the table, not an item standing on it."""
+    from scipy import ndimage
+
+    ys, xs = np.nonzero(mask)
+    sl = (slice(max(ys.min() - 4, 0), ys.max() + 5), slice(max(xs.min() - 4, 0), xs.max() + 5))
+    m, d = mask[sl], depth[sl]
+    ring = ndimage.binary_dilation(m, iterations=3) & ~m & below[sl] & (d > 0)
+    if ring.sum() < 10:
+        return False
+    near = ndimage.maximum_filter(np.where(m, d, 0.0), 7)
+    return int((np.abs(d[ring] - near[ring]) < 0.03).sum()) >= 10
+
+
+def _fragment(m: np.ndarray, measured: int, min_pixels: int) -> bool:
+    """Too few measured pixels, or a strip (edge pixels, a shaded side) that an opening erases."""
+    return measured < min_pixels or ndimage_opening(m).sum() < 0.25 * m.sum()
+
+
+def ndimage_opening(m: np.ndarray) -> np.ndarray:
+    from scipy import ndimage
+
+    return ndimage.binary_opening(np.pad(m, 3), iterations=3)
+
+
+def absorb_fragments(lab: np.ndarray, fg: np.ndarray, min_pixels: int) -> np.ndarray:
+    """Give each fragment (see ``_fragment``) to the neighbour it shares the longest boundary
+    with; fragments with no neighbour stay (the caller drops those too small to measure)."""
+    from scipy import ndimage
+
+    n = int(lab.max())
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        grown = tuple(slice(max(s.start - 1, 0), s.stop + 1) for s in sl)
+        m = lab[grown] == k
+        if not m.any() or not _fragment(m, int((m & fg[grown]).sum()), min_pixels):
+            continue
+        ring = ndimage.binary_dilation(m) & ~m
+        nb = lab[grown][ring]
+        nb = nb[(nb > 0) & (nb != k)]
+        if len(nb) >= 5:
+            lab[grown][m] = np.bincount(nb, minlength=n + 1).argmax()
+    return lab

@@ -1,0 +1,295 @@
+"""The workspace: the support plane the items stand on, its own extent, and what stands on it.
+
+Several planes are fitted (sequential RANSAC); the horizontal ones are candidates. The floor is
+often the largest, so the support plane is the candidate with the most item-sized things
+standing on it within its extent (a table on the floor is too tall and too large to count as
+an item of the floor). Structures above the plane but outside its extent (a robot base, a
+chair, a second table) or taller than ``max_height`` are left out with a warning.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ipack.errors import SceneError
+from ipack.perception.camera import Camera
+from ipack.perception.depth_backend import Plane, table_frame
+
+ITEM_MAX_HEIGHT = 0.45  # m: taller than this above a plane is not an item standing on it
+ITEM_MAX_SIDE = 0.6  # m: wider than this is furniture, not an item (for choosing the plane)
+EXTENT_MARGIN = 0.015  # m: items may overhang the plane's edge by this much
+
+
+def depth_sigma(z: np.ndarray | float) -> np.ndarray:
+    """Expected depth noise (std, m) of a stereo depth camera at depth ``z`` (grows as z^2)."""
+    return 0.001 + 0.003 * np.asarray(z) ** 2
+
+
+@dataclass
+class Workspace:
+    """The support plane, its extent (convex polygon in plane coordinates), the measuring frame
+    (world z = plane normal, plane at z = 0), the pixels standing on the plane inside its
+    extent, their height, and warnings about what was left out."""
+
+    plane: Plane
+    extent: np.ndarray
+    T_world_camera: np.ndarray
+    foreground: np.ndarray
+    height: np.ndarray
+    warnings: list[str] = field(default_factory=list)
+    depth: np.ndarray | None = None  # the cleaned depth (flying and specular pixels dropped)
+
+
+def _ransac(pts: np.ndarray, tol: np.ndarray, rng: np.random.Generator, iterations: int) -> np.ndarray:
+    """Inliers of the best of ``iterations`` random 3-point planes (scored all at once)."""
+    tri = pts[rng.integers(0, len(pts), (iterations, 3))]
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm > 1e-9
+    n, a = n[ok] / norm[ok, None], tri[ok, 0]
+    d = -(n * a).sum(axis=1)
+    counts = np.zeros(len(n), int)
+    for k in range(0, len(n), 50):
+        counts[k : k + 50] = (np.abs(pts @ n[k : k + 50].T + d[k : k + 50]) < tol[:, None]).sum(axis=0)
+    best = int(np.argmax(counts)) if len(n) else 0
+    if not len(n):
+        return np.zeros(len(pts), bool)
+    return np.abs(pts @ n[best] + d[best]) < tol
+
+
+def _refine(pts: np.ndarray) -> Plane:
+    centroid = pts.mean(axis=0)
+    _, _, vt = np.linalg.svd(pts - centroid, full_matrices=False)
+    n = vt[2]
+    d = float(-n @ centroid)
+    if d < 0:  # the camera origin lies on the positive side
+        n, d = -n, -d
+    return Plane(n=n, d=d, inliers=len(pts))
+
+
+def find_planes(points: np.ndarray, max_planes: int = 4, seed: int = 0, iterations: int = 200) -> list[Plane]:
+    """Up to ``max_planes`` planes in (N, 3) camera points, largest first (sequential RANSAC
+    with a depth-dependent inlier tolerance, each refined by least squares)."""
+    pts = points[np.isfinite(points).all(axis=1)]
+    if len(pts) < 100:
+        raise SceneError("depth image has too few valid measurements to find the table")
+    rng = np.random.default_rng(seed)
+    rest = pts if len(pts) <= 8000 else pts[rng.choice(len(pts), 8000, replace=False)]
+    total, planes = len(rest), []
+    for _ in range(max_planes):
+        if len(rest) < max(100, 0.03 * total):
+            break
+        tol = 2.5 * depth_sigma(rest[:, 2]) + 0.002
+        inl = _ransac(rest, tol, rng, iterations)
+        if inl.sum() < max(60, 0.03 * total):
+            break
+        plane = _refine(rest[inl])
+        inl = np.abs(plane.height(rest)) < tol
+        plane = _refine(rest[inl])
+        planes.append(Plane(n=plane.n, d=plane.d, inliers=int(inl.sum())))
+        rest = rest[np.abs(plane.height(rest)) >= 1.5 * tol]
+    if not planes:
+        raise SceneError("could not fit a table plane to the depth image")
+    return planes
+
+
+def _basis(n: np.ndarray) -> np.ndarray:
+    a = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(n, a)
+    e1 /= np.linalg.norm(e1)
+    return np.stack([e1, np.cross(n, e1)], axis=1)  # (3, 2)
+
+
+def _facing(pts: np.ndarray, n: np.ndarray, k: int = 6, max_deg: float = 35.0) -> np.ndarray:
+    """Pixels whose local surface normal is within ``max_deg`` of ``n`` (NaN-safe)."""
+    p = np.nan_to_num(pts)
+    du = np.zeros_like(p)
+    dv = np.zeros_like(p)
+    du[:, k:-k] = p[:, 2 * k :] - p[:, : -2 * k]
+    dv[k:-k] = p[2 * k :] - p[: -2 * k]
+    c = np.cross(du, dv)
+    cos = np.abs(c @ n) / np.maximum(np.linalg.norm(c, axis=-1), 1e-12)
+    return cos > np.cos(np.radians(max_deg))
+
+
+def _extent(pts: np.ndarray, plane: Plane, h: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(hull equations (F, 3) in plane coordinates, inlier mask of the plane's main component)."""
+    from scipy import ndimage
+    from scipy.spatial import ConvexHull, QhullError
+
+    z = np.where(valid, pts[..., 2], 1.0)
+    inl = valid & (np.abs(h) < 2.5 * depth_sigma(z) + 0.002)
+    small = inl[::2, ::2] & _facing(pts[::2, ::2], plane.n)  # not where walls cross the plane
+    zs = z[::2, ::2]
+    small &= ndimage.maximum_filter(zs, 3) - ndimage.minimum_filter(zs, 3) < 0.03 + 0.02 * zs  # 3D-connected
+    lab, n = ndimage.label(ndimage.binary_opening(small, iterations=2))
+    if n == 0:
+        return np.zeros((0, 3)), inl
+    counts = np.bincount(lab[small], minlength=n + 1)
+    counts[0] = 0
+    big = np.repeat(np.repeat(lab == int(np.argmax(counts)), 2, axis=0), 2, axis=1)
+    main = big[: inl.shape[0], : inl.shape[1]] & inl
+    core = ndimage.binary_erosion(lab == int(np.argmax(counts)), iterations=2)  # no strips up walls
+    core = np.repeat(np.repeat(core, 2, axis=0), 2, axis=1)[: inl.shape[0], : inl.shape[1]] & inl
+    uv = pts[core if core.sum() > 100 else main] @ _basis(plane.n)
+    if len(uv) > 5000:
+        uv = uv[np.random.default_rng(0).choice(len(uv), 5000, replace=False)]
+    try:
+        eq = ConvexHull(uv).equations
+    except (QhullError, ValueError):
+        return np.zeros((0, 3)), main
+    return eq, main
+
+
+def _foot_unseen(pts: np.ndarray, plane: Plane, camera: Camera) -> np.ndarray:
+    """Points whose foot on the plane falls outside the image: the visible table may end at
+    the border while the table goes on, so the extent cannot rule them out."""
+    foot = pts - (pts @ plane.n + plane.d)[:, None] * plane.n
+    ok = foot[:, 2] > 1e-3
+    uv = np.full((len(pts), 2), -1.0)
+    uv[ok] = camera.project(foot[ok])
+    return ~ok | (uv[:, 0] < 0) | (uv[:, 0] >= camera.width) | (uv[:, 1] < 0) | (uv[:, 1] >= camera.height)
+
+
+def inside_extent(uv: np.ndarray, eq: np.ndarray, margin: float = EXTENT_MARGIN) -> np.ndarray:
+    """Which plane-coordinate points lie inside the hull (grown by ``margin``)."""
+    if len(eq) == 0:
+        return np.zeros(len(uv), bool)
+    return (uv @ eq[:, :2].T + eq[:, 2]).max(axis=1) <= margin
+
+
+def _items_on(pts: np.ndarray, plane: Plane, valid: np.ndarray, min_pixels: int) -> tuple[int, np.ndarray]:
+    """(pixels of item-sized things standing on the plane within its extent, hull equations)."""
+    from scipy import ndimage
+
+    h = np.where(valid, np.nan_to_num(pts @ plane.n + plane.d), 0.0)
+    eq, _ = _extent(pts, plane, h, valid)
+    above = valid & (h > 0.015) & (h < ITEM_MAX_HEIGHT)
+    uv = np.zeros(h.shape + (2,))
+    uv[above] = pts[above] @ _basis(plane.n)
+    above[above] = inside_extent(uv[above], eq)
+    lab, _ = ndimage.label(above)
+    score = 0
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        m = lab[sl] == k
+        if m.sum() < min_pixels:
+            continue
+        q = uv[sl][m]
+        if np.ptp(q[:, 0]) < ITEM_MAX_SIDE and np.ptp(q[:, 1]) < ITEM_MAX_SIDE and (h[sl][m].max() > 0.02):
+            score += int(m.sum())
+    return score, eq
+
+
+def _up_in_camera(camera: Camera, planes: list[Plane]) -> np.ndarray:
+    if camera.T_world_camera is not None:
+        return camera.T_world_camera[2, :3].copy()  # world z in camera coordinates
+    facing = [p for p in planes if p.n[2] < -np.cos(np.radians(70))]  # seen from above
+    return max(facing or planes, key=lambda p: p.inliers).n
+
+
+def _measuring_frame(camera: Camera, plane: Plane, main: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """The given world pose shifted so that the plane is z = 0, else the plane's own frame."""
+    if camera.T_world_camera is None:
+        return table_frame(plane)
+    T = camera.T_world_camera.copy()
+    zw = pts[main] @ T[2, :3] + T[2, 3]
+    T[2, 3] -= float(np.median(zw)) if len(zw) else 0.0
+    return T
+
+
+def _describe(pts_w: np.ndarray) -> str:
+    ext = np.ptp(pts_w, axis=0) * 1000
+    c = pts_w.mean(axis=0)
+    return f"{ext[0]:.0f} x {ext[1]:.0f} x {ext[2]:.0f} mm near ({c[0]:.2f}, {c[1]:.2f}) m"
+
+
+def find_workspace(
+    depth_m: np.ndarray,
+    camera: Camera,
+    roi: np.ndarray | None = None,
+    min_height: float = 0.008,
+    max_height: float = ITEM_MAX_HEIGHT,
+    min_pixels: int = 150,
+    plane: Plane | None = None,
+    valid: np.ndarray | None = None,
+) -> Workspace:
+    """The support plane, its extent and the foreground standing on it (see module doc)."""
+    from scipy import ndimage
+
+    pts = camera.backproject(depth_m)
+    valid = np.isfinite(pts).all(axis=-1) if valid is None else valid & np.isfinite(pts).all(axis=-1)
+    if roi is not None:
+        valid = valid & roi
+    if plane is None:
+        planes = find_planes(pts[valid])
+        up = _up_in_camera(camera, planes)
+        cands = [p for p in planes if abs(p.n @ up) > np.cos(np.radians(15))] or planes[:1]
+        half, vhalf = pts[::2, ::2], valid[::2, ::2]
+        scored = [(_items_on(half, p, vhalf, min_pixels // 4)[0], p.inliers, k) for k, p in enumerate(cands)]
+        plane = cands[max(scored)[2]]
+    h = np.where(valid, np.nan_to_num(pts @ plane.n + plane.d), np.nan)
+    eq, main = _extent(pts, plane, np.nan_to_num(h), valid)
+    T = _measuring_frame(camera, plane, main, pts)
+    w = valid.astype(float)
+    hs = ndimage.uniform_filter(np.nan_to_num(h) * w, 5) / np.maximum(ndimage.uniform_filter(w, 5), 1e-9)
+    table = np.abs(hs[main]) if main.any() else np.zeros(1)
+    thr = max(min_height, 3.0 * 1.4826 * float(np.median(table)))
+    raw = 1.4826 * float(np.median(np.abs(np.nan_to_num(h[main])))) if main.any() else 0.0
+    above = valid & (hs > thr) & (np.nan_to_num(h, nan=-1.0) > max(0.5 * thr, 2.0 * raw))
+    above = ndimage.binary_opening(above, iterations=1)
+    inside = np.zeros_like(above)
+    inside[above] = inside_extent(pts[above] @ _basis(plane.n), eq) | _foot_unseen(pts[above], plane, camera)
+    fg = above & inside & (np.nan_to_num(h) <= max_height)
+    warnings = _left_out(above & ~fg, pts, T, inside, min_pixels)
+    return Workspace(plane=plane, extent=eq, T_world_camera=T, foreground=fg, height=h, warnings=warnings)
+
+
+def _left_out(
+    rest: np.ndarray, pts: np.ndarray, T: np.ndarray, inside: np.ndarray, min_pixels: int
+) -> list[str]:
+    from scipy import ndimage
+
+    lab, _ = ndimage.label(rest)
+    out = []
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        m = lab[sl] == k
+        if m.sum() < 4 * min_pixels:
+            continue
+        pw = pts[sl][m] @ T[:3, :3].T + T[:3, 3]
+        why = "rises from outside the table's extent" if not inside[sl][m].mean() > 0.5 else "is too tall"
+        out.append(f"a structure ({_describe(pw)}) {why}: not an item, left out")
+    return out
+
+
+def roi_mask(spec: str, width: int, height: int) -> np.ndarray:
+    """A region of interest from ``"x,y x,y x,y ..."`` (a pixel polygon) or a mask image path
+    (non-zero = inside); one clear error otherwise."""
+    from pathlib import Path
+
+    from PIL import Image, ImageDraw
+
+    p = Path(spec)
+    if p.suffix.lower() in (".png", ".jpg", ".jpeg", ".bmp", ".pgm"):
+        try:
+            with Image.open(p) as im:
+                m = np.asarray(im.convert("L")) > 0
+        except OSError as e:
+            raise SceneError(f"--roi {spec}: cannot read the mask image: {e}") from None
+        if m.shape != (height, width):
+            raise SceneError(f"--roi {spec}: mask is {m.shape[1]}x{m.shape[0]}, the frame {width}x{height}")
+        return m
+    try:
+        poly = [tuple(float(v) for v in pt.split(",")) for pt in spec.replace(";", " ").split()]
+    except ValueError:
+        poly = []
+    if len(poly) < 3 or any(len(pt) != 2 for pt in poly):
+        raise SceneError(f"--roi '{spec}': expected a mask image or at least 3 pixel points 'x,y x,y x,y'")
+    canvas = Image.new("L", (width, height), 0)
+    ImageDraw.Draw(canvas).polygon([(x, y) for x, y in poly], fill=1)
+    return np.asarray(canvas) > 0
