@@ -54,7 +54,11 @@ def derive(
     scene: Scene, constraints: GeneratorSpec = "knowledge", *, cache: bool = True
 ) -> tuple[Scene, ConstraintDerivation]:
     """The scene with generated constraints merged into its own (and upright set where the
-    generator says so), and the record of what was generated."""
+    generator says so), and the record of what was generated. A scene beyond the supported
+    size (``ipack.solve.api.MAX_ITEMS``) is refused before any rule runs."""
+    from ipack.solve.api import check_size
+
+    check_size(scene)
     gen = generator(constraints, cache=cache)
     t0 = time.perf_counter()
     out, d = apply_generator(scene, gen)
@@ -89,7 +93,10 @@ def plan(
     from ipack.solve import plan as solve
 
     run, record = derive(scene, constraints, cache=cache)
-    out = solve(run, solver, time_limit, explain=explain)
+    limit = time_limit if time_limit is not None else run.settings.time_limit
+    if not run.settings.deterministic:  # generating the constraints counts against the limit
+        limit = max(1e-6, limit - record.seconds)
+    out = solve(run, solver, limit, explain=explain)
     out.derivation = record
     return out
 

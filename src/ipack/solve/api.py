@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+from ipack.errors import SceneError, short
 from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
 from ipack.model.orientation import placed_dims, quat_wxyz
 from ipack.solve.base import Solution, SolverBackend, SolveResult
@@ -14,6 +15,24 @@ from ipack.verify import check
 
 #: Least time (s) worth handing to a backend; with less left the heuristic layout is returned.
 MIN_SOLVE_S = 0.05
+#: Items per scene ipack plans. The knowledge rules, the greedy heuristic and the validator
+#: still work on all pairs of items: measured with a 5 s limit on the loaded 2-core machine,
+#: 30 items took 21 s, 60 items 76 s (heuristic 35 s, validation 41 s), 100 items 245 s
+#: (heuristic 43 s, validation 202 s). Beyond 100 items a plan takes many minutes whatever the
+#: limit, so a larger scene is refused (split the order over several boxes).
+MAX_ITEMS = 100
+
+
+def check_size(scene: Scene) -> None:
+    """Raise SceneError when ``scene`` has more items than ipack supports (``MAX_ITEMS``)."""
+    n = len(scene.items)
+    if n > MAX_ITEMS:
+        raise SceneError(
+            f"scene '{short(scene.name)}' has {n:,} items; ipack supports at most {MAX_ITEMS} items per "
+            f"scene: rules, heuristic and validator compare all item pairs "
+            f"({MAX_ITEMS * (MAX_ITEMS - 1) // 2:,} at {MAX_ITEMS}) and take minutes beyond that; "
+            "split the order over several boxes"
+        )
 
 
 def _r(v: float) -> float:
@@ -40,7 +59,7 @@ def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str)
             position=pos,
             dims=dims,
             orientation=k,
-            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),  # type: ignore[arg-type]
+            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
             quat_wxyz=quat_wxyz(k),
             order=step,
             shape=scene.item(iid).resolved_shape,
@@ -140,6 +159,7 @@ def plan(
     small conflicting set of constraints when one exists.
     """
     t0 = time.perf_counter()
+    check_size(scene)
     name = solver or scene.settings.solver
     limit = time_limit if time_limit is not None else scene.settings.time_limit
     backend = get_backend(name)
