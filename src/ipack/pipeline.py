@@ -91,7 +91,9 @@ def plan(
     ``derivation`` says which constraints were generated and by which generator.
     """
     from ipack.solve import plan as solve
+    from ipack.solve.api import check_time_limit
 
+    check_time_limit(time_limit)
     run, record = derive(scene, constraints, cache=cache)
     limit = time_limit if time_limit is not None else run.settings.time_limit
     if not run.settings.deterministic:  # generating the constraints counts against the limit

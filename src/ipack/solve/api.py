@@ -23,6 +23,14 @@ MIN_SOLVE_S = 0.05
 MAX_ITEMS = 100
 
 
+def check_time_limit(seconds: float | None) -> None:
+    """Raise SceneError unless ``seconds`` (a time-limit override) is None or in (0, 10^6]."""
+    if seconds is None:
+        return
+    if isinstance(seconds, bool) or not isinstance(seconds, int | float) or not 0 < seconds <= 1e6:
+        raise SceneError(f"time limit: must be a finite number of seconds in (0, 10^6], got {short(seconds)}")
+
+
 def check_size(scene: Scene) -> None:
     """Raise SceneError when ``scene`` has more items than ipack supports (``MAX_ITEMS``)."""
     n = len(scene.items)
@@ -160,6 +168,7 @@ def plan(
     """
     t0 = time.perf_counter()
     check_size(scene)
+    check_time_limit(time_limit)
     name = solver or scene.settings.solver
     limit = time_limit if time_limit is not None else scene.settings.time_limit
     backend = get_backend(name)
