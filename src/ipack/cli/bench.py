@@ -424,3 +424,38 @@ def bench_llms(
     for m, s in report.summary.items():
         for e in s.errors:
             err_console.print(f"{m}: {e}", highlight=False, markup=False, soft_wrap=True)
+
+
+@app.command("robustness")
+def bench_robustness(
+    size: int = typer.Option(
+        100,
+        "--size",
+        help="Scenes, bodies and submissions per category; "
+        "time-limit rows at 10, 100, ... up to this many items.",
+    ),
+    seed: int = typer.Option(0, "--seed"),
+    time_limit: float = typer.Option(2.0, "--time-limit", help="Seconds per plan in the time-limit rows."),
+    as_json: bool = JsonOpt,
+) -> None:
+    """The issue-17 fuzz and fault campaign: tried / passed / failed per category."""
+    from ipack.bench.robustness import robustness, table
+
+    if not 1 <= size <= 100_000 or not 0 < time_limit <= 600:
+        raise IpackError("--size must be 1..100000 and --time-limit in (0, 600] s")
+    rows = robustness(size, seed, time_limit, progress=lambda s: err_console.print(f"running: {s}"))
+    if as_json:
+        emit_json(
+            [
+                {
+                    "category": r.category,
+                    "tried": r.tried,
+                    "passed": r.passed,
+                    "failed": r.failed,
+                    "notes": r.notes,
+                }
+                for r in rows
+            ]
+        )
+        return
+    console.print(table(rows), markup=False, highlight=False)
