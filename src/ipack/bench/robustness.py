@@ -3,7 +3,7 @@
 Categories (each: tried / passed / failed): invalid plans (random scenes planned, every plan
 re-checked by an independent numpy checker), 5xx (malformed REST bodies), tracebacks
 (malformed CLI inputs), leaked keys (attack generator specs against a loopback capture
-server), lost survey writes (concurrent submissions) and time limits (10 ... N items: the
+server), lost survey writes (concurrent submissions) and time limits (10, 100, 1,000 and 10,000 items: the
 answer within 1.2x the limit plus validation, or a clear refusal beyond the supported size).
 """
 
@@ -96,18 +96,18 @@ def random_scene(rng: np.random.Generator, n_items: int) -> Scene:
     items = [
         Item(
             id=f"i{k}",
-            dims=tuple(float(v) for v in rng.uniform(0.02, 0.25, 3)),  # type: ignore[arg-type]
+            dims=tuple(float(v) for v in rng.uniform(0.02, 0.25, 3)),
             mass=float(rng.uniform(0.05, 3.0)),
         )
         for k in range(n_items)
     ]
     conts = [
-        Container(id=f"c{k}", dims=tuple(float(v) for v in rng.uniform(0.2, 0.7, 3)))  # type: ignore[arg-type]
+        Container(id=f"c{k}", dims=tuple(float(v) for v in rng.uniform(0.2, 0.7, 3)))
         for k in range(int(rng.integers(1, 4)))
     ]
     pairs = {(int(a), int(b)) for a, b in rng.integers(0, n_items, (n_items // 2, 2)) if a != b}
     cons = {"no_stack_on": tuple(NoStackOn(bottom=f"i{a}", top=f"i{b}") for a, b in sorted(pairs))}
-    return Scene(items=tuple(items), containers=tuple(conts), constraints=cons).with_settings(  # type: ignore[arg-type]
+    return Scene(items=tuple(items), containers=tuple(conts), constraints=cons).with_settings(
         padding=float(rng.choice([0.0, 0.002, 0.005])), time_limit=1.0, threads=1
     )
 
@@ -121,7 +121,7 @@ def invalid_plans(n: int, seed: int = 0) -> Row:
         sc = random_scene(rng, int(rng.integers(2, 9)))
         for solver in ("greedy", "cpsat"):
             try:
-                p = plan(sc, solver)
+                p = plan(sc, solver, explain=False)
             except PlanInvalidError as e:  # a solver bug
                 row.add(False, f"scene {k} {solver}: {e}")
                 continue
@@ -284,7 +284,7 @@ def leaked_keys(n: int) -> Row:
                     ("/v1/plan", {"params": {"constraints": spec}, "json": body}),
                     ("/v1/minbox", {"json": {"scene": body, "constraints": spec}}),
                 ][k % 3]
-                r = c.post(url + path, **kw)  # type: ignore[arg-type]
+                r = c.post(url + path, **kw)
                 row.add(r.status_code == 422 and len(hits) == before, f"{path} {spec[:60]}: {r.status_code}")
     finally:
         httpd.shutdown()
@@ -365,11 +365,15 @@ def time_limits(sizes: list[int], limit: float) -> list[Row]:
     return rows
 
 
+#: The sizes of the time-limit rows (beyond MAX_ITEMS the row checks the refusal).
+TIME_LIMIT_SIZES = (10, 100, 1_000, 10_000)
+
+
 def robustness(
     size: int = 100, seed: int = 0, limit: float = 2.0, progress: Callable[[str], None] | None = None
 ) -> list[Row]:
-    """Run every category at ``size`` (number of random scenes, bodies, submissions; the
-    time-limit rows go 10, 100, ... up to ``size`` items)."""
+    """Run every category at ``size`` (random scenes / 4, bodies, submissions, attack requests
+    / 10); the time-limit rows plan 10, 100, 1,000 and 10,000 items."""
     say = progress or (lambda s: None)
     rows: list[Row] = []
     with tempfile.TemporaryDirectory() as d:
@@ -380,10 +384,7 @@ def robustness(
             ("tracebacks", lambda: [tracebacks(tmp)]),
             ("leaked keys", lambda: [leaked_keys(max(4, size // 10))]),
             ("lost survey writes", lambda: [survey_writes(max(4, size), tmp)]),
-            (
-                "time limits",
-                lambda: time_limits([10**k for k in range(1, 6) if 10**k <= max(10, size)], limit),
-            ),
+            ("time limits", lambda: time_limits(list(TIME_LIMIT_SIZES), limit)),
         ):
             say(name)
             rows += fn()
