@@ -1,9 +1,9 @@
 """Items mapped to preference classes through the knowledge base."""
 
 from ipack import Container, Item, Scene
-from ipack.solve import plan
 from ipack.metrics import consistency, load_preferences
 from ipack.metrics.classes import match_classes, preference_classes, readable
+from ipack.solve import plan
 from tests.verify.test_validator import make_plan
 
 BOX = Container(id="box", dims=(0.4, 0.3, 0.3))

@@ -5,10 +5,10 @@ import pathlib
 import pytest
 
 from ipack import Container, Item, Scene
-from ipack.solve import plan as solve
 from ipack.errors import IpackError
 from ipack.semantics import KnowledgeGenerator, Matcher, apply_generator, get_generator
 from ipack.semantics import kb as kb_module
+from ipack.solve import plan as solve
 
 
 def scene(*items, padding=0.0):

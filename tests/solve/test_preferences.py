@@ -4,8 +4,8 @@ makes a plan infeasible or invalid."""
 import pytest
 
 from ipack import Constraints, Container, Item, NoStackOn, PreferBelow, Scene
-from ipack.solve import plan
 from ipack.metrics.consistency import overlap_pairs
+from ipack.solve import plan
 from ipack.verify import validate
 
 

@@ -140,7 +140,7 @@ def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
                 position=pos,
                 dims=dims,
                 orientation=k,
-                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),  # type: ignore[arg-type]
+                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),
                 quat_wxyz=quat_wxyz(k),
                 order=step,
             )

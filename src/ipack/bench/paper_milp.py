@@ -130,10 +130,10 @@ class _Model:
             Placement(
                 item_id=iid,
                 container_id=box.id,
-                position=pos,  # type: ignore[arg-type]
+                position=pos,
                 dims=dims,
                 orientation=k,
-                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),  # type: ignore[arg-type]
+                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),
                 quat_wxyz=quat_wxyz(k),
                 order=step,
             )

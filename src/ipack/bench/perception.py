@@ -144,7 +144,7 @@ def evaluate_realistic(frame: Any, noise: str, seed: int) -> dict[str, Any]:
         res = perceive(rgb, depth, cam)
         dets, items = res.detections, res.scene.items
     except IpackError:
-        dets, items = [], []
+        dets, items = [], ()
     seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     from ipack.perception.room import silhouettes
 

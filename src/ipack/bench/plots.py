@@ -9,7 +9,7 @@ from typing import Any
 from ipack.bench.harness import Trial, TrialStatus
 
 
-def _plt():  # type: ignore[no-untyped-def]
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")

@@ -69,7 +69,7 @@ def _type_column(self: Any, ctx: Any) -> str | None:
 
 _PLAIN = {"str": "TEXT", "int": "INTEGER", "float": "NUMBER", "path": "PATH", "bool": "BOOLEAN"}
 TyperOption.display_type_rich = _type_column  # type: ignore[method-assign]
-TyperArgument.display_type_rich = _type_column  # type: ignore[method-assign,assignment]
+TyperArgument.display_type_rich = _type_column  # type: ignore[method-assign]
 
 
 def _fail(message: str, code: int, as_json: bool) -> None:

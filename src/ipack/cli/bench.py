@@ -299,7 +299,7 @@ def bench_service(
     from ipack.service.testing import running_server
 
     scenes = [sc.with_settings(time_limit=time_limit) for sc in random_scenes(items, requests_, seed)]
-    cfg = ServiceConfig(**({"workers": workers} if workers else {}))
+    cfg = ServiceConfig(workers=workers) if workers else ServiceConfig()
     with running_server(cfg) as base:
         report = load_test(base, scenes)
     report["workers"] = cfg.workers

@@ -28,10 +28,7 @@ def _scene_for(plan_obj: Plan, scene_path: Path | None) -> Scene:
         return load_scene(scene_path)
     if plan_obj.container_dims is None or not plan_obj.placements:
         raise IpackError(f"the plan has no placements to show (status {plan_obj.status.value})")
-    items = [
-        Item(id=p.item_id, dims=tuple(sorted(p.dims, reverse=True)))  # type: ignore[arg-type]
-        for p in plan_obj.placements
-    ]
+    items = [Item(id=p.item_id, dims=tuple(sorted(p.dims, reverse=True))) for p in plan_obj.placements]
     return Scene(
         name=plan_obj.scene_name,
         items=items,

@@ -54,7 +54,7 @@ def from_collision_objects(
     objs: list[dict[str, Any]],
 ) -> list[tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]]:
     """(id, dims, centre, quat_wxyz) per object; the inverse of ``to_collision_objects``."""
-    rows = []
+    rows: list[tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]] = []
     for o in objs:
         prim, pose = o["primitives"][0], o["primitive_poses"][0]
         if prim["type"] != BOX:

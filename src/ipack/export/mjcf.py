@@ -53,10 +53,10 @@ def to_mjcf(
             ("wall_y1", (cx, oy + W + t, oz + H / 2), (L / 2, t, H / 2)),
         ]
         cid = _name(plan.container_id or "box")
-        for n, p, s in parts:
+        for n, centre, extent in parts:
             out.append(
-                f'    <geom name="{cid}_{n}" type="box" pos="{" ".join(map(_f, p))}" '
-                f'size="{" ".join(map(_f, s))}" rgba="0.6 0.45 0.3 0.4"/>'
+                f'    <geom name="{cid}_{n}" type="box" pos="{" ".join(map(_f, centre))}" '
+                f'size="{" ".join(map(_f, extent))}" rgba="0.6 0.45 0.3 0.4"/>'
             )
     for p in sorted(plan.placements, key=lambda q: q.order):
         it = scene.item(p.item_id)

@@ -101,16 +101,16 @@ class Scene(BaseModel):
                 raise ValueError(f"duplicate item id '{it.id}'")
             seen.add(it.id)
         cids: set[str] = set()
-        for c in self.containers:
-            if c.id in cids:
-                raise ValueError(f"duplicate container id '{c.id}'")
-            cids.add(c.id)
-        for c in self.constraints.no_stack_on:
-            _check_pair(c.describe(), c.bottom, c.top, seen, "bottom", "top")
-        for c in self.constraints.no_contact:
-            _check_pair(c.describe(), c.a, c.b, seen, "a", "b")
-        for c in self.constraints.prefer_below:
-            _check_pair(c.describe(), c.lower, c.upper, seen, "lower", "upper")
+        for box in self.containers:
+            if box.id in cids:
+                raise ValueError(f"duplicate container id '{box.id}'")
+            cids.add(box.id)
+        for ns in self.constraints.no_stack_on:
+            _check_pair(ns.describe(), ns.bottom, ns.top, seen, "bottom", "top")
+        for nc in self.constraints.no_contact:
+            _check_pair(nc.describe(), nc.a, nc.b, seen, "a", "b")
+        for pb in self.constraints.prefer_below:
+            _check_pair(pb.describe(), pb.lower, pb.upper, seen, "lower", "upper")
         return self
 
     def item(self, item_id: str) -> Item:

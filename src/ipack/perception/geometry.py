@@ -156,8 +156,8 @@ def measure_instances(
                 points=ma.points,
             )
             on[a] = b
-    for a, b in enumerate(on):  # a support extends at least under what rests on it
-        if b is not None and (mb := out[b]) is not None:
-            L, W, yaw, centre = footprint(np.concatenate([pts[b][:, :2], pts[a][:, :2]]))
-            out[b] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
+    for a, sup in enumerate(on):  # a support extends at least under what rests on it
+        if sup is not None and (mb := out[sup]) is not None:
+            L, W, yaw, centre = footprint(np.concatenate([pts[sup][:, :2], pts[a][:, :2]]))
+            out[sup] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
     return out, on

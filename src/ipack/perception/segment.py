@@ -10,7 +10,6 @@ dropped first."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-
 from typing import Any
 
 import numpy as np

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ipack.errors import MissingDependencyError
-from ipack.semantics.kb import KnowledgeBase
+from ipack.semantics.kb import ItemClass, KnowledgeBase
 from ipack.semantics.matching import Match, Matcher, normalize
 
 
@@ -103,7 +103,7 @@ _FAMILY_WORDS = {
 }
 
 
-def _describe(cls) -> str:  # type: ignore[no-untyped-def]
+def _describe(cls: ItemClass) -> str:
     words = cls.id.replace("_", " ")
     fam = _FAMILY_WORDS.get(cls.family, cls.family.replace("_", " "))
     return f"{words} ({fam}): " + ", ".join(cls.aliases[:12])

@@ -127,7 +127,7 @@ def fit_model(
 ) -> StackingModel:
     """Fit P(a below b) on the pairs of ``table`` among ``classes`` (all if None)."""
     try:
-        from sklearn.linear_model import LogisticRegression  # type: ignore[import-untyped]
+        from sklearn.linear_model import LogisticRegression
     except ImportError:
         raise MissingDependencyError("scikit-learn", "fit", "fitting the stacking model") from None
     profiles = profiles or boxed_profiles()

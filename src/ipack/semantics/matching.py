@@ -141,7 +141,7 @@ class Matcher:
                 na = normalize(a)
                 if na:
                     self.aliases.append((na, c.id))
-        self.exact = {}
+        self.exact: dict[str, str] = {}
         for na, cid in self.aliases:
             self.exact.setdefault(na, cid)
         self.alias_tokens = [(set(na.split()), na, cid) for na, cid in self.aliases]

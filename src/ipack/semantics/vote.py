@@ -46,10 +46,10 @@ class VoteGenerator:
                 votes = stack_votes.setdefault((c.bottom, c.top), [])
                 if name not in [v[0] for v in votes]:
                     votes.append((name, c))
-            for c in d.constraints.no_contact:
-                votes2 = contact_votes.setdefault(frozenset((c.a, c.b)), [])
+            for nc in d.constraints.no_contact:
+                votes2 = contact_votes.setdefault(frozenset((nc.a, nc.b)), [])
                 if name not in [v[0] for v in votes2]:
-                    votes2.append((name, c))
+                    votes2.append((name, nc))
         stacks = []
         for (bottom, top), votes in stack_votes.items():
             if len(votes) >= need:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.util
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ipack.errors import MissingDependencyError, SolverError
 from ipack.model import Status
@@ -81,7 +81,7 @@ class SolverBackend(ABC):
         return cls.requires is None or importlib.util.find_spec(cls.requires) is not None
 
     @classmethod
-    def import_solver(cls):  # type: ignore[no-untyped-def]
+    def import_solver(cls) -> Any:
         """Import and return the backend's module, or raise MissingDependencyError."""
         if cls.requires is None:
             return None

@@ -55,6 +55,7 @@ class _Builder:
                 self.trivially_infeasible = True
                 return
             downs = [it.down_of(k) for k, _ in ors]
+            bools: list[tuple[int, Any]]  # (orientation, its literal; None when it is the only one)
             if len(ors) == 1:
                 bools = [(ors[0][0], None)]
                 dims = tuple(ors[0][1])
@@ -80,7 +81,7 @@ class _Builder:
             self.dd.append(down)
         self.rel: dict[tuple[int, int], list[Any]] = {}
         stack_idx = {pair: k for k, pair in enumerate(prob.no_stack)}
-        contact = {}
+        contact: dict[tuple[int, int], list[tuple[int, int]]] = {}
         for k, (a, b, g) in enumerate(prob.no_contact):
             contact.setdefault((a, b), []).append((k, g))
         n = prob.n

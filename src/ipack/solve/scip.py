@@ -120,8 +120,8 @@ class ScipBackend(SolverBackend):
             obin.append((ob, ors))
         stack = set(prob.no_stack)
         contact: dict[tuple[int, int], list[int]] = {}
-        for a, b, g in prob.no_contact:
-            contact.setdefault((a, b), []).append(g)
+        for ia, ib, g in prob.no_contact:
+            contact.setdefault((ia, ib), []).append(g)
         n = prob.n
         rel: dict[tuple[int, int], list[Any]] = {}
         rvars: list[tuple[int, int, int, int, int, Any]] = []  # (i, j, side, zgap, relation, var)

@@ -152,7 +152,7 @@ def login_page(wrong: bool) -> str:
 def admin_page(stats: dict, counts: PairCounts, classes: list[str]) -> str:
     rows = "".join(
         f"<tr><td>{html.escape(k.split('|')[0])}</td><td>{html.escape(k.split('|')[1])}</td>"
-        f"<td>{v}</td><td>{counts.n[tuple(k.split('|'))]}</td></tr>"  # type: ignore[index]
+        f"<td>{v}</td><td>{counts.n[tuple(k.split('|'))]}</td></tr>"
         for k, v in stats["pairs_shown"].items()
     )
     return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">

@@ -66,7 +66,7 @@ class PhysicsReport:
 
 def _pybullet() -> Any:
     try:
-        import pybullet  # type: ignore[import-not-found]
+        import pybullet
     except ImportError:
         raise MissingDependencyError("pybullet", "sim", "the physics check") from None
     return pybullet

@@ -151,22 +151,22 @@ def parse_constraints(text: str, ids: list[str], source: str, hardware: bool, ga
                     "ignored: not in hardware mode"
                 )
                 continue
-            key = (p.bottom, p.top)
-            if key in stacks:
+            pair = (p.bottom, p.top)
+            if pair in stacks:
                 warnings.append(f"{source}: {kind}[{k}] repeats '{p.top}' on '{p.bottom}'; kept once")
                 continue
-            stacks[key] = NoStackOn(
+            stacks[pair] = NoStackOn(
                 bottom=p.bottom, top=p.top, reason=p.reason[:300], source=source, rule=kind
             )
     contacts: dict[frozenset[str], NoContact] = {}
     for k, c in enumerate(ans.no_contact):
         if not check("no_contact", k, c.a, c.b, "a", "b"):
             continue
-        key = frozenset((c.a, c.b))
-        if key in contacts:
+        both = frozenset((c.a, c.b))
+        if both in contacts:
             warnings.append(f"{source}: no_contact[{k}] repeats '{c.a}'/'{c.b}'; kept once")
             continue
-        contacts[key] = NoContact(
+        contacts[both] = NoContact(
             a=c.a, b=c.b, gap=gap, reason=c.reason[:300], source=source, rule="no_contact"
         )
     if errors:

@@ -42,7 +42,7 @@ def prompt(name: str) -> dict[str, str]:
 
 def schema_of(model: type) -> dict[str, Any]:
     """JSON schema of an answer model (strict-mode compatible: all keys required)."""
-    return model.model_json_schema()  # type: ignore[attr-defined, no-any-return]
+    return model.model_json_schema()  # type: ignore[attr-defined]  # a pydantic model class
 
 
 def ask(

@@ -125,5 +125,5 @@ def parse_spec(text: str) -> LLMSpec:
         json_mode=json_mode,
         cache=cache,
         api_key_env=(str(env),) if env else PROVIDERS[provider][1],
-        **opts,
-    )  # type: ignore[arg-type]
+        **opts,  # type: ignore[arg-type]  # only LLMSpec's numeric fields, parsed above
+    )
