@@ -3,10 +3,10 @@
 import pytest
 
 from ipack import Container, Item, ItemFitError, NoContact, NoStackOn, Scene, SceneError, Status
-from ipack.solve import plan as solve
 from ipack.errors import SolverError
 from ipack.model import Constraints, Shape
 from ipack.solve import get_backend
+from ipack.solve import plan as solve
 from tests.conftest import ALL, EXACT, cubes, independent_check
 
 
