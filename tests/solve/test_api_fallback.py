@@ -37,3 +37,12 @@ def test_no_layout_anywhere_stays_without_found_by():
     sc = cubes(9, 0.1, (0.2, 0.2, 0.2), time_limit=2, threads=1)  # 9 cubes cannot fit 8 places
     p = plan(sc, "cpsat")
     assert not p.status.has_solution and p.found_by == "" and p.placements == ()
+
+
+def test_cpsat_model_building_stops_at_its_deadline():
+    from ipack.solve.cpsat import CpSatBackend
+    from ipack.solve.problem import build_problem
+
+    prob = build_problem(cubes(30, 0.05, (1.0, 1.0, 1.0), threads=1))
+    status, sol = CpSatBackend().solve_box(prob, prob.boxes[0], 0.0)  # no time: building gives up
+    assert status is Status.UNKNOWN and sol is None

@@ -40,13 +40,20 @@ class _Builder:
     """
 
     def __init__(
-        self, cp: Any, prob: Problem, box: GridBox, assume: bool = False, objective: str | None = None
+        self,
+        cp: Any,
+        prob: Problem,
+        box: GridBox,
+        assume: bool = False,
+        objective: str | None = None,
+        deadline: float | None = None,
     ):
         self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
         m = self.m = cp.CpModel()
         L, W, H = box.dims
         p, p2 = prob.pad, 2 * prob.pad
         self.trivially_infeasible = False
+        self.out_of_time = False  # building passed ``deadline`` (perf_counter): the model is unfinished
         self.assumption: dict[ConstraintKey, Any] = {}
         self.x, self.y, self.z, self.d, self.dd, self.obool = [], [], [], [], [], []
         for i, it in enumerate(prob.items):
@@ -86,6 +93,9 @@ class _Builder:
             contact.setdefault((a, b), []).append((k, g))
         n = prob.n
         for i in range(n):
+            if deadline is not None and time.perf_counter() > deadline:
+                self.out_of_time = True
+                return
             for j in range(i + 1, n):
                 base = self._relations(i, j, p2, 0, "r")
                 self.rel[(i, j)] = base
@@ -391,9 +401,12 @@ class CpSatBackend(SolverBackend):
         if not prob.plausible(box):
             return Status.INFEASIBLE, None
         t0 = time.perf_counter()
-        b = _Builder(cp, prob, box)
+        deadline = None if prob.scene.settings.deterministic else t0 + seconds
+        b = _Builder(cp, prob, box, deadline=deadline)
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None
+        if b.out_of_time:  # building alone used the limit: plan() keeps the heuristic layout
+            return Status.UNKNOWN, None
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
         status, solver = self._run(cp, prob, b, seconds, t0)
