@@ -86,6 +86,22 @@ def _body(p: Any, part: Part, colour: tuple[int, int, int]) -> int:
     )
 
 
+def _quiet_client(factory: Any, mode: int) -> Any:
+    """A PyBullet client, without the 'argv[0]=' line it prints on stdout when connecting."""
+    import os
+    import sys
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            return factory(connection_mode=mode)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def render_frame(
     camera: Camera, items: list[TrueItem], scenery: list[tuple[Part, tuple[int, int, int]]]
 ) -> Frame:
@@ -95,7 +111,7 @@ def render_frame(
         from pybullet_utils.bullet_client import BulletClient
     except ImportError:
         raise MissingDependencyError("pybullet", "sim", "realistic perception frames") from None
-    p = BulletClient(connection_mode=pb.DIRECT)
+    p = _quiet_client(BulletClient, pb.DIRECT)
     try:
         owner: dict[int, int] = {}
         for part, col in scenery:

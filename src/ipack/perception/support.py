@@ -129,9 +129,10 @@ def _extent(pts: np.ndarray, plane: Plane, h: np.ndarray, valid: np.ndarray) -> 
         return np.zeros((0, 3)), inl
     counts = np.bincount(lab[small], minlength=n + 1)
     counts[0] = 0
-    big = np.repeat(np.repeat(lab == int(np.argmax(counts)), 2, axis=0), 2, axis=1)
+    keep = lab == int(np.argmax(counts))
+    big = np.repeat(np.repeat(keep, 2, axis=0), 2, axis=1)
     main = big[: inl.shape[0], : inl.shape[1]] & inl
-    core = ndimage.binary_erosion(lab == int(np.argmax(counts)), iterations=2)  # no strips up walls
+    core = ndimage.binary_erosion(keep, iterations=2)  # no strips up walls
     core = np.repeat(np.repeat(core, 2, axis=0), 2, axis=1)[: inl.shape[0], : inl.shape[1]] & inl
     uv = pts[core if core.sum() > 100 else main] @ _basis(plane.n)
     if len(uv) > 5000:
