@@ -97,7 +97,7 @@ BAD = {
     ),
     "nan.json": (
         '{"items": [{"id": "a", "dims": [NaN, 0.1, 0.1]}], "containers": [{"id": "c", "dims": [1, 1, 1]}]}',
-        "item 'a' field 'dims'",
+        "items[0].dims[0]: nan is not a finite number",
     ),
     "dup.yaml": (
         "items:\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n  - {id: a, dims: [0.1, 0.1, 0.1]}\n"
