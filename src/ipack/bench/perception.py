@@ -100,6 +100,10 @@ def run_perception_bench(
     }
 
 
+def _num(v: float | None) -> str:
+    return "-" if v is None else f"{v:.3f}"
+
+
 def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
     """The perception report as a markdown table (dims in mm)."""
 
@@ -112,7 +116,7 @@ def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
     ]
     for r in rep["rows"]:
         lines.append(
-            f"| {r['noise_m'] * 1000:.1f} | {r['recall']:.3f} | {r['precision']:.3f} | "
+            f"| {r['noise_m'] * 1000:.1f} | {_num(r['recall'])} | {_num(r['precision'])} | "
             f"{mm(r['median_dims_error_m'])} | {mm(r['p95_dims_error_m'])} | "
             f"{mm(r['max_dims_error_m'])} |"
         )
