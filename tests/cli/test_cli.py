@@ -186,8 +186,9 @@ def test_score_command(tmp_path):
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert data["N_o"] == 1 and data["C"] in (0, 1)
-    # the knowledge base keeps the can off the bread, so C is 0
-    assert run_cli("plan", str(scene), "-o", str(plan)).returncode == 0
+    # the written rules keep the can off the bread, so C is 0 (the default 'knowledge' adds the
+    # learned model's 'bread not on the can' too, and then this box is too small to hold both)
+    assert run_cli("plan", str(scene), "-c", "knowledge:rules", "-o", str(plan)).returncode == 0
     assert json.loads(run_cli("score", str(scene), str(plan), "--json").stdout)["C"] == 0
 
 

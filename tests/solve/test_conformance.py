@@ -238,8 +238,8 @@ def test_bridging_over_two_tops(solver):
     if get_backend(solver).capabilities.bridging:
         assert p.status.has_solution and p.placement("board").position[2] == pytest.approx(0.05)
         _ok(sc, p)
-    else:
-        assert p.status is Status.INFEASIBLE
+    else:  # its own model proves it infeasible; ipack.plan may fall back on the greedy hint
+        assert p.status is Status.INFEASIBLE or (p.found_by != solver and "infeasible" in p.message)
 
 
 @pytest.mark.parametrize("solver", ALL)
