@@ -250,7 +250,9 @@ def test_admin_auth_header_cookie_never_the_url(server):
         assert r.status_code == 400 and "access logs" in r.json()["detail"]
         assert c.get("/admin/", params={"token": "adm"}).status_code == 400  # even the right one
         r = c.get("/admin/")
-        assert r.status_code == 401 and 'name="token"' in r.text  # the login form
+        assert r.status_code == 200 and 'name="token"' in r.text  # the login form, a page of its own
+        r = c.get("/admin/", headers={"x-admin-token": "nope"})
+        assert r.status_code == 401 and 'name="token"' in r.text  # a wrong token is refused
         r = c.post("/admin/login", data={"token": "wrong\u00e9"})
         assert r.status_code == 401 and "Wrong token" in r.text and "ipack_admin" not in c.cookies
         r = c.post("/admin/login", data={"token": "adm"})

@@ -189,7 +189,9 @@ def create_survey_app(
         except HTTPException as e:
             if e.status_code != 401:
                 raise
-            return HTMLResponse(login_page(wrong=False), status_code=401)
+            # a first visit gets the login form as a page (200); a wrong header or cookie is a 401
+            presented = x_admin_token is not None or ipack_admin is not None
+            return HTMLResponse(login_page(wrong=False), status_code=401 if presented else 200)
         return admin_page(store.stats(), store.counts(), [it.id for it in store.items()])
 
     @app.post("/admin/login", response_class=HTMLResponse)
