@@ -82,8 +82,11 @@ def test_unknown_method_is_a_clear_error():
 def test_executors_agree():
     scenes = paper_scenes(2, 3)
     methods = ["ipack", "greedy", "row"]
-    a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
-    b = run_trials(scenes, methods, time_limit=10, executor="process", workers=2, progress=False)
+    # deterministic: on the wall clock the final re-plan's 1 s cap decides under load (same box,
+    # other placements), so only work budgets make two executors comparable
+    kw = dict(time_limit=10, progress=False, deterministic=True)
+    a = run_trials(scenes, methods, executor="serial", **kw)
+    b = run_trials(scenes, methods, executor="process", workers=2, **kw)
     key = [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in a]
     assert key == [(t.instance, t.method, t.density, t.C, t.N_o, t.dims) for t in b]
 
