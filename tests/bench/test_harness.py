@@ -114,8 +114,9 @@ def test_ray_executor_matches_serial():
     """A local Ray instance with 2 CPUs gives the same results as the serial executor."""
     scenes = paper_scenes(2, 3)
     methods = ["ipack", "greedy"]  # built-ins: Ray workers do not see packers registered here
-    a = run_trials(scenes, methods, time_limit=10, executor="serial", progress=False)
-    b = run_trials(scenes, methods, time_limit=10, executor="ray", workers=2, progress=False)
+    kw = dict(time_limit=10, progress=False, deterministic=True)  # the clock must not decide
+    a = run_trials(scenes, methods, executor="serial", **kw)
+    b = run_trials(scenes, methods, executor="ray", workers=2, **kw)
     key = [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls) for t in a]
     assert key == [(t.instance, t.method, t.status, t.density, t.C, t.N_o, t.dims, t.calls) for t in b]
     assert all(t.status == "ok" and t.validated for t in b)
