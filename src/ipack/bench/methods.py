@@ -27,10 +27,11 @@ import numpy as np
 
 from ipack.bench.paper_milp import paper_milp_plan
 from ipack.errors import IpackError, MissingDependencyError, PlanInvalidError
-from ipack.model import Constraints, Item, Placement, Plan, Scene, Status
-from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims, quat_wxyz
+from ipack.model import Constraints, Item, Plan, Scene, Status
+from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims
 from ipack.pipeline import derive
 from ipack.solve import plan as solve_plan
+from ipack.solve.api import ordered_placements
 from ipack.verify import check
 
 #: An external packer: items and inner box dims (m) -> [(item_id, min corner (m), placed dims
@@ -117,6 +118,11 @@ BUILTIN = {
 }
 
 
+def _orientation(item: Item, dims: tuple[float, ...]) -> int:
+    """The orientation index that gives ``item`` the placed ``dims`` (0 if none does)."""
+    return next((k for k in ALL_ORIENTATIONS if np.allclose(placed_dims(item.dims, k), dims, atol=1e-6)), 0)
+
+
 def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
     """Run an external packer on the scene's single container and validate its placements;
     a plan that fails the validator comes back as ``unknown`` (no packing) with the reasons."""
@@ -128,29 +134,15 @@ def external_plan(scene: Scene, name: str, packer: Packer) -> Plan:
         return Plan(
             status=Status.UNKNOWN, solver=name, message="packer left items out", constraints=scene.constraints
         )
-    placements = []
-    ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
-    for step, (iid, pos, dims) in enumerate(ordered):
-        it = scene.item(iid)
-        k = next((k for k in ALL_ORIENTATIONS if np.allclose(placed_dims(it.dims, k), dims, atol=1e-6)), 0)
-        placements.append(
-            Placement(
-                item_id=iid,
-                container_id=box.id,
-                position=pos,
-                dims=dims,
-                orientation=k,
-                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),
-                quat_wxyz=quat_wxyz(k),
-                order=step,
-            )
-        )
+    placements = ordered_placements(
+        scene, box.id, [(iid, pos, dims, _orientation(scene.item(iid), dims)) for iid, pos, dims in rows]
+    )
     plan = Plan(
         status=Status.FEASIBLE,
         solver=name,
         container_id=box.id,
         container_dims=box.dims,
-        placements=tuple(placements),
+        placements=placements,
         constraints=scene.constraints,
     )
     plan.timings.solve_s = plan.timings.total_s = took

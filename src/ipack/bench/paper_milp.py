@@ -30,7 +30,8 @@ import time
 from typing import Any
 
 from ipack.model import Placement, Plan, Scene, Status
-from ipack.model.orientation import placed_dims, quat_wxyz
+from ipack.model.orientation import placed_dims
+from ipack.solve.api import ordered_placements
 from ipack.verify import validate
 
 #: metres -> model units
@@ -125,20 +126,7 @@ class _Model:
             dims = placed_dims(it.dims, k)
             pos = tuple(max(0.0, m.getSolVal(sol, v[i]) / SCALE) for v in (self.x, self.y, self.z))
             rows.append((it.id, pos, dims, k))
-        rows.sort(key=lambda r: (r[1][2], r[1][1], r[1][0]))
-        return [
-            Placement(
-                item_id=iid,
-                container_id=box.id,
-                position=pos,
-                dims=dims,
-                orientation=k,
-                center=tuple(pos[a] + dims[a] / 2 for a in range(3)),
-                quat_wxyz=quat_wxyz(k),
-                order=step,
-            )
-            for step, (iid, pos, dims, k) in enumerate(rows)
-        ]
+        return list(ordered_placements(self.scene, box.id, rows))
 
 
 def paper_milp_plan(scene: Scene, time_limit: float | None = None) -> Plan:

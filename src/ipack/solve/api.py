@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 from ipack.errors import SceneError, short
 from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
@@ -47,6 +48,29 @@ def _r(v: float) -> float:
     return round(v, 9) + 0.0
 
 
+def ordered_placements(
+    scene: Scene, container_id: str, rows: Sequence[tuple[str, tuple[float, ...], tuple[float, ...], int]]
+) -> tuple[Placement, ...]:
+    """Placements from ``(item_id, min corner, placed dims, orientation)`` rows, in placement
+    order (ascending z, then y, then x), with centre, pose, shape and cylinder axis."""
+    ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
+    return tuple(
+        Placement(
+            item_id=iid,
+            container_id=container_id,
+            position=pos,
+            dims=dims,
+            orientation=k,
+            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
+            quat_wxyz=quat_wxyz(k),
+            order=step,
+            shape=scene.item(iid).resolved_shape,
+            cylinder_axis=scene.item(iid).placed_axis(k),
+        )
+        for step, (iid, pos, dims, k) in enumerate(ordered)
+    )
+
+
 def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str) -> Plan:
     """Turn a grid solution into metric placements with poses and a placement order."""
     sol = res.solution
@@ -59,22 +83,7 @@ def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str)
         pos = (_r(gx * g), _r(gy * g), _r(gz * g))
         dims = placed_dims(it.dims, k)
         rows.append((it.id, pos, dims, k))
-    rows.sort(key=lambda r: (r[1][2], r[1][1], r[1][0]))
-    placements = tuple(
-        Placement(
-            item_id=iid,
-            container_id=box.id,
-            position=pos,
-            dims=dims,
-            orientation=k,
-            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
-            quat_wxyz=quat_wxyz(k),
-            order=step,
-            shape=scene.item(iid).resolved_shape,
-            cylinder_axis=scene.item(iid).placed_axis(k),
-        )
-        for step, (iid, pos, dims, k) in enumerate(rows)
-    )
+    placements = ordered_placements(scene, box.id, rows)
     return Plan(
         scene_name=scene.name,
         status=res.status,
