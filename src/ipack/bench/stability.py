@@ -8,6 +8,8 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ipack.bench.instances import grocery_scenes
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError
@@ -44,6 +46,7 @@ class StabilityRow:
     items_moved: int
     no_box: int
     errors: int
+    density: float | None = None  # mean density of the plans
 
     @property
     def share_plans_moving(self) -> float | None:
@@ -86,10 +89,19 @@ def run_stability(
     methods: Sequence[str] = tuple(STABILITY_METHODS.split(",")),
     time_limit: float = 5.0,
     protocol: str = "paper",
+    min_support: float | None = None,
+    deterministic: bool = False,
 ) -> tuple[list[StabilityTrial], list[StabilityRow]]:
     """Every method on ``n`` seeded grocery scenes (no benchmark fragility labels: each method
-    brings its own constraints); returns the trials and one row per method."""
-    scenes = [s.with_settings(time_limit=time_limit, threads=1) for s in grocery_scenes(n, seed, False)]
+    brings its own constraints); returns the trials and one row per method. ``min_support``
+    overrides the settings' supported share of a footprint; ``deterministic`` bounds each solve
+    by work instead of the clock (same plans on a loaded machine)."""
+    extra: dict[str, float | bool] = {"deterministic": deterministic}
+    if min_support is not None:
+        extra["min_support"] = min_support
+    scenes = [
+        s.with_settings(time_limit=time_limit, threads=1, **extra) for s in grocery_scenes(n, seed, False)
+    ]
     trials = [stability_trial(sc, m, protocol) for sc in scenes for m in methods]
     return trials, summarise(trials, methods)
 
@@ -109,6 +121,9 @@ def summarise(trials: Sequence[StabilityTrial], methods: Sequence[str]) -> list[
                 items_moved=sum(len(t.movers) for t in ok),
                 no_box=sum(t.status == "no-box" for t in ts),
                 errors=sum(t.status == "error" for t in ts),
+                density=float(np.mean([t.density for t in ok if t.density is not None]))
+                if any(t.density is not None for t in ok)
+                else None,
             )
         )
     return rows
@@ -120,13 +135,14 @@ def stability_table(rows: Sequence[StabilityRow], trials: Sequence[StabilityTria
         f"stability ({title}; settle {SETTLE_S:g} s; "
         f"moves > {100 * MOVE_TOL:g} cm or tips > {TILT_TOL_DEG:g} deg)",
         "",
-        "| method | plans | plans with a moving item | items moved | no box | errors |",
-        "|---|---|---|---|---|---|",
+        "| method | plans | plans with a moving item | items moved | density | no box | errors |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         pm = "-" if r.share_plans_moving is None else f"{r.plans_moving} ({r.share_plans_moving:.0%})"
         im = "-" if r.share_items_moved is None else f"{r.items_moved}/{r.items} ({r.share_items_moved:.1%})"
-        out.append(f"| {r.method} | {r.plans} | {pm} | {im} | {r.no_box} | {r.errors} |")
+        dens = "-" if r.density is None else f"{r.density:.3f}"
+        out.append(f"| {r.method} | {r.plans} | {pm} | {im} | {dens} | {r.no_box} | {r.errors} |")
     out += [f"- {t.method} {t.instance}: {m}" for t in trials for m in t.movers]
     out += [f"- {t.method} {t.instance}: {t.error}" for t in trials if t.error]
     return "\n".join(out)

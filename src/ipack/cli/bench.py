@@ -168,6 +168,10 @@ def bench_stability(
     seed: int = typer.Option(0, "--seed"),
     methods: str = typer.Option("ipack,vanilla,greedy,py3dbp", "--methods", help="Comma-separated methods."),
     time_limit: float = typer.Option(5.0, "--time-limit", help="Seconds per solver call."),
+    min_support: Optional[float] = typer.Option(
+        None, "--min-support", min=0.0, max=1.0, help="Supported share of a footprint (default: settings')."
+    ),
+    deterministic: bool = DeterministicOpt,
     as_json: bool = JsonOpt,
 ) -> None:
     """Do the plans stand? Each method's min-box plan settles 2 s in PyBullet with real shapes;
@@ -175,11 +179,20 @@ def bench_stability(
     from ipack.bench.stability import run_stability, stability_table
 
     names = [m.strip() for m in methods.split(",") if m.strip()]
-    trials, rows = run_stability(n=n, seed=seed, methods=names, time_limit=time_limit)
+    trials, rows = run_stability(
+        n=n,
+        seed=seed,
+        methods=names,
+        time_limit=time_limit,
+        min_support=min_support,
+        deterministic=deterministic,
+    )
     if as_json:
         emit_json({"rows": [r.__dict__ for r in rows], "trials": [t.__dict__ for t in trials]})
         return
-    title = f"{n} grocery scenes, seed {seed}, {time_limit:g} s per call"
+    title = f"{n} grocery scenes, seed {seed}, {time_limit:g} s per call" + (
+        f", min_support {min_support:g}" if min_support is not None else ""
+    )
     console.print(stability_table(rows, trials, title), markup=False, highlight=False)
 
 
