@@ -7,7 +7,7 @@ import pytest
 from ipack import Container, Item, Scene
 from ipack.errors import IpackError
 from ipack.semantics import KnowledgeGenerator, get_generator
-from ipack.semantics.combine import JUDGEMENT_RULES, derive_constraints
+from ipack.semantics.combine import JUDGEMENT_RULES, derive_constraints, dropped_learned
 from ipack.semantics.features import BASE_SCORE, FEATURES, item_features
 from ipack.semantics.kb import Top, default_kb
 from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
@@ -92,7 +92,10 @@ def test_both_keeps_every_rule_and_adds_the_learned_constraints():
     pairs = {(c.bottom, c.top) for c in stacks}
     assert cont == contacts and all((c.bottom, c.top) in pairs for c in rules)  # rules win
     learned, _ = derive_learned(profs, m)
-    assert all((c.bottom, c.top) in pairs for c in learned) and len(stacks) > len(rules)
+    dropped = dropped_learned(rules, learned)  # would leave their pair no order (rule wins)
+    rule_pairs = {(c.bottom, c.top) for c in rules}
+    assert all((c.bottom, c.top) in pairs for c in learned if c not in dropped) and len(stacks) > len(rules)
+    assert all((c.bottom, c.top) not in pairs - rule_pairs for c in dropped)
     assert all(s.rule == "learned_below" for s in soft)
     assert get_generator("knowledge").generate(sc).constraints.no_stack_on == tuple(stacks)
 
@@ -142,9 +145,16 @@ def test_constraints_command_shows_probability_and_features(tmp_path):
         "  - {id: soup, name: can of tomato soup, dims: [0.066, 0.066, 0.101], mass: 0.35}\n"
         "containers:\n  - {id: box, dims: [0.4, 0.3, 0.25]}\n"
     )
-    r = run_cli("constraints", str(path), "--json")
-    assert r.returncode == 0, r.stderr
-    out = json.loads(r.stdout)["constraints"]["no_stack_on"]
-    learned = {(c["bottom"], c["top"]): c["reason"] for c in out if c["rule"] == "learned_order"}
-    assert "P(person puts the yogurt cup above) 0." in learned[("yogurt", "peach")]
-    assert "gives way under a load" in learned[("pasta", "soup")]
+
+    def learned(spec):
+        r = run_cli("constraints", str(path), "-c", spec, "--json")
+        assert r.returncode == 0, r.stderr
+        out = json.loads(r.stdout)["constraints"]["no_stack_on"]
+        return {(c["bottom"], c["top"]): c["reason"] for c in out if c["rule"] == "learned_order"}
+
+    alone, both = learned("knowledge:learned"), learned("knowledge")
+    assert "P(person puts the yogurt cup above) 0." in alone[("yogurt", "peach")]
+    # the written rules keep the firm cup off the soft peach, so 'knowledge' lets the peach
+    # rest on the cup rather than forbid both orders (the rule wins)
+    assert ("yogurt", "peach") not in both
+    assert "gives way under a load" in both[("pasta", "soup")]

@@ -153,14 +153,16 @@ def trial(fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta:
         "constraints": run.constraints.n_hard,
         "no_contact": len(run.constraints.no_contact),
         "kept_upright": sum(it.upright and not o.upright for it, o in zip(run.items, sc.items)),
+        "box": list(res.dims) if res.dims is not None else None,
         "C": None,
         "by_class": {},
+        "violations": [],
     }
     if res.plan is None:
         return row
     rep = consistency(run, res.plan, fold.test, theta=theta)
     viol, row["by_class"] = scored_violations(fold, sc, rep.violations)
-    row |= {"C": len(viol), "N_o": rep.n_o, "unscored": len(rep.unscored)}
+    row |= {"C": len(viol), "N_o": rep.n_o, "unscored": len(rep.unscored), "violations": viol}
     return row
 
 

@@ -10,8 +10,12 @@ Modes: ``rules`` (the written rules only, ipack's behaviour before the model), `
   put ``top`` on ``bottom`` and a rule forbids it, the rule wins (letting the model overrule
   them, ``yielding=JUDGEMENT_RULES``, scored worse on held-out participants: aC 0.50 against
   0.20 for the rules alone, ``bench semantics --split participants --n 5 --seed 1``);
-* every learned hard constraint is added (it forbids only the way round people reject; where
-  a rule forbids the other way, the two items do not stack at all);
+* a learned hard constraint is added where it leaves the pair an allowed order: it forbids
+  only the way round people reject, so it is dropped where a written rule already forbids the
+  other way round (e.g. the model says people put a can below bread, so "can on bread" would
+  be forbidden, but ``hard_on_soft`` forbids the can on the bread). Then the rule wins: the
+  pair still stacks the way the rule allows, instead of not stacking at all, which costs
+  density and can make a scene need a larger box (``dropped_learned`` lists such pairs);
 * soft ``prefer_below`` come from the model alone (they replace ``sturdy_below`` and
   ``large_below``, which order items by a hand-written base score).
 """
@@ -56,8 +60,19 @@ def derive_constraints(
         c for c in stacks if c.rule not in yielding or model.p_below(by_id[c.bottom], by_id[c.top]) < HARD_P
     ]
     have = {(c.bottom, c.top) for c in kept}
-    kept += [c for c in learned_hard if (c.bottom, c.top) not in have]
+    kept += [c for c in learned_hard if not _conflicts(c, have)]
     return kept, contacts, agreeing(soft, kept)
+
+
+def _conflicts(c: NoStackOn, forbidden: set[tuple[str, str]]) -> bool:
+    """The learned ``c`` repeats a rule or would leave its pair no stacking order."""
+    return (c.bottom, c.top) in forbidden or (c.top, c.bottom) in forbidden
+
+
+def dropped_learned(rules: list[NoStackOn], learned: list[NoStackOn]) -> list[NoStackOn]:
+    """The learned hard constraints that ``both`` drops because a rule forbids the other order."""
+    forbidden = {(c.bottom, c.top) for c in rules}
+    return [c for c in learned if (c.top, c.bottom) in forbidden]
 
 
 def agreeing(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow]:

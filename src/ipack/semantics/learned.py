@@ -102,15 +102,75 @@ def why(model: StackingModel, below: Profile, above: Profile) -> str:
     return "; ".join(feature_phrase(f, below, above) for f in top) or "no single feature stands out"
 
 
+def _sigmoid(x: float) -> float:
+    return 1.0 / (1.0 + math.exp(-x))
+
+
 def learned_pairs(profiles: list[Profile], model: StackingModel) -> list[tuple[Profile, Profile, float]]:
-    """(below, above, P) for every unordered pair, oriented so that P = P(below below above) >= 0.5."""
+    """(below, above, P) for every unordered pair, oriented so that P = P(below below above) >= 0.5
+    (the per-pair reference: ``derive_learned`` evaluates one pair of feature groups instead)."""
     out = []
     scores = [model.score(p) for p in profiles]
     for i, a in enumerate(profiles):
         for j in range(i + 1, len(profiles)):
-            b = profiles[j]
-            q = 1.0 / (1.0 + math.exp(-(scores[i] - scores[j])))
-            out.append((a, b, q) if q >= 0.5 else (b, a, 1.0 - q))
+            b, d = profiles[j], scores[i] - scores[j]
+            out.append((a, b, _sigmoid(d)) if d >= 0 else (b, a, _sigmoid(-d)))
+    return out
+
+
+def feature_groups(profiles: list[Profile]) -> list[list[int]]:
+    """Indices of ``profiles`` grouped by everything the model and its reasons read (label,
+    mass, dims, knowledge-base properties), in order of first appearance: items of one group
+    get the same probability against any other item, so the model runs once per group."""
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, p in enumerate(profiles):
+        groups.setdefault((p.label, p.mass, tuple(p.item.dims), p.props), []).append(i)
+    return list(groups.values())
+
+
+def _pairs(lo: list[int], up: list[int], same: bool) -> list[tuple[int, int]]:
+    """Item index pairs of two groups (one group with itself: each unordered pair once)."""
+    if same:
+        return [(a, b) for k, a in enumerate(lo) for b in lo[k + 1 :]]
+    return [(a, b) for a in lo for b in up]
+
+
+@dataclass(frozen=True)
+class GroupDecision:
+    """The model's verdict on one pair of feature groups: people put ``lower`` (item indices)
+    below ``upper`` with probability ``p``; ``same`` when both are one group."""
+
+    lower: list[int]
+    upper: list[int]
+    p: float
+    hard: bool
+    soft: bool
+    same: bool
+    reason: str
+
+    def pairs(self) -> list[tuple[int, int]]:
+        """The (lower, upper) item index pairs it covers."""
+        return _pairs(self.lower, self.upper, self.same)
+
+
+def group_decisions(
+    profiles: list[Profile], model: StackingModel, hard_p: float = HARD_P, soft_p: float = SOFT_P
+) -> list[GroupDecision]:
+    """The model once per pair of ``feature_groups`` (the cost grows with the number of distinct
+    items, not of item pairs); only pairs with P >= ``min(hard_p, soft_p)``."""
+    groups = feature_groups(profiles)
+    reps = [profiles[g[0]] for g in groups]
+    scores = [model.score(p) for p in reps]
+    out = []
+    for gi in range(len(groups)):
+        for gj in range(gi, len(groups)):
+            d = scores[gi] - scores[gj]
+            q = _sigmoid(abs(d))
+            if q < hard_p and q < soft_p:
+                continue
+            lo, up = (gi, gj) if d >= 0 else (gj, gi)
+            reason = why(model, reps[lo], reps[up])
+            out.append(GroupDecision(groups[lo], groups[up], q, q >= hard_p, q >= soft_p, gi == gj, reason))
     return out
 
 
@@ -121,29 +181,39 @@ def derive_learned(
     soft_p: float = SOFT_P,
 ) -> tuple[list[NoStackOn], list[PreferBelow]]:
     """Hard ``no_stack_on`` for pairs with P >= ``hard_p`` (the item people put above must not
-    be below) and soft ``prefer_below`` for P >= ``soft_p`` (weight 1 + 10 (P - 0.5), rounded)."""
-    model = model or default_model()
-    hard: list[NoStackOn] = []
-    soft: list[PreferBelow] = []
-    for lo, up, q in learned_pairs(profiles, model):
-        if q >= hard_p:
-            reason = (
-                f"{lo.label} on {up.label}: P(person puts the {up.label} above) {q:.2f}; {why(model, lo, up)}"
-            )
-            hard.append(
-                NoStackOn(
-                    bottom=up.item.id, top=lo.item.id, reason=reason, source=SOURCE, rule="learned_order"
-                )
-            )
-        if q >= soft_p:
-            soft.append(
-                PreferBelow(
-                    lower=lo.item.id,
-                    upper=up.item.id,
-                    weight=max(1, round(1 + 10 * (q - 0.5))),
-                    reason=f"P(person puts the {lo.label} below) {q:.2f}; {why(model, lo, up)}",
-                    source=SOURCE,
-                    rule="learned_below",
-                )
-            )
-    return hard, soft
+    be below) and soft ``prefer_below`` for P >= ``soft_p`` (weight 1 + 10 (P - 0.5), rounded).
+
+    ``group_decisions`` expanded to the item pairs, in the order of the per-pair loop over
+    ``learned_pairs`` (same constraints, same order). The output has one constraint per item
+    pair, so it grows with the square of the scene's size."""
+    # (lower item index, higher item index, constraint): sorted into the per-pair loop's order
+    hard: list[tuple[int, int, NoStackOn]] = []
+    soft: list[tuple[int, int, PreferBelow]] = []
+    for g in group_decisions(profiles, model or default_model(), hard_p, soft_p):
+        lo, up = profiles[g.lower[0]], profiles[g.upper[0]]
+        if g.hard:
+            text = f"{lo.label} on {up.label}: P(person puts the {up.label} above) {g.p:.2f}; {g.reason}"
+            hard += [
+                (min(a, b), max(a, b), _no_stack(profiles[b].item.id, profiles[a].item.id, text))
+                for a, b in g.pairs()
+            ]
+        if g.soft:
+            text = f"P(person puts the {lo.label} below) {g.p:.2f}; {g.reason}"
+            weight = max(1, round(1 + 10 * (g.p - 0.5)))
+            soft += [
+                (min(a, b), max(a, b), _prefer(profiles[a].item.id, profiles[b].item.id, weight, text))
+                for a, b in g.pairs()
+            ]
+    hard.sort(key=lambda t: (t[0], t[1]))
+    soft.sort(key=lambda t: (t[0], t[1]))
+    return [c for _, _, c in hard], [c for _, _, c in soft]
+
+
+def _no_stack(bottom: str, top: str, reason: str) -> NoStackOn:
+    return NoStackOn(bottom=bottom, top=top, reason=reason, source=SOURCE, rule="learned_order")
+
+
+def _prefer(lower: str, upper: str, weight: int, reason: str) -> PreferBelow:
+    return PreferBelow(
+        lower=lower, upper=upper, weight=weight, reason=reason, source=SOURCE, rule="learned_below"
+    )
