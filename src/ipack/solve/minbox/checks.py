@@ -1,0 +1,117 @@
+"""Is there a packing in one box? The cheap proofs and heuristics first, then one solve."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from ipack.errors import ItemFitError, PlanInvalidError
+from ipack.model import Container, Plan, Scene, Status
+from ipack.solve.api import plan as plan_scene
+from ipack.solve.api import solution_to_plan
+from ipack.solve.base import Solution, SolveResult
+from ipack.solve.bounds import heuristic_packing, infeasible_reason
+from ipack.solve.cpsat import CpSatBackend
+from ipack.solve.portfolio import race
+from ipack.solve.problem import Problem, build_problem
+from ipack.solve.registry import get_backend
+from ipack.typed import Vec3
+from ipack.verify import check as check_plan
+
+
+def _plan_box(
+    scene: Scene,
+    dims: Vec3,
+    name: str,
+    time_limit: float | None,
+    hint: Solution | None = None,
+    check: Callable[[Scene], Plan] | None = None,
+    feasibility: bool = True,
+) -> Plan:
+    """One feasibility check in a box of ``dims``. An item that fits no box on the solver's
+    grid (float and grid rounding can disagree by a hair) is an infeasible box, not an error.
+    With ``feasibility`` the solver stops at the first packing (no objective)."""
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+    if check is not None:
+        return check(boxed)
+    if feasibility:
+        boxed = boxed.with_settings(objective="none")
+    try:
+        return plan_scene(boxed, name, time_limit, hint=hint, explain=False)
+    except ItemFitError as e:
+        return Plan(status=Status.INFEASIBLE, solver=name, message=str(e))
+
+
+def _as_hint(scene: Scene, p: Plan) -> Solution:
+    """A feasible layout as a solver hint for the next (smaller) box, on the grid."""
+    g = scene.settings.grid
+    idx = {it.id: k for k, it in enumerate(scene.items)}
+    layout = {
+        idx[q.item_id]: (q.orientation, tuple(round(v / g) * 1.0 for v in q.position)) for q in p.placements
+    }
+    return Solution("minbox", layout)  # type: ignore[arg-type]
+
+
+def _grid_problem(scene: Scene, dims: Vec3) -> Problem | None:
+    """The grid problem of ``scene`` in one box of ``dims`` (None: an item fits no box)."""
+    try:
+        return build_problem(scene.with_containers([Container(id="minbox", dims=dims)]))
+    except ItemFitError:
+        return None
+
+
+def _validated_plan(
+    scene: Scene, dims: Vec3, prob: Problem, status: Status, sol: Solution, name: str = "cpsat"
+) -> Plan:
+    """A solver layout (on ``prob``'s grid) as a validated plan in a box of ``dims``."""
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)])
+    return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), name))
+
+
+#: randomised heuristic restarts before the exact solver is called on a box
+LOCAL_SEARCH_TRIES = 24
+#: with two cores (``threads`` != 1, not deterministic): rounds of heuristic restarts run
+#: beside CP-SAT on a box the cheap checks left open (``ipack.solve.portfolio``)
+RACE_ROUNDS = 64
+
+
+def settle_box(
+    scene: Scene, dims: Vec3, name: str, time_limit: float, hint: Solution | None = None
+) -> tuple[Status, Plan | None, bool, str]:
+    """Does every item fit a box of ``dims``? Cheap proofs first (``ipack.solve.bounds``), then
+    the heuristic packings, then one feasibility solve of backend ``name`` seeded with ``hint``.
+    Returns (status, validated plan or None, whether the solver ran, what decided). The time
+    the cheap steps take counts against ``time_limit`` (unless solves are deterministic)."""
+    t0 = time.perf_counter()
+    boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
+    try:
+        prob = build_problem(boxed)
+    except ItemFitError:
+        return Status.INFEASIBLE, None, False, "largest-item"
+    box = prob.boxes[0]
+    why = infeasible_reason(prob, box)
+    if why is not None:
+        return Status.INFEASIBLE, None, False, why
+    sol, how = heuristic_packing(prob, box, LOCAL_SEARCH_TRIES, scene.settings.seed)
+    if sol is not None:
+        try:
+            return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
+        except PlanInvalidError:
+            pass  # a heuristic that breaks a rule proves nothing: the exact solver decides
+    if not scene.settings.deterministic:
+        time_limit = max(0.01, time_limit - (time.perf_counter() - t0))
+    backend = get_backend(name)
+    if isinstance(backend, CpSatBackend) and scene.settings.threads != 1 and not scene.settings.deterministic:
+        out, found = race(prob, box, time_limit, hint, RACE_ROUNDS, scene.settings.seed + 1)
+        if found is not None:
+            try:
+                plan = _validated_plan(scene, dims, prob, Status.FEASIBLE, found, "local-search")
+                return Status.FEASIBLE, plan, True, "local-search"
+            except PlanInvalidError:
+                out = out or backend.solve(prob, time_limit, hint)
+        assert out is not None
+    else:
+        out = backend.solve(prob, time_limit, hint)
+    if out.solution is None:
+        return out.status, None, True, name
+    return out.status, _validated_plan(scene, dims, prob, out.status, out.solution, name), True, name

@@ -1,0 +1,267 @@
+"""The smallest-box search itself: bracket and bisect ``a`` along a family, refine the box
+found, and never return a box larger than the scene's own candidates."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ipack.errors import ItemFitError, SceneError
+from ipack.model import Container, Plan, Scene, Status
+from ipack.solve.api import plan as plan_scene
+from ipack.solve.base import Solution
+from ipack.solve.minbox.checks import _as_hint, _plan_box, settle_box
+from ipack.solve.minbox.family import _Budget, _Family, _fits_alone, _volume, lower_bound
+from ipack.solve.minbox.refine import _honour_preferences, _polish, _shrink_sides, _shrink_volume
+from ipack.solve.minbox.result import (
+    FAMILIES,
+    BoxShape,
+    MinBoxCall,
+    MinBoxResult,
+    Protocol,
+    _note,
+    parse_search,
+)
+from ipack.typed import Vec3
+
+PAPER_DENSITY_STOP = 0.01
+#: seconds the paper protocol's final re-plan with the scene's objective may take (its checks
+#: only ask whether the items fit); only a proven optimum replaces the feasibility plan
+PAPER_POLISH_S = 1.0
+#: Largest side (metres) the search tries.
+MAX_SIDE = 64.0
+
+
+@dataclass
+class _Search:
+    """The fixed settings of one search and its bracket on ``a`` as it narrows."""
+
+    scene: Scene
+    res: MinBoxResult
+    fam: _Family
+    name: str
+    clock: _Budget
+    protocol: Protocol
+    tol: float
+    max_calls: int
+    check: Callable[[Scene], Plan] | None
+    hints: bool
+    hi: float | None = None  # smallest feasible a
+    lo: float | None = None  # largest infeasible a
+    lo_proven: bool = False
+    prev_density: float | None = None
+    hint: Solution | None = None
+
+    @property
+    def fast(self) -> bool:
+        """Feasibility-only checks, then one polishing solve (the ipack protocol)."""
+        return self.protocol is Protocol.IPACK
+
+    def settle(self, d: Vec3) -> tuple[Status, Plan | None, bool, str]:
+        """Does every item fit a box of ``d``? (status, plan, whether a solver ran, what decided)."""
+        if not _fits_alone(self.scene, d):
+            return Status.INFEASIBLE, None, False, "largest-item"
+        if self.check is None:
+            hint = self.hint if self.hints else None
+            status, p, solved, why = settle_box(self.scene, d, self.name, self.clock.limit(), hint)
+            if p is not None:
+                self.hint = _as_hint(self.scene, p)
+            return status, p, solved, why
+        p = _plan_box(self.scene, d, self.name, self.clock.limit(), None, self.check, feasibility=self.fast)
+        return p.status, p, True, "check"
+
+    def record(self, a: float, d: Vec3, status: Status, p: Plan | None) -> bool:
+        """Narrow the bracket with the outcome at ``a``; True: the paper protocol's density stop."""
+        if not status.has_solution:
+            if self.lo is None or a > self.lo:
+                self.lo, self.lo_proven = a, status is Status.INFEASIBLE
+            return False
+        dens = self.scene.item_volume / _volume(d)
+        if self.hi is None or a < self.hi:
+            self.hi = a
+            self.res.plan, self.res.dims, self.res.density = p, d, dens
+        stop = (
+            self.protocol is Protocol.PAPER
+            and self.prev_density is not None
+            and abs(dens - self.prev_density) < PAPER_DENSITY_STOP
+        )
+        self.prev_density = dens
+        return stop
+
+    def next_a(self, a: float) -> float | None:
+        """The next ``a`` to try: double until feasible, halve until infeasible, then bisect
+        (None: converged to ``tol``, or no feasible box up to ``MAX_SIDE``)."""
+        if self.hi is None:
+            if a > MAX_SIDE:
+                self.res.message = f"no feasible box found up to {MAX_SIDE:g} m"
+                return None
+            return a * 2
+        if self.lo is None:
+            return a / 2
+        dh, dl = self.fam.dims(self.hi), self.fam.dims(self.lo)
+        if max(dh[k] - dl[k] for k in range(3)) <= self.tol:
+            return None
+        return (self.lo + self.hi) / 2
+
+    def run(self, a: float) -> None:
+        """Check boxes along the family from ``a`` until the bracket converges or a limit stops it."""
+        res = self.res
+        while len(res.calls) < self.max_calls:
+            if self.clock.spent:
+                return
+            d = self.fam.dims(a)
+            tc = time.perf_counter()
+            status, p, solved, why = self.settle(d)
+            dt = time.perf_counter() - tc
+            res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+            if self.record(a, d, status, p):
+                return
+            nxt = self.next_a(a)
+            if nxt is None:
+                return
+            a = nxt
+        res.message = f"stopped after {self.max_calls} calls"
+
+    def refine(self, free: bool, prefer_growth: float) -> None:
+        """Shrink every side of a free box on its own, polish the final box with the scene's
+        objective and (CP-SAT) look for a box that honours the soft preferences."""
+        from ipack.solve.registry import capable
+
+        scene, res, name, clock = self.scene, self.res, self.name, self.clock
+        volume_solves = name in capable("min_volume")  # one solve minimises the box volume
+        if free and res.dims is not None:
+            if self.fast and self.check is None and volume_solves:
+                _shrink_volume(scene, res, clock, self.max_calls)
+            else:
+                _shrink_sides(scene, res, name, clock, self.tol, self.max_calls, self.check, self.fast)
+        if self.check is None and res.plan is not None and res.dims is not None:
+            _polish(scene, res, name, clock, None if self.fast else PAPER_POLISH_S)
+            if volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
+                before = res.dims
+                _honour_preferences(scene, res, clock, prefer_growth, free)
+                if res.dims != before:
+                    _polish(scene, res, name, clock)
+
+    def summarise(self, t0: float) -> None:
+        """Call counts, times, the proven infeasible box below and the gap to the lower bound."""
+        res = self.res
+        res.solver_calls = sum(c.solved for c in res.calls)
+        res.total_s = time.perf_counter() - t0
+        solve_times = [c.seconds for c in res.calls if c.solved]
+        res.per_call_s = sum(solve_times) / len(solve_times) if solve_times else 0.0
+        if self.lo is not None:
+            res.infeasible_below = self.fam.dims(self.lo)
+            res.infeasible_below_proven = self.lo_proven
+        if res.dims is not None:
+            res.gap = _volume(res.dims) / res.lower_bound_volume - 1
+
+
+def _check_item_sides(scene: Scene) -> None:
+    """An item longer than ``MAX_SIDE`` is an error naming it (most likely wrong units)."""
+    for it in scene.items:
+        if max(it.dims) > MAX_SIDE:
+            raise SceneError(
+                f"item '{it.id}': dims {list(it.dims)} m exceed the largest box the "
+                f"search considers ({MAX_SIDE:g} m per side); check the units"
+            )
+
+
+def minbox(
+    scene: Scene,
+    solver: str | None = None,
+    shape: BoxShape | str = BoxShape.PAPER,
+    protocol: Protocol | str = Protocol.IPACK,
+    tol: float = 0.002,
+    ref: Vec3 | None = None,
+    time_limit: float | None = None,
+    max_calls: int = 80,
+    check: Callable[[Scene], Plan] | None = None,
+    hints: bool = True,
+    prefer_growth: float = 0.0,
+    budget: float | None = None,
+    candidates: bool = True,
+) -> MinBoxResult:
+    """Search the smallest box of a family that holds every item (see ``ipack.solve.minbox``).
+
+    ``check`` replaces the planner as the feasibility oracle (e.g. an external packer); it
+    gets the scene with one candidate container and returns a Plan. With ``hints`` the ipack
+    protocol seeds each solve with the last feasible layout. ``prefer_growth`` > 0 (ipack
+    protocol, cpsat): when the smallest box's plan reverses soft ``prefer_below``
+    preferences, accept a box of up to that much more volume in which none is reversed.
+    ``budget`` (seconds) bounds the whole search: each call gets at most what is left, and the
+    smallest box found when it is spent is returned (``message`` says so). With ``candidates``
+    the result is never larger than the smallest of the scene's own containers that holds the
+    items (``against_candidates``; not with an external ``check``).
+    """
+    t0 = time.perf_counter()
+    clock = _Budget(scene, time_limit, budget)
+    shape, protocol = parse_search(shape, protocol)
+    _check_item_sides(scene)
+    if shape is BoxShape.PROPORTIONAL and ref is None:
+        ref = scene.containers[0].dims
+    free = shape is BoxShape.FREE
+    fam = _Family(scene, BoxShape.PAPER if free else shape, ref)
+    name = solver or scene.settings.solver
+    lb = lower_bound(scene, fam)
+    lb_dims = fam.dims(lb)
+    res = MinBoxResult(
+        shape=shape,
+        protocol=protocol,
+        solver=name,
+        lower_bound_dims=lb_dims,
+        lower_bound_volume=_volume(lb_dims),
+    )
+    s = _Search(scene, res, fam, name, clock, protocol, tol, max_calls, check, hints)
+    if protocol is Protocol.IPACK:
+        s.lo, s.lo_proven = lb * (1 - 1e-9), True
+    a = fam.start() if s.lo is None else max(fam.start(), 2 * lb) if lb >= fam.start() else fam.start()
+    s.run(a)
+    s.refine(free, prefer_growth)
+    if clock.spent:
+        _note(res, f"search budget of {budget:g} s spent")
+    s.summarise(t0)
+    if candidates and check is None:
+        against_candidates(scene, res, clock.limit())
+    _carry_container(scene, res)
+    return res
+
+
+def against_candidates(scene: Scene, res: MinBoxResult, time_limit: float | None = None) -> MinBoxResult:
+    """Never worse than the scene's own boxes: the smallest candidate (by volume) that holds the
+    items and is smaller than the box found replaces it, and the message says so."""
+    found = _volume(res.dims) if res.dims is not None else float("inf")
+    for c in sorted(scene.containers, key=lambda c: c.volume):
+        if c.volume >= found:
+            break
+        tc = time.perf_counter()
+        try:
+            p = plan_scene(scene.with_containers([c]), res.solver, time_limit, explain=False)
+        except ItemFitError:
+            continue
+        dt = time.perf_counter() - tc
+        res.calls.append(MinBoxCall(dims=c.dims, status=p.status, seconds=dt, solved=True))
+        res.solver_calls += 1
+        res.total_s += dt
+        res.per_call_s = sum(k.seconds for k in res.calls if k.solved) / res.solver_calls
+        if p.status.has_solution:
+            mm = " x ".join(f"{v * 1000:.0f}" for v in c.dims)
+            was = f"{found * 1000:.1f} L" if res.dims is not None else "no box"
+            res.dims, res.plan, res.density = c.dims, p, scene.item_volume / c.volume
+            res.gap = c.volume / res.lower_bound_volume - 1
+            _note(
+                res,
+                f"the scene's own candidate '{c.id}' ({mm} mm, {c.volume * 1000:.1f} L) is smaller "
+                f"than the best box of the {FAMILIES[res.shape]} ({was}): returned it",
+            )
+            break
+    return res
+
+
+def _carry_container(scene: Scene, res: MinBoxResult) -> None:
+    """The plan of a box the scene does not list carries that box (so ``validate`` accepts it)."""
+    p = res.plan
+    if p is None or p.container_id is None or p.container_dims is None or p.container is not None:
+        return
+    if p.container_id not in {c.id for c in scene.containers}:
+        res.plan = p.model_copy(update={"container": Container(id=p.container_id, dims=p.container_dims)})
