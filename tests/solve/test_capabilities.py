@@ -39,7 +39,7 @@ def test_an_unknown_capability_is_an_error_naming_the_known_ones():
 
 def test_greedy_declares_what_it_does():
     caps = get_backend("greedy").capabilities
-    assert not caps.hints and not caps.proves_infeasibility and not caps.time_limit
+    assert not caps.hints and not caps.proves_infeasibility and caps.time_limit  # stops at its deadline
     assert not caps.soft_preferences and not caps.min_volume and not caps.explain_conflicts
 
 

@@ -19,9 +19,10 @@ from enum import StrEnum
 import numpy as np
 
 from ipack.errors import PlanInvalidError
-from ipack.model import Placement, Plan, Scene
-from ipack.model.orientation import matrix_from_quat_wxyz, placed_dims
+from ipack.model import Container, Item, Placement, Plan, Scene
 from ipack.typed import GEOM_TOL
+from ipack.verify.items import check_items
+from ipack.verify.pairs import near_pairs, separations, sorted_pairs, support_of, support_patches
 
 
 class ViolationKind(StrEnum):
@@ -77,40 +78,60 @@ class Report:
         return head + (f"; ... and {more} more" if more > 0 else "")
 
 
-def _sep(lo_a: float, hi_a: float, lo_b: float, hi_b: float) -> float:
-    """Signed gap between two intervals along one axis (negative = they overlap)."""
-    return max(lo_b - hi_a, lo_a - hi_b)
-
-
 def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
     """Check ``plan`` against ``scene``; returns every violation found."""
     rep = Report()
-    constraints = scene.constraints.merged(plan.constraints)
-    missing = [c for c in scene.constraints.all() if c not in set(plan.constraints.all())]
-    for c in missing:
-        rep.add("constraint_dropped", (), f"scene constraint missing from plan: {c.describe()}")
+    _check_constraints_kept(scene, plan, rep)
+    box = _container(scene, plan, rep, tol)
+    if box is None:
+        return rep
+    by_id = _placements(scene, plan, rep)
+    items = [it for it in scene.items if it.id in by_id]
+    pls = [by_id[it.id] for it in items]
+    check_items(scene, box, items, pls, tol, rep.add)
+    wrong_order = _check_pairs(scene, plan, items, pls, rep, tol) if pls else []
+    _check_mass(box, items, rep)
+    orders = sorted(p.order for p in pls)
+    if orders != list(range(len(pls))):
+        rep.add("order", (), f"placement orders are not 0..{len(pls) - 1}: {orders}")
+    for lo, hi in wrong_order:
+        rep.add("order", (lo, hi), f"item '{hi}' is placed before '{lo}' below it")
+    return rep
+
+
+def _check_constraints_kept(scene: Scene, plan: Plan, rep: Report) -> None:
+    kept = set(plan.constraints.all())
+    for c in scene.constraints.all():
+        if c not in kept:
+            rep.add("constraint_dropped", (), f"scene constraint missing from plan: {c.describe()}")
+
+
+def _container(scene: Scene, plan: Plan, rep: Report, tol: float) -> Container | None:
+    """The plan's container, or None when there is nothing (more) to check."""
     if not plan.status.has_solution:
         if plan.placements:
             rep.add("status", (), f"plan with status '{plan.status.value}' has placements")
-        return rep
+        return None
     if plan.container_id is None:
         rep.add("container", (), "plan has a solution status but no container")
-        return rep
+        return None
     try:
         box = scene.container(plan.container_id)
     except KeyError:
         if plan.container is None or plan.container.id != plan.container_id:
             rep.add("container", (), f"plan uses unknown container '{plan.container_id}'")
-            return rep
+            return None
         box = plan.container  # the plan's own box (a min-box search's): checked like a candidate
     if plan.container_dims is not None and not np.allclose(plan.container_dims, box.dims, atol=tol):
         rep.add("container", (), f"plan's container dims {plan.container_dims} != scene {box.dims}")
+    return box
 
-    s = scene.settings
-    pad = s.padding
-    stol = s.grid + tol  # support / stacking tolerance: the solvers' grid resolution
-    ids = [it.id for it in scene.items]
-    by_id = {}
+
+def _placements(scene: Scene, plan: Plan, rep: Report) -> dict[str, Placement]:
+    """Placements by item id (the last of duplicates), reporting duplicates, unknown and
+    missing items."""
+    ids = {it.id for it in scene.items}
+    by_id: dict[str, Placement] = {}
     for p in plan.placements:
         if p.item_id in by_id:
             rep.add("duplicate", (p.item_id,), f"item '{p.item_id}' is placed twice")
@@ -118,174 +139,128 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
     for p in plan.placements:
         if p.item_id not in ids:
             rep.add("unknown_item", (p.item_id,), f"plan places unknown item '{p.item_id}'")
-    for i in ids:
-        if i not in by_id:
-            rep.add("missing", (i,), f"item '{i}' is not placed")
-    placed = [i for i in ids if i in by_id]
-
-    L, W, H = box.dims
-    for i in placed:
-        it, p = scene.item(i), by_id[i]
-        if p.container_id != box.id:
-            rep.add(
-                "container", (i,), f"item '{i}' is in container '{p.container_id}', plan chose '{box.id}'"
-            )
-        if p.orientation not in scene.allowed_orientations(it):
-            rep.add(
-                "orientation",
-                (i,),
-                f"item '{i}' uses orientation {p.orientation}, allowed "
-                f"{list(scene.allowed_orientations(it))}",
-            )
-        expect = placed_dims(it.dims, p.orientation)
-        if not np.allclose(p.dims, expect, atol=tol):
-            rep.add(
-                "dims", (i,), f"item '{i}' placed dims {p.dims} != {expect} for orientation {p.orientation}"
-            )
-        rot = matrix_from_quat_wxyz(p.quat_wxyz)
-        if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6):
-            rep.add("pose", (i,), f"item '{i}' quaternion is not a unit rotation")
-        elif not np.allclose(np.abs(rot) @ np.asarray(it.dims), p.dims, atol=tol):
-            rep.add("pose", (i,), f"item '{i}' quaternion does not turn dims {it.dims} into {p.dims}")
-        if why := _shape_record(scene, p):
-            rep.add("shape", (i,), why)
-        centre = np.asarray(p.position) + np.asarray(p.dims) / 2
-        if not np.allclose(centre, p.center, atol=tol):
-            rep.add("pose", (i,), f"item '{i}' centre {p.center} != position + dims/2")
-        x, y, z = p.position
-        dx, dy, dz = p.dims
-        if (
-            x < pad - tol
-            or y < pad - tol
-            or z < -tol
-            or x + dx > L - pad + tol
-            or y + dy > W - pad + tol
-            or z + dz > H + tol
-        ):
-            rep.add(
-                "containment",
-                (i,),
-                f"item '{i}' at {p.position} size {p.dims} sticks out of "
-                f"container '{box.id}' {box.dims} (padding {pad} m)",
-            )
-
-    def seps(a: str, b: str) -> tuple[float, float, float]:
-        pa, pb = by_id[a], by_id[b]
-        return tuple(  # type: ignore[return-value]
-            _sep(pa.position[k], pa.position[k] + pa.dims[k], pb.position[k], pb.position[k] + pb.dims[k])
-            for k in range(3)
-        )
-
-    for ai, a in enumerate(placed):
-        for b in placed[ai + 1 :]:
-            sx, sy, sz = seps(a, b)
-            if not (sx >= 2 * pad - tol or sy >= 2 * pad - tol or sz >= -tol):
-                rep.add(
-                    "overlap",
-                    (a, b),
-                    f"items '{a}' and '{b}' overlap (or are closer than "
-                    f"2 x padding = {2 * pad} m side by side)",
-                )
-
-    for c in constraints.no_contact:
-        if c.a not in by_id or c.b not in by_id:
-            continue
-        sx, sy, sz = seps(c.a, c.b)
-        side = max(c.gap, 2 * pad)
-        if not (sx >= side - tol or sy >= side - tol or sz >= c.gap - tol):
-            rep.add("no_contact", (c.a, c.b), f"violated {c.describe()}")
-
-    for c in constraints.no_stack_on:
-        if c.bottom not in by_id or c.top not in by_id:
-            continue
-        sx, sy, _ = seps(c.bottom, c.top)
-        overlap = sx < -tol and sy < -tol
-        if overlap and by_id[c.top].position[2] >= by_id[c.bottom].top - stol:
-            rep.add("no_stack_on", (c.bottom, c.top), f"violated {c.describe()}")
-
-    if s.support:
-        for i in placed:
-            why = _unsupported(scene, by_id, i, placed, stol, tol)
-            if why:
-                rep.add("support", (i,), why)
-
-    masses = [scene.item(i).mass for i in placed]
-    if box.max_mass is not None:
-        if any(m is None for m in masses):
-            rep.add("mass", (), f"container '{box.id}' has max_mass but some item masses are unknown")
-        elif sum(masses) > box.max_mass + 1e-9:  # type: ignore[arg-type]
-            rep.add(
-                "mass",
-                (),
-                f"total mass {sum(masses):.3f} kg exceeds max_mass "  # type: ignore
-                f"{box.max_mass} kg of '{box.id}'",
-            )
-
-    orders = sorted(by_id[i].order for i in placed)
-    if orders != list(range(len(placed))):
-        rep.add("order", (), f"placement orders are not 0..{len(placed) - 1}: {orders}")
-    for ai, a in enumerate(placed):
-        for b in placed[ai + 1 :]:
-            sx, sy, _ = seps(a, b)
-            if sx < -tol and sy < -tol:
-                lo, hi = (a, b) if by_id[a].position[2] < by_id[b].position[2] else (b, a)
-                if by_id[lo].order > by_id[hi].order:
-                    rep.add("order", (lo, hi), f"item '{hi}' is placed before '{lo}' below it")
-    return rep
+    for it in scene.items:
+        if it.id not in by_id:
+            rep.add("missing", (it.id,), f"item '{it.id}' is not placed")
+    return by_id
 
 
-def _unsupported(
-    scene: Scene, by_id: dict[str, Placement], i: str, placed: list[str], stol: float, tol: float
-) -> str:
-    """Why item ``i`` does not stand ('' when it does): it rests on the floor, or on flat tops
-    (box top, upright cylinder top, good stacking base) at its bottom whose patches under its
-    footprint cover ``min_support`` of it and span a rectangle holding its centre."""
+def _check_pairs(
+    scene: Scene, plan: Plan, items: list[Item], pls: list[Placement], rep: Report, tol: float
+) -> list[tuple[str, str]]:
+    """Overlap and padding, the constraint rules and support; returns the (lower, upper) pairs
+    placed in the wrong order (the upper one first)."""
     s = scene.settings
-    p = by_id[i]
-    z = p.position[2]
-    if z <= stol:
-        return ""
-    x0, y0 = p.position[0], p.position[1]
-    x1, y1 = x0 + p.dims[0], y0 + p.dims[1]
-    patches = []
-    for j in placed:
-        q = by_id[j]
-        if j == i or abs(z - q.top) > stol:
-            continue
-        px0, py0 = max(x0, q.position[0]), max(y0, q.position[1])
-        px1, py1 = min(x1, q.position[0] + q.dims[0]), min(y1, q.position[1] + q.dims[1])
-        if px1 - px0 <= tol or py1 - py0 <= tol:
-            continue
-        if not scene.item(j).flat_top(q.orientation):
-            continue
-        patches.append((px0, py0, px1, py1))
-    where = f"item '{i}' at z = {z:.4f} m"
-    if not patches:
-        return f"{where} floats: no flat top (box, upright cylinder, good stacking base) below it"
-    area = sum((b[2] - b[0]) * (b[3] - b[1]) for b in patches)
-    share = area / (p.dims[0] * p.dims[1])
-    if share < s.min_support - tol:
-        return f"{where} rests {share:.0%} of its footprint on flat tops (min_support {s.min_support:.0%})"
-    cx, cy, mg = p.center[0], p.center[1], s.support_margin - tol
-    if not (
-        min(b[0] for b in patches) + mg <= cx <= max(b[2] for b in patches) - mg
-        and min(b[1] for b in patches) + mg <= cy <= max(b[3] for b in patches) - mg
-    ):
-        return f"{where} tips: the centre of its footprint lies outside the tops that carry it"
-    return ""
-
-
-def _shape_record(scene: Scene, p: Placement) -> str:
-    """A recorded shape or cylinder axis that contradicts the scene ('' when consistent)."""
-    it = scene.item(p.item_id)
-    if p.shape is not None and p.shape is not it.resolved_shape:
-        return f"item '{it.id}' recorded as {p.shape.value}, the scene makes it {it.resolved_shape.value}"
-    if p.shape is not None and p.cylinder_axis != it.placed_axis(p.orientation):
-        return (
-            f"item '{it.id}' records cylinder axis {p.cylinder_axis}, orientation {p.orientation} "
-            f"puts it along {it.placed_axis(p.orientation)}"
+    pad, stol = s.padding, s.grid + tol  # support / stacking tolerance: the solvers' grid
+    ids = [it.id for it in items]
+    lo = np.array([p.position for p in pls], dtype=float)
+    dims = np.array([p.dims for p in pls], dtype=float)
+    hi = lo + dims
+    overlaps: list[tuple[np.ndarray, np.ndarray]] = []
+    wrong_order: list[tuple[np.ndarray, np.ndarray]] = []
+    supports: list[tuple[np.ndarray, np.ndarray]] = []
+    flat = np.array([it.flat_top(p.orientation) for it, p in zip(items, pls)], dtype=bool)
+    order = np.array([p.order for p in pls])
+    for a, b in near_pairs(lo, hi, 2 * max(pad, 0.0) + tol):
+        sx, sy, sz = separations(lo, hi, a, b).T
+        bad = ~((sx >= 2 * pad - tol) | (sy >= 2 * pad - tol) | (sz >= -tol))
+        overlaps.append((a[bad], b[bad]))
+        stacked = (sx < -tol) & (sy < -tol)
+        low_a = lo[a, 2] < lo[b, 2]
+        lo_i, hi_i = np.where(low_a, a, b)[stacked], np.where(low_a, b, a)[stacked]
+        late = order[lo_i] > order[hi_i]
+        wrong_order.append((lo_i[late], hi_i[late]))
+        if s.support:
+            supports.append(support_of(lo, hi, flat, a, b, stol, tol))
+    for ia, ib in sorted_pairs(*_cat(overlaps)):
+        rep.add(
+            "overlap",
+            (ids[ia], ids[ib]),
+            f"items '{ids[ia]}' and '{ids[ib]}' overlap (or are closer than "
+            f"2 x padding = {2 * pad} m side by side)",
         )
-    return ""
+    _check_constraint_rules(scene, plan, ids, lo, hi, rep, tol)
+    if s.support:
+        centre = np.array([p.center[:2] for p in pls], dtype=float)
+        _check_support(scene, ids, lo, hi, dims[:, 0] * dims[:, 1], centre, _cat(supports), rep, tol)
+    return [(ids[ia], ids[ib]) for ia, ib in sorted_pairs(*_cat(wrong_order))]
+
+
+def _cat(chunks: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
+    if not chunks:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    return np.concatenate([c[0] for c in chunks]), np.concatenate([c[1] for c in chunks])
+
+
+def _check_constraint_rules(
+    scene: Scene, plan: Plan, ids: list[str], lo: np.ndarray, hi: np.ndarray, rep: Report, tol: float
+) -> None:
+    """``no_contact`` and ``no_stack_on`` of scene and plan, each constraint once."""
+    constraints = scene.constraints.merged(plan.constraints)
+    pad, stol = scene.settings.padding, scene.settings.grid + tol
+    idx = {i: n for n, i in enumerate(ids)}
+    nc = [c for c in constraints.no_contact if c.a in idx and c.b in idx]
+    if nc:
+        a = np.array([idx[c.a] for c in nc])
+        b = np.array([idx[c.b] for c in nc])
+        gap = np.array([c.gap for c in nc], dtype=float)
+        sx, sy, sz = separations(lo, hi, a, b).T
+        side = np.maximum(gap, 2 * pad)
+        bad = ~((sx >= side - tol) | (sy >= side - tol) | (sz >= gap - tol))
+        for k in np.flatnonzero(bad).tolist():
+            rep.add("no_contact", (nc[k].a, nc[k].b), f"violated {nc[k].describe()}")
+    ns = [c for c in constraints.no_stack_on if c.bottom in idx and c.top in idx]
+    if ns:
+        b = np.array([idx[c.bottom] for c in ns])
+        t = np.array([idx[c.top] for c in ns])
+        sx, sy, _ = separations(lo, hi, b, t).T
+        bad = (sx < -tol) & (sy < -tol) & (lo[t, 2] >= hi[b, 2] - stol)
+        for k in np.flatnonzero(bad).tolist():
+            rep.add("no_stack_on", (ns[k].bottom, ns[k].top), f"violated {ns[k].describe()}")
+
+
+def _check_support(
+    scene: Scene,
+    ids: list[str],
+    lo: np.ndarray,
+    hi: np.ndarray,
+    foot: np.ndarray,
+    centre: np.ndarray,
+    pairs: tuple[np.ndarray, np.ndarray],
+    rep: Report,
+    tol: float,
+) -> None:
+    """Every item off the floor stands on flat tops at its bottom whose patches under its
+    footprint cover ``min_support`` of it and span a rectangle holding its centre
+    (``support_margin`` inside)."""
+    s = scene.settings
+    stol = s.grid + tol
+    count, area, span = support_patches(lo, hi, *pairs)
+    mg = s.support_margin - tol
+    for n in np.flatnonzero(lo[:, 2] > stol).tolist():
+        where = f"item '{ids[n]}' at z = {lo[n, 2]:.4f} m"
+        if not count[n]:
+            why = f"{where} floats: no flat top (box, upright cylinder, good stacking base) below it"
+        elif (share := area[n] / foot[n]) < s.min_support - tol:
+            why = f"{where} rests {share:.0%} of its footprint on flat tops (min_support {s.min_support:.0%})"
+        elif not (
+            span[n, 0] + mg <= centre[n, 0] <= span[n, 2] - mg
+            and span[n, 1] + mg <= centre[n, 1] <= span[n, 3] - mg
+        ):
+            why = f"{where} tips: the centre of its footprint lies outside the tops that carry it"
+        else:
+            continue
+        rep.add("support", (ids[n],), why)
+
+
+def _check_mass(box: Container, items: list[Item], rep: Report) -> None:
+    masses = [it.mass for it in items]
+    if box.max_mass is None:
+        return
+    if any(m is None for m in masses):
+        rep.add("mass", (), f"container '{box.id}' has max_mass but some item masses are unknown")
+    elif (total := sum(m for m in masses if m is not None)) > box.max_mass + 1e-9:
+        rep.add("mass", (), f"total mass {total:.3f} kg exceeds max_mass {box.max_mass} kg of '{box.id}'")
 
 
 def check(scene: Scene, plan: Plan) -> Plan:

@@ -1,0 +1,97 @@
+"""Pairwise rules of the validator, vectorised: a sweep along x finds the item pairs close
+enough to matter, numpy checks them (overlap and padding, placement order, support); the
+constraint rules (``no_contact``, ``no_stack_on``) are checked per constraint in one go.
+
+Geometry is that of the validator (``ipack.verify.validator``): items are axis-aligned boxes
+``lo`` .. ``hi`` (metres, one row per placed item, in scene order)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+#: Candidate pairs per chunk of the sweep (bounds the memory of a crowded scene).
+CHUNK_PAIRS = 2_000_000
+
+
+def near_pairs(lo: np.ndarray, hi: np.ndarray, reach: float) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Chunks of index pairs (a, b), a < b, holding every pair whose x-intervals lie less than
+    ``reach`` apart (their x-separation ``max(lo_b - hi_a, lo_a - hi_b)`` is below ``reach``),
+    and possibly a few more; each pair once."""
+    n = len(lo)
+    if n < 2:
+        return
+    order = np.argsort(lo[:, 0], kind="stable")
+    lo_x = lo[order, 0]
+    ends = np.searchsorted(lo_x, hi[order, 0] + reach, side="right")  # first sorted b out of reach
+    counts = np.maximum(ends - np.arange(n) - 1, 0)
+    start = 0
+    while start < n:
+        stop = start + 1
+        total = int(counts[start])
+        while stop < n and total + int(counts[stop]) <= CHUNK_PAIRS:
+            total += int(counts[stop])
+            stop += 1
+        c = counts[start:stop]
+        pa = np.repeat(np.arange(start, stop), c)
+        first = np.cumsum(c) - c
+        pb = pa + 1 + (np.arange(len(pa)) - np.repeat(first, c))
+        a, b = order[pa], order[pb]
+        yield np.minimum(a, b), np.maximum(a, b)
+        start = stop
+
+
+def separations(lo: np.ndarray, hi: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Signed gaps (len(a), 3) between boxes ``a`` and ``b`` along each axis (< 0: overlap)."""
+    return np.maximum(lo[b] - hi[a], lo[a] - hi[b])
+
+
+def sorted_pairs(a: np.ndarray, b: np.ndarray) -> list[tuple[int, int]]:
+    """(a, b) pairs in lexicographic order, as Python ints."""
+    if not len(a):
+        return []
+    k = np.lexsort((b, a))
+    return list(zip(a[k].tolist(), b[k].tolist()))
+
+
+def support_of(
+    lo: np.ndarray,
+    hi: np.ndarray,
+    flat: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    stol: float,
+    tol: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(item, supporter) pairs among candidates ``a``-``b`` (both ways round): the supporter's
+    flat top lies at the item's bottom (to within ``stol``) and their footprints share a
+    patch wider than ``tol`` both ways."""
+    items, sups = np.concatenate([a, b]), np.concatenate([b, a])
+    px = np.minimum(hi[items, 0], hi[sups, 0]) - np.maximum(lo[items, 0], lo[sups, 0])
+    py = np.minimum(hi[items, 1], hi[sups, 1]) - np.maximum(lo[items, 1], lo[sups, 1])
+    keep = (np.abs(lo[items, 2] - hi[sups, 2]) <= stol) & (px > tol) & (py > tol) & flat[sups]
+    return items[keep], sups[keep]
+
+
+def support_patches(
+    lo: np.ndarray, hi: np.ndarray, items: np.ndarray, sups: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per item (one row per box): how many supporters, the area of their patches under its
+    footprint (summed in supporter order, as a plain sum would), and the rectangle the
+    patches span (x0, y0, x1, y1)."""
+    n = len(lo)
+    k = np.lexsort((sups, items))
+    items, sups = items[k], sups[k]
+    p0 = np.maximum(lo[items, :2], lo[sups, :2])
+    p1 = np.minimum(hi[items, :2], hi[sups, :2])
+    count = np.bincount(items, minlength=n)
+    area = np.zeros(n)
+    np.add.at(area, items, (p1[:, 0] - p0[:, 0]) * (p1[:, 1] - p0[:, 1]))
+    span = np.empty((n, 4))
+    span[:, :2], span[:, 2:] = np.inf, -np.inf
+    np.minimum.at(span[:, 0], items, p0[:, 0])
+    np.minimum.at(span[:, 1], items, p0[:, 1])
+    np.maximum.at(span[:, 2], items, p1[:, 0])
+    np.maximum.at(span[:, 3], items, p1[:, 1])
+    return count, area, span
