@@ -3,7 +3,8 @@ every constraint it makes carries a readable reason. Deterministic; no network."
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from typing import TypeVar
 
 from ipack.model import NoContact, NoStackOn, PreferBelow
 from ipack.semantics.kb import Contamination, Rigidity, Temperature
@@ -13,6 +14,7 @@ from ipack.typed import DEFAULT_CONTACT_GAP
 SOURCE = "knowledge"
 StackRule = Callable[[Profile, Profile], str | None]  # (bottom, top) -> reason or None
 ContactRule = Callable[[Profile, Profile], str | None]  # (a, b) -> reason or None
+T = TypeVar("T")
 
 
 def heavy_on_fragile(b: Profile, t: Profile) -> str | None:
@@ -112,36 +114,78 @@ def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
     """Soft 'sturdy, level, large items first' preferences: where one item makes a clearly
     better base than another (base_quality higher by at least PREFER_MARGIN), prefer it below
     (weight 2 x the difference); between equally good bases, prefer the one with a clearly
-    larger footprint (LARGE_RATIO) below, as a wide item overhangs a small one (weight 1)."""
-    out = []
-    for lo in profiles:
-        for up in profiles:
-            if lo is up:
-                continue
-            d = base_quality(lo) - base_quality(up)
-            if d >= PREFER_MARGIN:
-                out.append(
-                    PreferBelow(
-                        lower=lo.item.id,
-                        upper=up.item.id,
-                        weight=max(1, round(2 * d)),
-                        reason=f"{lo.label} makes a sturdier, more level base than {up.label}",
-                        source=SOURCE,
-                        rule="sturdy_below",
-                    )
-                )
-            elif d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
-                out.append(
-                    PreferBelow(
-                        lower=lo.item.id,
-                        upper=up.item.id,
-                        weight=1,
-                        reason=f"the larger {lo.label} is a wider base; {up.label} would not overhang it",
-                        source=SOURCE,
-                        rule="large_below",
-                    )
-                )
+    larger footprint (LARGE_RATIO) below, as a wide item overhangs a small one (weight 1).
+    Computed once per pair of distinct profiles (``ProfileGroups``), then given to every pair
+    of their items."""
+
+    def prefer(lo: Profile, up: Profile) -> tuple[str, int, str] | None:
+        d = base_quality(lo) - base_quality(up)
+        if d >= PREFER_MARGIN:
+            why = f"{lo.label} makes a sturdier, more level base than {up.label}"
+            return why, max(1, round(2 * d)), "sturdy_below"
+        if d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
+            return (
+                f"the larger {lo.label} is a wider base; {up.label} would not overhang it",
+                1,
+                "large_below",
+            )
+        return None
+
+    groups = ProfileGroups(profiles)
+    out: list[PreferBelow] = []
+    for i, j, (why, weight, rule) in groups.ordered_pairs(prefer):
+        out.append(
+            PreferBelow(
+                lower=profiles[i].item.id,
+                upper=profiles[j].item.id,
+                weight=weight,
+                reason=why,
+                source=SOURCE,
+                rule=rule,
+            )
+        )
     return out
+
+
+class ProfileGroups:
+    """Profiles grouped by what the rules read (properties, label, mass, footprint): a rule is
+    evaluated once per pair of groups and its answer holds for every pair of their items, so
+    the work grows with the distinct products, not with the square of the items."""
+
+    def __init__(self, profiles: list[Profile]):
+        keys: dict[tuple, int] = {}
+        self.of = [keys.setdefault((p.props, p.label, p.mass, p.footprint), len(keys)) for p in profiles]
+        self.members: list[list[int]] = [[] for _ in keys]
+        for i, g in enumerate(self.of):
+            self.members[g].append(i)
+        self.first = [m[0] for m in self.members]
+        self.profiles = profiles
+
+    def table(self, rule: Callable[[Profile, Profile], T | None]) -> list[list[tuple[int, T]]]:
+        """Per group: the (other group, answer) where ``rule(group's item, other's item)`` answers."""
+        reps = [self.profiles[k] for k in self.first]
+        rows: list[list[tuple[int, T]]] = []
+        for a in reps:
+            row = []
+            for g, b in enumerate(reps):
+                why = rule(a, b)
+                if why is not None:
+                    row.append((g, why))
+            rows.append(row)
+        return rows
+
+    def ordered_pairs(
+        self, rule: Callable[[Profile, Profile], T | None], after: bool = False
+    ) -> Iterator[tuple[int, int, T]]:
+        """(i, j, answer) for every pair of distinct items where ``rule`` answers, in the order
+        of a double loop over the items (i outer, j inner); ``after``: only j > i."""
+        tab = self.table(rule)
+        for i, g in enumerate(self.of):
+            hits = [(j, why) for h, why in tab[g] for j in self.members[h]]
+            hits.sort(key=lambda jw: jw[0])
+            for j, why in hits:
+                if j != i and (j > i or not after):
+                    yield i, j, why
 
 
 STACK_RULES: tuple[StackRule, ...] = (heavy_on_fragile, hard_on_soft, poor_base)
@@ -152,32 +196,30 @@ CONTACT_RULES: tuple[ContactRule, ...] = (condensation, chemical_near_food, raw_
 def derive(
     profiles: list[Profile], hardware: bool = False, gap: float = DEFAULT_CONTACT_GAP
 ) -> tuple[list[NoStackOn], list[NoContact]]:
-    """Apply every rule to every pair; the first rule that fires gives the reason."""
+    """Apply every rule to every pair (once per pair of distinct profiles); the first rule
+    that fires gives the reason."""
     stack_rules = STACK_RULES + (HARDWARE_STACK_RULES if hardware else ())
-    stacks: list[NoStackOn] = []
-    contacts: list[NoContact] = []
-    for b in profiles:
-        for t in profiles:
-            if b is t:
-                continue
-            for rule in stack_rules:
-                why = rule(b, t)
-                if why:
-                    stacks.append(
-                        NoStackOn(
-                            bottom=b.item.id, top=t.item.id, reason=why, source=SOURCE, rule=rule.__name__
-                        )
-                    )
-                    break
-    for i, a in enumerate(profiles):
-        for b in profiles[i + 1 :]:
-            for rule in CONTACT_RULES:
-                why = rule(a, b) or rule(b, a)
-                if why:
-                    contacts.append(
-                        NoContact(
-                            a=a.item.id, b=b.item.id, gap=gap, reason=why, source=SOURCE, rule=rule.__name__
-                        )
-                    )
-                    break
+
+    def stack(b: Profile, t: Profile) -> tuple[str, str] | None:
+        for rule in stack_rules:
+            if why := rule(b, t):
+                return why, rule.__name__
+        return None
+
+    def contact(a: Profile, b: Profile) -> tuple[str, str] | None:
+        for rule in CONTACT_RULES:
+            if why := rule(a, b) or rule(b, a):
+                return why, rule.__name__
+        return None
+
+    groups = ProfileGroups(profiles)
+    ids = [p.item.id for p in profiles]
+    stacks = [
+        NoStackOn(bottom=ids[b], top=ids[t], reason=why, source=SOURCE, rule=rule)
+        for b, t, (why, rule) in groups.ordered_pairs(stack)
+    ]
+    contacts = [
+        NoContact(a=ids[a], b=ids[b], gap=gap, reason=why, source=SOURCE, rule=rule)
+        for a, b, (why, rule) in groups.ordered_pairs(contact, after=True)
+    ]
     return stacks, contacts
