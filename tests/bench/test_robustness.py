@@ -26,3 +26,13 @@ def test_checker_accepts_a_valid_plan_and_flags_broken_ones():
 def test_tracebacks_and_leaked_keys_categories_pass(tmp_path):
     rows = [tracebacks(tmp_path), leaked_keys(4)]
     assert all(r.tried > 0 and r.failed == 0 for r in rows), table(rows)
+
+
+def test_time_limit_rows_refuse_beyond_the_supported_size_and_plan_below():
+    from ipack.bench.time_limits import time_limit_sizes, time_limits
+    from ipack.solve.api import MAX_ITEMS
+
+    assert {10, 100, 1_000, 10_000} <= set(time_limit_sizes()) and MAX_ITEMS in time_limit_sizes()
+    small, refused = time_limits([10, MAX_ITEMS + 1], 2.0)
+    assert small.tried == 1 and "found by" in small.notes[-1]  # planned (time is the bench's concern)
+    assert refused.passed == 1 and f"at most {MAX_ITEMS} items" in refused.notes[-1]

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ipack.bench.robustness import scale_scene
+from ipack.bench.time_limits import scale_scene
 from ipack.model import NoContact, NoStackOn
 from ipack.semantics import rules
 from ipack.semantics.generators import KnowledgeGenerator

@@ -3,8 +3,9 @@
 Categories (each: tried / passed / failed): invalid plans (random scenes planned, every plan
 re-checked by an independent numpy checker), 5xx (malformed REST bodies), tracebacks
 (malformed CLI inputs), leaked keys (attack generator specs against a loopback capture
-server), lost survey writes (concurrent submissions) and time limits (10, 100, 1,000 and 10,000 items: the
-answer within 1.2x the limit plus validation, or a clear refusal beyond the supported size).
+server), lost survey writes (concurrent submissions) and time limits
+(``ipack.bench.time_limits``: the answer within 1.2x the limit plus validation, or a clear
+refusal beyond the supported size).
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import contextlib
 import io
 import json
 import tempfile
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ipack.bench.time_limits import time_limit_sizes, time_limits
 from ipack.errors import IpackError, PlanInvalidError
 from ipack.model import Container, Item, NoStackOn, Plan, Scene
 
@@ -329,51 +330,11 @@ def survey_writes(n: int, tmp: Path) -> Row:
     return row
 
 
-def scale_scene(n: int, seed: int = 0) -> Scene:
-    """``n`` grocery items in one container sized for them (about 25 % full)."""
-    from ipack.bench.instances import random_scenes
-
-    sc = random_scenes(n, 1, seed=seed)[0]
-    side = (sc.item_volume / 0.25) ** (1 / 3)
-    return sc.with_containers([Container(id="big", dims=(1.5 * side, 1.5 * side, side / 2.25 + 0.3))])
-
-
-def time_limits(sizes: list[int], limit: float) -> list[Row]:
-    """Plan ``n`` items with ``limit`` seconds (knowledge constraints): the answer within
-    1.2x the limit plus validation, or a clear refusal beyond the supported size."""
-    from ipack.pipeline import plan
-    from ipack.solve.api import check_size
-
-    rows = []
-    for n in sizes:
-        row = Row(f"time limit at {n:,} items")
-        sc = scale_scene(n).with_settings(time_limit=limit, threads=1)
-        t0 = time.perf_counter()
-        try:
-            check_size(sc)
-            p = plan(sc, "knowledge")
-        except IpackError as e:
-            row.add("supports at most" in str(e), str(e))
-            row.notes.append(f"refused: {str(e)[:160]}")
-            rows.append(row)
-            continue
-        wall = time.perf_counter() - t0
-        ok = wall <= 1.2 * limit + p.timings.validate_s + 0.05
-        row.add(ok, f"{wall:.2f} s for a {limit:g} s limit ({p.status.value})")
-        row.notes.append(f"{wall:.2f} s, {p.status.value}, found by {p.found_by or '-'}")
-        rows.append(row)
-    return rows
-
-
-#: The sizes of the time-limit rows (beyond MAX_ITEMS the row checks the refusal).
-TIME_LIMIT_SIZES = (10, 100, 1_000, 10_000)
-
-
 def robustness(
     size: int = 100, seed: int = 0, limit: float = 2.0, progress: Callable[[str], None] | None = None
 ) -> list[Row]:
     """Run every category at ``size`` (random scenes / 4, bodies, submissions, attack requests
-    / 10); the time-limit rows plan 10, 100, 1,000 and 10,000 items."""
+    / 10); the time-limit rows plan ``time_limit_sizes()`` items."""
     say = progress or (lambda s: None)
     rows: list[Row] = []
     with tempfile.TemporaryDirectory() as d:
@@ -384,7 +345,7 @@ def robustness(
             ("tracebacks", lambda: [tracebacks(tmp)]),
             ("leaked keys", lambda: [leaked_keys(max(4, size // 10))]),
             ("lost survey writes", lambda: [survey_writes(max(4, size), tmp)]),
-            ("time limits", lambda: time_limits(list(TIME_LIMIT_SIZES), limit)),
+            ("time limits", lambda: time_limits(list(time_limit_sizes()), limit)),
         ):
             say(name)
             rows += fn()

@@ -9,19 +9,27 @@ from ipack.errors import SceneError, short
 from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
 from ipack.model.orientation import placed_dims, quat_wxyz
 from ipack.solve.base import Solution, SolverBackend, SolveResult
-from ipack.solve.greedy import greedy_solution
+from ipack.solve.greedy import greedy_search
 from ipack.solve.problem import Problem, build_problem
 from ipack.solve.registry import backend_for, get_backend
 from ipack.verify import check
 
 #: Least time (s) worth handing to a backend; with less left the heuristic layout is returned.
 MIN_SOLVE_S = 0.05
-#: Items per scene ipack plans. The knowledge rules, the greedy heuristic and the validator
-#: still work on all pairs of items: measured with a 5 s limit on the loaded 2-core machine,
-#: 30 items took 21 s, 60 items 76 s (heuristic 35 s, validation 41 s), 100 items 245 s
-#: (heuristic 43 s, validation 202 s). Beyond 100 items a plan takes many minutes whatever the
-#: limit, so a larger scene is refused (split the order over several boxes).
-MAX_ITEMS = 100
+#: Least time (s) the heuristic gets, however little of the limit is left: a tiny limit still
+#: returns a layout for a small scene (the answer then comes this much after the limit).
+MIN_HEURISTIC_S = 0.5
+#: Items per scene ipack plans. Every stage counts against the time limit and the heuristic
+#: and validator index items in space (measured with knowledge constraints on the loaded
+#: 2-core machine, 30 s limit: 300 items plan in 31 s, of which constraint derivation 7.4 s,
+#: heuristic 5 s, validation 0.6 s). What does not scale is the knowledge constraints: they
+#: are pairwise, about 0.7 per ordered pair of items (63,000 at 300 items, 900,000 at 1,000),
+#: and deriving them cannot stop early: 139 s at 1,000 items, beyond any usual limit.
+MAX_ITEMS = 300
+#: Items beyond which plan() skips the exact backend and returns the heuristic layout: CP-SAT
+#: held a 2 s and a 5 s limit at 50 items (2.13 s, 5.15 s) but took 3.9 s for 2 s at 80 items
+#: and 6.5 s for 5 s at 100, and found no packing for these scenes in any of those runs.
+EXACT_MAX_ITEMS = 50
 
 
 def check_time_limit(seconds: float | None) -> None:
@@ -38,10 +46,14 @@ def check_size(scene: Scene) -> None:
     if n > MAX_ITEMS:
         raise SceneError(
             f"scene '{short(scene.name)}' has {n:,} items; ipack supports at most {MAX_ITEMS} items per "
-            f"scene: rules, heuristic and validator compare all item pairs "
-            f"({MAX_ITEMS * (MAX_ITEMS - 1) // 2:,} at {MAX_ITEMS}) and take minutes beyond that; "
-            "split the order over several boxes"
+            f"scene: the knowledge constraints are pairwise (about {_pairs(n):,} for {n:,} items) and "
+            "deriving them takes minutes beyond that; split the order over several boxes"
         )
+
+
+def _pairs(n: int) -> int:
+    """Rough knowledge-constraint count for ``n`` items (0.7 per ordered pair, measured)."""
+    return int(round(0.7 * n * (n - 1), -3))
 
 
 def _r(v: float) -> float:
@@ -54,6 +66,7 @@ def ordered_placements(
     """Placements from ``(item_id, min corner, placed dims, orientation)`` rows, in placement
     order (ascending z, then y, then x), with centre, pose, shape and cylinder axis."""
     ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
+    items = {it.id: it for it in scene.items}
     return tuple(
         Placement(
             item_id=iid,
@@ -64,8 +77,8 @@ def ordered_placements(
             center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
             quat_wxyz=quat_wxyz(k),
             order=step,
-            shape=scene.item(iid).resolved_shape,
-            cylinder_axis=scene.item(iid).placed_axis(k),
+            shape=items[iid].resolved_shape,
+            cylinder_axis=items[iid].placed_axis(k),
         )
         for step, (iid, pos, dims, k) in enumerate(ordered)
     )
@@ -184,11 +197,25 @@ def plan(
     prob = build_problem(scene)
     th = time.perf_counter()
     given_hint = hint is not None
-    if hint is None and backend.capabilities.hints:
-        hint, _ = greedy_solution(prob)
+    large = name != "greedy" and prob.n > EXACT_MAX_ITEMS
+    stopped = ""
+    if hint is None and (backend.capabilities.hints or large):
+        now = time.perf_counter()
+        deadline = None if scene.settings.deterministic else max(t0 + limit, now + MIN_HEURISTIC_S)
+        found = greedy_search(prob, deadline)
+        hint, stopped = found.solution, found.stopped
     heuristic_s = time.perf_counter() - th
     ts = time.perf_counter()
-    res = _exact(backend, prob, limit, t0, hint)
+    if large:
+        res = SolveResult(
+            Status.UNKNOWN,
+            message=f"skipped: {prob.n:,} items are more than the {EXACT_MAX_ITEMS} for which its model "
+            "is built and solved within a time limit (heuristic only)",
+        )
+    else:
+        res = _exact(backend, prob, limit, t0, hint)
+    if stopped:
+        res.message = f"{res.message}; {stopped}" if res.message else stopped
     solve_s = time.perf_counter() - ts
     found_by = name
     if res.solution is None and hint is not None:
