@@ -17,7 +17,7 @@ from typing import Any
 from ipack.errors import SolverError
 from ipack.model import Status
 from ipack.solve.base import Capabilities, Solution, SolverBackend, SolveResult
-from ipack.solve.problem import Problem
+from ipack.solve.problem import GridBox, GridItem, Problem
 from ipack.solve.registry import register
 
 #: Every status SCIP reports (``Model.getStatus``): a proof, or a limit / interruption whose
@@ -66,6 +66,194 @@ def _snap(v: float) -> float:
     return float(r) if abs(v - r) < 1e-6 else float(v)
 
 
+class _MilpModel:
+    """The paper's big-M MILP of ``prob`` over the candidate ``boxes``, built into SCIP model ``m``."""
+
+    def __init__(self, m: Any, prob: Problem, boxes: list[GridBox]):
+        from pyscipopt import quicksum
+
+        self.m, self.prob, self.boxes = m, prob, boxes
+        self.Lm, self.Wm, self.Hm = (max(b.dims[a] for b in boxes) for a in range(3))
+        self.u = {b.id: m.addVar(vtype="B", name=f"u_{b.id}") for b in boxes}
+        m.addCons(quicksum(self.u.values()) == 1)
+        self.x: list[Any] = []
+        self.y: list[Any] = []
+        self.z: list[Any] = []
+        self.d: list[list[Any]] = []  # placed dims (rounded up), linear in the orientation binaries
+        self.dn: list[list[Any]] = []  # placed dims rounded down
+        self.obin: list[tuple[list[tuple[int, Any]], list[Any]]] = []  # (orientation binaries, orients)
+        for i, it in enumerate(prob.items):
+            self._add_item(i, it)
+        self.stack = set(prob.no_stack)
+        self.contact: dict[tuple[int, int], list[int]] = {}
+        for ia, ib, g in prob.no_contact:
+            self.contact.setdefault((ia, ib), []).append(g)
+        self.rel: dict[tuple[int, int], list[Any]] = {}
+        self.rvars: list[tuple[int, int, int, int, int, Any]] = []  # (i, j, side, zgap, relation, var)
+        self.svars: dict[tuple[int, int], Any] = {}
+        self.fvars: list[Any] = []
+        p2 = 2 * prob.pad
+        for i in range(prob.n):
+            for j in range(i + 1, prob.n):
+                # set F: (bottom i, top j) forbids "i below j"; (bottom j, top i) forbids "j below i"
+                forbid = (False, False, False, False, (i, j) in self.stack, (j, i) in self.stack)
+                self.rel[(i, j)] = self._relations(i, j, p2, 0, forbid)
+                for g in self.contact.get((i, j), []):
+                    self._relations(i, j, max(g, p2), g, forbid)
+        if prob.support:
+            self._support()
+
+    def _add_item(self, i: int, it: GridItem) -> None:
+        """Item ``i``'s orientation binaries, dims and positions; only the chosen box binds."""
+        from pyscipopt import quicksum
+
+        m, boxes, u = self.m, self.boxes, self.u
+        Lm, Wm, Hm = self.Lm, self.Wm, self.Hm
+        p, p2 = self.prob.pad, 2 * self.prob.pad
+        ors = [
+            (k, dd)
+            for k, dd in it.orients
+            if any(dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1] and dd[2] <= b.dims[2] for b in boxes)
+        ]
+        ob = [(k, m.addVar(vtype="B", name=f"o{i}_{k}")) for k, _ in ors]
+        m.addCons(quicksum(v for _, v in ob) == 1)
+        dims = [quicksum(v * dd[a] for (_, v), (_, dd) in zip(ob, ors)) for a in range(3)]
+        down = [quicksum(v * it.down_of(k)[a] for k, v in ob) for a in range(3)]
+        xi = m.addVar(lb=p, ub=Lm, name=f"x{i}")
+        yi = m.addVar(lb=p, ub=Wm, name=f"y{i}")
+        zi = m.addVar(lb=0, ub=Hm, name=f"z{i}")
+        for b in boxes:  # big-M: only the chosen container binds
+            m.addCons(xi + dims[0] <= b.dims[0] - p + (Lm + p) * (1 - u[b.id]))
+            m.addCons(yi + dims[1] <= b.dims[1] - p + (Wm + p) * (1 - u[b.id]))
+            m.addCons(zi + dims[2] <= b.dims[2] + Hm * (1 - u[b.id]))
+        self.x.append(xi)
+        self.y.append(yi)
+        self.z.append(zi)
+        self.d.append(dims)
+        self.dn.append(down)
+        self.obin.append((ob, ors))
+
+    def _relations(self, i: int, j: int, side: int, zg: int, forbid: tuple[bool, ...]) -> list[Any]:
+        """Relative-position binaries of pair (i, j) with clearances (those in ``forbid`` left out)."""
+        from pyscipopt import quicksum
+
+        m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
+        Lm, Wm, Hm = self.Lm, self.Wm, self.Hm
+        spec = (
+            (x[i] + d[i][0] + side - x[j], Lm + side),
+            (x[j] + d[j][0] + side - x[i], Lm + side),
+            (y[i] + d[i][1] + side - y[j], Wm + side),
+            (y[j] + d[j][1] + side - y[i], Wm + side),
+            (z[i] + d[i][2] + zg - z[j], Hm + zg),
+            (z[j] + d[j][2] + zg - z[i], Hm + zg),
+        )
+        lits = []
+        for s, ((expr, big), off) in enumerate(zip(spec, forbid)):
+            if off:
+                continue
+            v = m.addVar(vtype="B", name=f"r{i}_{j}_{s}_{side}_{zg}")
+            m.addCons(expr <= big * (1 - v))
+            lits.append((s, v))
+            self.rvars.append((i, j, side, zg, s, v))
+        m.addCons(quicksum(v for _, v in lits) >= 1)
+        return lits
+
+    def _support(self) -> None:
+        """One flat top carries i: patch sides >= sqrt(min_support) of i's sides (a linear,
+        stricter form of the area rule; bridging needs products: CP-SAT has it)."""
+        from pyscipopt import quicksum
+
+        m, z, prob, n = self.m, self.z, self.prob, self.prob.n
+        r = math.ceil(math.sqrt(prob.min_support) * 1e6) / 1e6
+        big = 2 * (self.Lm + self.Wm + self.Hm)
+        for i in range(n):
+            fl = m.addVar(vtype="B", name=f"floor{i}")
+            self.fvars.append(fl)
+            m.addCons(z[i] <= self.Hm * (1 - fl))
+            lits = [fl]
+            for j in range(n):
+                pair = (min(i, j), max(i, j))
+                if j == i or (j, i) in self.stack or any(g > 0 for g in self.contact.get(pair, [])):
+                    continue
+                flat = [v for k, v in self.obin[j][0] if prob.items[j].flat_of(k)]
+                if not flat:
+                    continue
+                s = m.addVar(vtype="B", name=f"sup{i}_{j}")
+                m.addCons(s <= quicksum(flat))
+                self._supported_by(i, j, s, r, big)
+                lits.append(s)
+                self.svars[(i, j)] = s
+            m.addCons(quicksum(lits) >= 1)
+
+    def _supported_by(self, i: int, j: int, s: Any, r: float, big: float) -> None:
+        """With ``s``: i rests on j's top, the patch covers ``r`` of each side, centre inside."""
+        m, x, y, z, d, dn = self.m, self.x, self.y, self.z, self.d, self.dn
+        m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
+        m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
+        for a, pos in ((0, x), (1, y)):
+            need = r * d[i][a]
+            m.addCons(need - (pos[i] + dn[i][a] - pos[j]) <= big * (1 - s))
+            m.addCons(need - (pos[j] + dn[j][a] - pos[i]) <= big * (1 - s))
+            m.addCons(need - dn[j][a] <= big * (1 - s))
+            m.addCons(need - dn[i][a] <= big * (1 - s))
+        if self.prob.centre_rule:  # real centre of i over j's real footprint, margin inside
+            mg = 2 * self.prob.margin
+            m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
+            m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
+            m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
+            m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
+            m.addCons(mg + d[i][0] - 2 * dn[i][0] <= big * (1 - s))
+            m.addCons(mg + d[i][1] - 2 * dn[i][1] <= big * (1 - s))
+
+    def set_objective(self) -> None:
+        """Cheapest container class first, then (``sum_z``) items low; feasibility only otherwise."""
+        from pyscipopt import quicksum
+
+        m, boxes, u = self.m, self.boxes, self.u
+        weight = self.prob.n * self.Hm + 1
+        low = self.prob.scene.settings.objective == "sum_z"
+        m.setObjective(
+            weight * quicksum(b.rank * u[b.id] for b in boxes) + (quicksum(self.z) if low else 0), "minimize"
+        )
+        if not low and len({b.rank for b in boxes}) == 1:
+            m.setParam("limits/solutions", 1)  # feasibility only: the first packing will do
+
+    def add_hint(self, hint: Solution) -> None:
+        """``hint`` as a complete start solution (box, orientations, positions, binaries)."""
+        m = self.m
+        sol = m.createPartialSol()
+        for b in self.boxes:
+            m.setSolVal(sol, self.u[b.id], float(b.id == hint.box_id))
+        for i, (ob, _) in enumerate(self.obin):
+            k, (hx, hy, hz) = hint.layout[i]
+            for kk, v in ob:
+                m.setSolVal(sol, v, float(kk == k))
+            m.setSolVal(sol, self.x[i], hx)
+            m.setSolVal(sol, self.y[i], hy)
+            m.setSolVal(sol, self.z[i], hz)
+        for var, val in _hint_values(self.prob, hint, self.rvars, self.svars, self.fvars):
+            m.setSolVal(sol, var, val)
+        m.addSol(sol)
+
+    def solution(self) -> Solution:
+        """The best solution found: the chosen box and every item's orientation and position."""
+        m = self.m
+        best = m.getBestSol()
+        box = max(self.boxes, key=lambda b: m.getSolVal(best, self.u[b.id]))
+        layout = {}
+        for i, (ob, _) in enumerate(self.obin):
+            k = max(ob, key=lambda kv: m.getSolVal(best, kv[1]))[0]
+            layout[i] = (
+                k,
+                (
+                    _snap(m.getSolVal(best, self.x[i])),
+                    _snap(m.getSolVal(best, self.y[i])),
+                    _snap(m.getSolVal(best, self.z[i])),
+                ),
+            )
+        return Solution(box.id, layout)
+
+
 @register
 class ScipBackend(SolverBackend):
     """MILP solved by SCIP, one model over all K candidate containers."""
@@ -77,7 +265,7 @@ class ScipBackend(SolverBackend):
     extra = "scip"
 
     def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
-        from pyscipopt import Model, quicksum
+        from pyscipopt import Model
 
         boxes = [b for b in prob.boxes if prob.plausible(b)]
         per_box = {b.id: Status.INFEASIBLE for b in prob.boxes if b not in boxes}
@@ -88,132 +276,10 @@ class ScipBackend(SolverBackend):
         m.setParam("limits/time", max(0.01, time_limit))
         m.setParam("randomization/randomseedshift", prob.scene.settings.seed)
         m.setParam("numerics/feastol", 1e-7)
-        p, p2 = prob.pad, 2 * prob.pad
-        Lm, Wm, Hm = (max(b.dims[a] for b in boxes) for a in range(3))
-        u = {b.id: m.addVar(vtype="B", name=f"u_{b.id}") for b in boxes}
-        m.addCons(quicksum(u.values()) == 1)
-        x, y, z, d, dn, obin = [], [], [], [], [], []
-        for i, it in enumerate(prob.items):
-            ors = [
-                (k, dd)
-                for k, dd in it.orients
-                if any(
-                    dd[0] + p2 <= b.dims[0] and dd[1] + p2 <= b.dims[1] and dd[2] <= b.dims[2] for b in boxes
-                )
-            ]
-            ob = [(k, m.addVar(vtype="B", name=f"o{i}_{k}")) for k, _ in ors]
-            m.addCons(quicksum(v for _, v in ob) == 1)
-            dims = [quicksum(v * dd[a] for (_, v), (_, dd) in zip(ob, ors)) for a in range(3)]
-            down = [quicksum(v * it.down_of(k)[a] for k, v in ob) for a in range(3)]
-            xi = m.addVar(lb=p, ub=Lm, name=f"x{i}")
-            yi = m.addVar(lb=p, ub=Wm, name=f"y{i}")
-            zi = m.addVar(lb=0, ub=Hm, name=f"z{i}")
-            for b in boxes:  # big-M: only the chosen container binds
-                m.addCons(xi + dims[0] <= b.dims[0] - p + (Lm + p) * (1 - u[b.id]))
-                m.addCons(yi + dims[1] <= b.dims[1] - p + (Wm + p) * (1 - u[b.id]))
-                m.addCons(zi + dims[2] <= b.dims[2] + Hm * (1 - u[b.id]))
-            x.append(xi)
-            y.append(yi)
-            z.append(zi)
-            d.append(dims)
-            dn.append(down)
-            obin.append((ob, ors))
-        stack = set(prob.no_stack)
-        contact: dict[tuple[int, int], list[int]] = {}
-        for ia, ib, g in prob.no_contact:
-            contact.setdefault((ia, ib), []).append(g)
-        n = prob.n
-        rel: dict[tuple[int, int], list[Any]] = {}
-        rvars: list[tuple[int, int, int, int, int, Any]] = []  # (i, j, side, zgap, relation, var)
-        svars: dict[tuple[int, int], Any] = {}
-        fvars: list[Any] = []
-
-        def relations(i: int, j: int, side: int, zg: int, forbid: tuple[bool, ...]) -> list[Any]:
-            spec = (
-                (x[i] + d[i][0] + side - x[j], Lm + side),
-                (x[j] + d[j][0] + side - x[i], Lm + side),
-                (y[i] + d[i][1] + side - y[j], Wm + side),
-                (y[j] + d[j][1] + side - y[i], Wm + side),
-                (z[i] + d[i][2] + zg - z[j], Hm + zg),
-                (z[j] + d[j][2] + zg - z[i], Hm + zg),
-            )
-            lits = []
-            for s, ((expr, big), off) in enumerate(zip(spec, forbid)):
-                if off:
-                    continue
-                v = m.addVar(vtype="B", name=f"r{i}_{j}_{s}_{side}_{zg}")
-                m.addCons(expr <= big * (1 - v))
-                lits.append((s, v))
-                rvars.append((i, j, side, zg, s, v))
-            m.addCons(quicksum(v for _, v in lits) >= 1)
-            return lits
-
-        for i in range(n):
-            for j in range(i + 1, n):
-                # set F: (bottom i, top j) forbids "i below j"; (bottom j, top i) forbids "j below i"
-                forbid = (False, False, False, False, (i, j) in stack, (j, i) in stack)
-                rel[(i, j)] = relations(i, j, p2, 0, forbid)
-                for g in contact.get((i, j), []):
-                    relations(i, j, max(g, p2), g, forbid)
-        if prob.support:
-            # one flat top carries i: patch sides >= sqrt(min_support) of i's sides (a linear,
-            # stricter form of the area rule; bridging needs products: CP-SAT has it)
-            r = math.ceil(math.sqrt(prob.min_support) * 1e6) / 1e6
-            big = 2 * (Lm + Wm + Hm)
-            for i in range(n):
-                fl = m.addVar(vtype="B", name=f"floor{i}")
-                fvars.append(fl)
-                m.addCons(z[i] <= Hm * (1 - fl))
-                lits = [fl]
-                for j in range(n):
-                    pair = (min(i, j), max(i, j))
-                    if j == i or (j, i) in stack or any(g > 0 for g in contact.get(pair, [])):
-                        continue
-                    flat = [v for k, v in obin[j][0] if prob.items[j].flat_of(k)]
-                    if not flat:
-                        continue
-                    s = m.addVar(vtype="B", name=f"sup{i}_{j}")
-                    m.addCons(s <= quicksum(flat))
-                    m.addCons(z[i] - z[j] - d[j][2] <= big * (1 - s))
-                    m.addCons(z[j] + d[j][2] - z[i] <= big * (1 - s))
-                    for a, pos in ((0, x), (1, y)):
-                        need = r * d[i][a]
-                        m.addCons(need - (pos[i] + dn[i][a] - pos[j]) <= big * (1 - s))
-                        m.addCons(need - (pos[j] + dn[j][a] - pos[i]) <= big * (1 - s))
-                        m.addCons(need - dn[j][a] <= big * (1 - s))
-                        m.addCons(need - dn[i][a] <= big * (1 - s))
-                    if prob.centre_rule:  # real centre of i over j's real footprint, margin inside
-                        mg = 2 * prob.margin
-                        m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
-                        m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
-                        m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
-                        m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
-                        m.addCons(mg + d[i][0] - 2 * dn[i][0] <= big * (1 - s))
-                        m.addCons(mg + d[i][1] - 2 * dn[i][1] <= big * (1 - s))
-                    lits.append(s)
-                    svars[(i, j)] = s
-                m.addCons(quicksum(lits) >= 1)
-        weight = n * Hm + 1
-        low = prob.scene.settings.objective == "sum_z"
-        m.setObjective(
-            weight * quicksum(b.rank * u[b.id] for b in boxes) + (quicksum(z) if low else 0), "minimize"
-        )
-        if not low and len({b.rank for b in boxes}) == 1:
-            m.setParam("limits/solutions", 1)  # feasibility only: the first packing will do
-        if hint is not None and hint.box_id in u:
-            sol = m.createPartialSol()
-            for b in boxes:
-                m.setSolVal(sol, u[b.id], float(b.id == hint.box_id))
-            for i, (ob, _) in enumerate(obin):
-                k, (hx, hy, hz) = hint.layout[i]
-                for kk, v in ob:
-                    m.setSolVal(sol, v, float(kk == k))
-                m.setSolVal(sol, x[i], hx)
-                m.setSolVal(sol, y[i], hy)
-                m.setSolVal(sol, z[i], hz)
-            for var, val in _hint_values(prob, hint, rvars, svars, fvars):
-                m.setSolVal(sol, var, val)
-            m.addSol(sol)
+        model = _MilpModel(m, prob, boxes)
+        model.set_objective()
+        if hint is not None and hint.box_id in model.u:
+            model.add_hint(hint)
         m.optimize()
         raw = m.getStatus()
         has = m.getNSols() > 0
@@ -222,21 +288,9 @@ class ScipBackend(SolverBackend):
             for b in boxes:
                 per_box[b.id] = status
             return SolveResult(status, None, f"SCIP status '{raw}'", per_box, 1)
-        best = m.getBestSol()
-        box = max(boxes, key=lambda b: m.getSolVal(best, u[b.id]))
-        layout = {}
-        for i, (ob, _) in enumerate(obin):
-            k = max(ob, key=lambda kv: m.getSolVal(best, kv[1]))[0]
-            layout[i] = (
-                k,
-                (
-                    _snap(m.getSolVal(best, x[i])),
-                    _snap(m.getSolVal(best, y[i])),
-                    _snap(m.getSolVal(best, z[i])),
-                ),
-            )
-        per_box[box.id] = status
-        return SolveResult(status, Solution(box.id, layout), f"SCIP status '{raw}'", per_box, 1)
+        sol = model.solution()
+        per_box[sol.box_id] = status
+        return SolveResult(status, sol, f"SCIP status '{raw}'", per_box, 1)
 
 
 def _hint_values(
