@@ -23,6 +23,10 @@ def test_participant_folds_never_score_people_the_fit_saw():
         assert not f.held_out and len(f.scenes) == 1 and len(f.scenes[0].items) == 9
     # four different training parts give four different models
     assert len({tuple(np.round(f.model.coef, 6)) for f in folds}) == 4
+    # sigma from cross-validation inside each training part, printed with the split sizes
+    assert all(
+        0.05 < f.model.sigma < 0.5 and f.sizes["inner-CV sigma"] == round(f.model.sigma, 3) for f in folds
+    )
 
 
 def test_class_folds_hold_every_class_out_once():
@@ -63,6 +67,7 @@ def test_one_trial_plans_and_scores_with_the_fold_model():
     per_class = sum(row["by_class"].values())
     assert row["C"] is not None and row["C"] <= per_class <= 2 * row["C"]
     assert set(row["by_class"]) == set(fold.held_out) and row["constraints"] > 0
+    assert len(row["violations"]) == row["C"] and len(row["box"]) == 3  # the per-scene breakdown
 
 
 def test_unknown_split_is_one_clear_error():

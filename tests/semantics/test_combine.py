@@ -34,9 +34,14 @@ def test_a_learned_constraint_that_would_forbid_both_orders_is_dropped():
     learned, _ = derive_learned(profs)
     assert pairs(rules) == {("bread", "can")}  # the can may not rest on the bread
     assert pairs(learned) == {("can", "bread")}  # the model would keep the bread off the can
-    stacks, _, _ = derive_constraints(profs, "both")
+    stacks, _, soft = derive_constraints(profs, "both")
     assert stacks == rules  # the rule wins: the bread may rest on the can
     assert dropped_learned(rules, learned) == learned
+    # ... and the model's objection lives on as a soft weight against the bread on the can
+    assert [(s.lower, s.upper, s.rule) for s in soft] == [("bread", "can", "learned_unsure")]
+    assert soft[0].weight >= 1 and soft[0].reason.startswith(
+        "rather not stacked: 'can' may not rest on 'bread'"
+    )
 
 
 def test_both_never_forbids_more_orders_of_a_pair_than_the_rules_do():
@@ -53,7 +58,7 @@ def test_both_never_forbids_more_orders_of_a_pair_than_the_rules_do():
     assert dropped and not pairs(dropped) & (got - rule_pairs)  # the scene exercises the policy
     kept = [c for c in learned if c not in dropped and (c.bottom, c.top) not in rule_pairs]
     assert got == rule_pairs | pairs(kept)  # every other learned constraint is added
-    assert not {(s.lower, s.upper) for s in soft} & got  # no preference against a hard constraint
+    assert not {(s.upper, s.lower) for s in soft} & got  # none weighs against a forbidden order
 
 
 def test_the_rule_winning_lets_the_pair_share_a_small_box():

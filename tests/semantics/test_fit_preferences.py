@@ -8,6 +8,7 @@ from ipack.semantics.fit_preferences import (
     csv_table,
     dev_scenes,
     fit_model,
+    inner_sigma,
     main,
     pair_table,
 )
@@ -53,3 +54,20 @@ def test_fit_script_writes_a_loadable_model(tmp_path, capsys):
 
     m = StackingModel.from_json(json.loads(out.read_text()))
     assert m.meta["C"] == 0.5 and "552 ordered pairs" in capsys.readouterr().out
+    assert 0.05 < m.sigma < 0.5 and "inner CV" in m.meta["sigma"]
+
+
+def test_inner_sigma_reads_only_the_scenes_it_is_given():
+    scenes = list(dev_scenes())
+    odd = [s for s in scenes if s.participant % 4 == 1]
+    rest = [s for s in scenes if s.participant % 4 != 1]
+    a = inner_sigma(odd, folds=2)
+    assert 0.05 < a < 0.5 and a == inner_sigma(odd, folds=2)  # deterministic
+    assert a != inner_sigma(rest, folds=2)
+    # unseen classes too: leaves classes out of each inner fit and scores only their pairs
+    assert 0.05 < inner_sigma(odd, hold_classes=6, folds=2) < 0.5
+
+
+def test_shipped_model_carries_its_inner_cv_sigma():
+    m = default_model()
+    assert 0.1 < m.sigma < 0.4 and "inner CV" in m.meta["sigma"]

@@ -67,10 +67,26 @@ def test_unseen_classes_fruit_on_a_lidded_cup_and_a_can_on_bagged_pasta():
 
 def test_soft_preferences_follow_the_model():
     m = default_model()
-    hard_c, soft = derive_learned([profile(CAN), profile(PEACH)], m)
-    assert [(s.lower, s.upper) for s in soft] == [("can", "peach")]
-    assert soft[0].weight >= 1 and soft[0].rule == "learned_below"
-    assert m.p_below(profile(CAN), profile(PEACH)) > 0.5
+    can, peach = profile(CAN), profile(PEACH)
+    q = m.p_below(can, peach)
+    _, soft = derive_learned([can, peach], m)
+    by_rule = {s.rule: s for s in soft}
+    against = by_rule["learned_below"]  # the can rather below the peach
+    assert (against.lower, against.upper) == ("can", "peach") and q > 0.5
+    assert against.weight == m.risk_weight(1 - q) >= 1
+    if "learned_unsure" in by_rule:  # people may reject the peach on the can too
+        unsure = by_rule["learned_unsure"]
+        assert (unsure.lower, unsure.upper) == ("peach", "can")
+        assert unsure.weight == m.risk_weight(q) < against.weight
+    assert set(by_rule) <= {"learned_below", "learned_unsure"}
+
+
+def test_soft_weights_grow_with_the_risk_that_people_reject_a_stacking():
+    m = default_model()
+    ws = [m.risk_weight(p) for p in (0.1, 0.3, 0.4, 0.5, 0.6, 0.9)]
+    assert ws == sorted(ws, reverse=True) and ws[-1] == 0 and ws[2] == 10  # at P = THETA: 50 %
+    wide = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=2 * m.sigma)
+    assert wide.risk_weight(0.7) > m.risk_weight(0.7)  # a less certain model weighs more orders
 
 
 def test_rules_mode_is_the_written_rules_only():
@@ -94,9 +110,12 @@ def test_both_keeps_every_rule_and_adds_the_learned_constraints():
     learned, _ = derive_learned(profs, m)
     dropped = dropped_learned(rules, learned)  # would leave their pair no order (rule wins)
     rule_pairs = {(c.bottom, c.top) for c in rules}
-    assert all((c.bottom, c.top) in pairs for c in learned if c not in dropped) and len(stacks) > len(rules)
+    assert all((c.bottom, c.top) in pairs for c in learned if c not in dropped)
+    assert len(stacks) > len(rules)
     assert all((c.bottom, c.top) not in pairs - rule_pairs for c in dropped)
-    assert all(s.rule == "learned_below" for s in soft)
+    assert {s.rule for s in soft} <= {"learned_below", "learned_unsure"}
+    forbidden = pairs
+    assert not any((s.upper, s.lower) in forbidden for s in soft)  # none weighs against a forbidden order
     assert get_generator("knowledge").generate(sc).constraints.no_stack_on == tuple(stacks)
 
 

@@ -2,15 +2,7 @@
 
 from ipack import Item
 from ipack.model import NoStackOn, PreferBelow
-from ipack.semantics.learned import (
-    HARD_P,
-    SOFT_P,
-    default_model,
-    derive_learned,
-    feature_groups,
-    learned_pairs,
-    why,
-)
+from ipack.semantics.learned import HARD_P, default_model, derive_learned, feature_groups, learned_pairs, why
 from ipack.semantics.profile import profile
 
 BASE = [
@@ -33,25 +25,29 @@ def per_pair(profiles, model):
     """The straightforward reference: every item pair evaluated on its own."""
     hard, soft = [], []
     for lo, up, q in learned_pairs(profiles, model):
-        reason = why(model, lo, up)
+        if lo.item.id.rstrip("0123456789") == up.item.id.rstrip("0123456789"):
+            continue  # copies of one item
+        reason, lo_id, up_id = why(model, lo, up), lo.item.id, up.item.id
         if q >= HARD_P:
             text = f"{lo.label} on {up.label}: P(person puts the {up.label} above) {q:.2f}; {reason}"
             hard.append(
-                NoStackOn(
-                    bottom=up.item.id, top=lo.item.id, reason=text, source="knowledge", rule="learned_order"
-                )
+                NoStackOn(bottom=up_id, top=lo_id, reason=text, source="knowledge", rule="learned_order")
             )
-        if q >= SOFT_P:
+        if w := model.risk_weight(1 - q):
             text = f"P(person puts the {lo.label} below) {q:.2f}; {reason}"
-            w = max(1, round(1 + 10 * (q - 0.5)))
             soft.append(
                 PreferBelow(
-                    lower=lo.item.id,
-                    upper=up.item.id,
-                    weight=w,
-                    reason=text,
-                    source="knowledge",
-                    rule="learned_below",
+                    lower=lo_id, upper=up_id, weight=w, reason=text, source="knowledge", rule="learned_below"
+                )
+            )
+        if w := model.risk_weight(q):
+            text = (
+                f"rather not stacked: P(person puts the {lo.label} below the {up.label}) only {q:.2f}, "
+                "people may reject either order"
+            )
+            soft.append(
+                PreferBelow(
+                    lower=up_id, upper=lo_id, weight=w, reason=text, source="knowledge", rule="learned_unsure"
                 )
             )
     return hard, soft
@@ -63,7 +59,7 @@ def test_grouped_evaluation_equals_the_per_pair_result():
     assert len(groups) == len(BASE) + 1 and sorted(i for g in groups for i in g) == list(range(len(profs)))
     hard, soft = derive_learned(profs, m)
     ref_hard, ref_soft = per_pair(profs, m)
-    assert hard and soft
+    assert hard and {s.rule for s in soft} == {"learned_below", "learned_unsure"}
     assert hard == ref_hard and soft == ref_soft  # same constraints, same order
 
 

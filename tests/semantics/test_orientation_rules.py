@@ -40,4 +40,8 @@ def test_no_preference_contradicts_a_hard_rule():
     for scene in grocery_scenes(6, seed=3, constrained=False):
         sc, _ = apply_generator(scene, "knowledge")
         forbidden = {(c.bottom, c.top) for c in sc.constraints.no_stack_on}
-        assert not [p for p in sc.constraints.prefer_below if (p.lower, p.upper) in forbidden], scene.name
+        # none weighs against a stacking that is forbidden anyway; one that asks for a forbidden
+        # order weighs against the pair's only allowed stacking and says so ("rather not stacked")
+        assert not [p for p in sc.constraints.prefer_below if (p.upper, p.lower) in forbidden], scene.name
+        asks = [p for p in sc.constraints.prefer_below if (p.lower, p.upper) in forbidden]
+        assert all(p.rule == "learned_unsure" and p.reason.startswith("rather not") for p in asks), scene.name

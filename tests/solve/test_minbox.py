@@ -136,8 +136,10 @@ def test_preference_growth_trades_a_little_volume_for_no_reversed_preference():
     from ipack.solve.minbox import VOLUME_CAP, reversed_preferences
 
     # deterministic solves: both searches reach the same box before the preference step
+    # the written rules' few preferences (the learned model weighs against nearly every stacking
+    # people might reject, more than any box 10 % larger can honour)
     sc, _ = apply_generator(
-        paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1, deterministic=True), "knowledge"
+        paper_scenes(1, 0)[0].with_settings(time_limit=5, threads=1, deterministic=True), "knowledge:rules"
     )
     assert sc.constraints.prefer_below
     tight = minbox(sc, shape="free", protocol="ipack")

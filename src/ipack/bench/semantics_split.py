@@ -10,7 +10,9 @@ part; the bundled model is never used here).
   unseen classes). Its scenes hold every held-out class plus training classes.
 
 Methods: vanilla (no constraints), rules (``knowledge:rules``), learned and both
-(``knowledge:learned`` / ``knowledge`` with the fold's model).
+(``knowledge:learned`` / ``knowledge`` with the fold's model). The model's ``sigma`` (how far
+unseen people's P spreads around the model's, which sets the soft weights) is chosen by
+cross-validation inside the fold's training part only (``fit_preferences.inner_sigma``).
 """
 
 from __future__ import annotations
@@ -30,7 +32,14 @@ from ipack.errors import IpackError
 from ipack.metrics import PreferenceTable, consistency
 from ipack.model import Scene
 from ipack.semantics import KnowledgeGenerator, apply_generator
-from ipack.semantics.fit_preferences import BOXED_NAMES, PairTable, dev_scenes, fit_model, pair_table
+from ipack.semantics.fit_preferences import (
+    BOXED_NAMES,
+    PairTable,
+    dev_scenes,
+    fit_model,
+    inner_sigma,
+    pair_table,
+)
 from ipack.semantics.learned import StackingModel
 from ipack.solve.minbox import minbox
 
@@ -73,6 +82,7 @@ def participant_folds(folds: int, n: int, seed: int) -> list[Fold]:
         test = [s for s in scenes if s.participant in test_p]
         tr_t, te_t = pair_table(train), pair_table(test)
         model = fit_model(tr_t, meta={"fold": f})
+        model = replace(model, sigma=inner_sigma(train, folds=3, seed=seed))
         sizes = {
             "train participants": len(set(people) - test_p),
             "test participants": len(test_p),
@@ -80,6 +90,7 @@ def participant_folds(folds: int, n: int, seed: int) -> list[Fold]:
             "test scenes (BoxED)": len(test),
             "train instance pairs": sum(v[1] for v in tr_t.values()) // 2,
             "test instance pairs": sum(v[1] for v in te_t.values()) // 2,
+            "inner-CV sigma": round(model.sigma, 3),
         }
         planned = [draw_scene(_catalog(), 4, 5, rng, f"p{f}-{k}", constrained=False) for k in range(n)]
         out.append(
@@ -105,6 +116,8 @@ def class_folds(k: int, n: int, seed: int) -> list[Fold]:
         test = [s for s in scenes if s.participant not in fit_half]
         tr_t, te_t = pair_table(train), pair_table(test)
         model = fit_model(tr_t, classes=set(classes) - held, meta={"fold": f})
+        sigma = inner_sigma(train, set(classes) - held, hold_classes=k, folds=2, seed=seed)
+        model = replace(model, sigma=sigma)
         seen = [c for c in cat if c.key not in held]
         planned = []
         for j in range(n):
@@ -120,6 +133,7 @@ def class_folds(k: int, n: int, seed: int) -> list[Fold]:
             "train class pairs": model.meta["pairs"] // 2,
             "train instance pairs": sum(v[1] for (a, b), v in tr_t.items() if a not in held and b not in held)
             // 2,
+            "inner-CV sigma": round(model.sigma, 3),
         }
         out.append(
             Fold(

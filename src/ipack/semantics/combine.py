@@ -10,14 +10,18 @@ Modes: ``rules`` (the written rules only, ipack's behaviour before the model), `
   put ``top`` on ``bottom`` and a rule forbids it, the rule wins (letting the model overrule
   them, ``yielding=JUDGEMENT_RULES``, scored worse on held-out participants: aC 0.50 against
   0.20 for the rules alone, ``bench semantics --split participants --n 5 --seed 1``);
-* a learned hard constraint is added where it leaves the pair an allowed order: it forbids
-  only the way round people reject, so it is dropped where a written rule already forbids the
-  other way round (e.g. the model says people put a can below bread, so "can on bread" would
-  be forbidden, but ``hard_on_soft`` forbids the can on the bread). Then the rule wins: the
-  pair still stacks the way the rule allows, instead of not stacking at all, which costs
+* a learned hard constraint is added only where it leaves its pair an allowed order: it
+  forbids the way round people reject, so it is dropped where a written rule forbids the other
+  way round. Example: the model puts a (heavy-looking) loaf below a can of soup and would keep
+  the bread off the can, while ``heavy_on_fragile`` keeps the can off the bread; the rule wins
+  and the bread may rest on the can, instead of the two not stacking at all, which costs
   density and can make a scene need a larger box (``dropped_learned`` lists such pairs);
 * soft ``prefer_below`` come from the model alone (they replace ``sturdy_below`` and
-  ``large_below``, which order items by a hand-written base score).
+  ``large_below``, which order items by a hand-written base score), weighted by the risk that
+  people reject the stacking they weigh against (``learned.StackingModel.risk_weight``). They
+  are kept where a hard constraint leaves the stacking they penalise as the pair's only one
+  (``not_moot``): a dropped learned constraint lives on as a soft "rather not stacked" (the
+  bread on the can above), which costs no box size.
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from ipack.semantics.profile import Profile
 from ipack.semantics.rules import derive, derive_preferences
 
 MODES = ("both", "rules", "learned")
+#: rule of a learned preference against a pair's only allowed stacking ("rather not stacked")
+UNSURE = "learned_unsure"
 #: stacking rules the model could overrule (``derive_constraints(yielding=...)``; off by default)
 JUDGEMENT_RULES = frozenset({"hard_on_soft", "poor_base"})
 
@@ -53,7 +59,7 @@ def derive_constraints(
     learned_hard, learned_soft = derive_learned(profiles, model)
     soft = learned_soft if preferences else []
     if mode == "learned":
-        return learned_hard, [], agreeing(soft, learned_hard)
+        return learned_hard, [], not_moot(soft, learned_hard)
     stacks, contacts = derive(profiles, hardware=hardware)
     by_id = {p.item.id: p for p in profiles}
     kept = [
@@ -61,7 +67,27 @@ def derive_constraints(
     ]
     have = {(c.bottom, c.top) for c in kept}
     kept += [c for c in learned_hard if not _conflicts(c, have)]
-    return kept, contacts, agreeing(soft, kept)
+    return kept, contacts, not_moot(soft, kept)
+
+
+def not_moot(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow]:
+    """The learned preferences a hard constraint does not make moot: 'lower rather below
+    upper' weighs against lower resting on upper, so it is dropped only where lower may not
+    rest on upper anyway. Where upper may not rest on lower it stays, as rule ``learned_unsure``
+    with a reason that says so: it weighs against the one stacking left (a dropped learned
+    constraint lives on as 'rather not stacked')."""
+    forbidden = {(c.bottom, c.top) for c in hard}
+    out = []
+    for c in soft:
+        if (c.upper, c.lower) in forbidden:
+            continue
+        if (c.lower, c.upper) in forbidden and c.rule != UNSURE:  # read as what it does
+            why = (
+                f"rather not stacked: '{c.upper}' may not rest on '{c.lower}', people may reject the reverse"
+            )
+            c = c.model_copy(update={"rule": UNSURE, "reason": f"{why}; {c.reason}"})
+        out.append(c)
+    return out
 
 
 def _conflicts(c: NoStackOn, forbidden: set[tuple[str, str]]) -> bool:

@@ -15,8 +15,9 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -27,7 +28,7 @@ import numpy as np
 from ipack.errors import MissingDependencyError
 from ipack.model import Item
 from ipack.semantics.features import FEATURES, item_features
-from ipack.semantics.learned import MODEL_FILE, StackingModel
+from ipack.semantics.learned import DEFAULT_SIGMA, MODEL_FILE, StackingModel
 from ipack.semantics.profile import Profile, profile
 
 #: Names under which BoxED objects are matched into the knowledge base where the readable
@@ -143,6 +144,43 @@ def fit_model(
     return StackingModel(FEATURES, mean, scale, reg.coef_[0].copy(), info)
 
 
+def inner_sigma(
+    scenes: list[DevScene],
+    classes: set[str] | None = None,
+    hold_classes: int = 0,
+    folds: int = 3,
+    seed: int = 0,
+    c: float = DEFAULT_C,
+) -> float:
+    """The model's ``sigma`` by cross-validation inside ``scenes`` (a training part only): the
+    participants in ``folds`` groups; each is scored against a model fitted on the others'
+    scenes, as the root mean square (weighted by instance pairs) of P(model) - P(group) over
+    the group's class pairs among ``classes``. With ``hold_classes`` > 0 the fits also leave
+    that many classes out at a time and only pairs involving them count (unseen classes)."""
+    profiles = boxed_profiles()
+    used = sorted(set(profiles) if classes is None else set(profiles) & classes)
+    rng = np.random.default_rng(seed)
+    people = [int(p) for p in rng.permutation(sorted({s.participant for s in scenes}))]
+    order = [str(x) for x in rng.permutation(used)]
+    n_groups = -(-len(order) // hold_classes) if hold_classes else 1
+    sq = wsum = 0.0
+    for f in range(folds):
+        test_p = set(people[f::folds])
+        train = pair_table(s for s in scenes if s.participant not in test_p)
+        test = pair_table(s for s in scenes if s.participant in test_p)
+        for g in range(n_groups):
+            held = set(order[g::n_groups]) if hold_classes else set()
+            model = fit_model(train, profiles, set(used) - held, c)
+            for (a, b), (k, n) in test.items():
+                if a >= b or n == 0 or a not in used or b not in used:
+                    continue
+                if held and a not in held and b not in held:
+                    continue
+                r = model.p_below(profiles[a], profiles[b]) - k / n
+                sq, wsum = sq + n * r * r, wsum + n
+    return math.sqrt(sq / wsum) if wsum else DEFAULT_SIGMA
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=None, help=f"output JSON (default: the bundled {MODEL_FILE})")
@@ -150,8 +188,16 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     out = args.out or Path(str(resources.files("ipack.data").joinpath(MODEL_FILE)))
     model = fit_model(csv_table(), c=args.c, meta={"data": "BoxED dev table (boxed_preferences_dev.csv)"})
+    # unseen people and unseen classes, as in use: 4 participant groups x 4 classes left out
+    sigma = inner_sigma(list(dev_scenes()), hold_classes=4, folds=4, c=args.c)
+    model = replace(
+        model, sigma=sigma, meta=model.meta | {"sigma": "inner CV, 4 participant folds x 4 classes out"}
+    )
     out.write_text(json.dumps(model.to_json(), indent=1) + "\n", encoding="utf-8")
-    print(f"wrote {out}: {model.meta['pairs']} ordered pairs over {model.meta['classes']} classes")
+    print(
+        f"wrote {out}: {model.meta['pairs']} ordered pairs over {model.meta['classes']} classes, "
+        f"sigma {sigma:.3f}"
+    )
     for name, w in sorted(zip(model.features, model.coef), key=lambda t: -abs(t[1])):
         print(f"  {name:>10s} {w:+.3f}")
 

@@ -30,8 +30,15 @@ SOURCE = "knowledge"
 #: the other way round has P <= 1 - HARD_P = 0.4, the threshold under which metric C counts a
 #: stacking as one people reject.
 HARD_P = 0.6
-#: Soft ``prefer_below`` from this probability on; weight grows with the margin over 0.5.
-SOFT_P = 0.55
+#: Metric C's threshold: a stacking people accept with P below it counts as rejected.
+THETA = 0.4
+#: Spread of a group of people's P around the model's, when the model was fitted without
+#: them (``sigma`` in the model file, from inner cross-validation; this if the file has none).
+DEFAULT_SIGMA = 0.15
+#: Soft weight per unit of risk: ``prefer_below`` weight round(RISK_WEIGHT x risk), where
+#: risk = Phi((THETA - P) / sigma) is the chance that people reject the stacking the
+#: preference penalises; none under weight 1 (risk < 2.5 %).
+RISK_WEIGHT = 20
 #: At most this many features are named in a learned constraint's reason.
 TOP_FEATURES = 2
 
@@ -45,6 +52,7 @@ class StackingModel:
     scale: np.ndarray
     coef: np.ndarray
     meta: dict[str, Any] = field(default_factory=dict)
+    sigma: float = DEFAULT_SIGMA
 
     def z(self, p: Profile) -> np.ndarray:
         """Standardised features of one item."""
@@ -71,6 +79,7 @@ class StackingModel:
             "mean": [round(float(v), 6) for v in self.mean],
             "scale": [round(float(v), 6) for v in self.scale],
             "coef": [round(float(v), 6) for v in self.coef],
+            "sigma": round(float(self.sigma), 6),
             "meta": self.meta,
         }
 
@@ -79,13 +88,24 @@ class StackingModel:
         try:
             feats = tuple(str(f) for f in data["features"])
             arrs = [np.asarray(data[k], dtype=float) for k in ("mean", "scale", "coef")]
+            sigma = float(data.get("sigma", DEFAULT_SIGMA))
         except (KeyError, TypeError, ValueError) as e:
             raise IpackError(f"{origin}: malformed model ({e})") from None
         if feats != FEATURES:
             raise IpackError(f"{origin}: features {list(feats)} differ from ipack's {list(FEATURES)}")
         if any(a.shape != (len(feats),) for a in arrs) or np.any(arrs[1] <= 0):
             raise IpackError(f"{origin}: mean, scale and coef need one value per feature (scale > 0)")
-        return cls(feats, arrs[0], arrs[1], arrs[2], dict(data.get("meta", {})))
+        if not 0 < sigma < 10:
+            raise IpackError(f"{origin}: sigma must be a positive spread of probabilities, got {sigma}")
+        return cls(feats, arrs[0], arrs[1], arrs[2], dict(data.get("meta", {})), sigma)
+
+    def risk(self, p: float) -> float:
+        """The chance that people reject a stacking the model accepts with P = ``p``."""
+        return 0.5 * (1.0 + math.erf((THETA - p) / (self.sigma * math.sqrt(2.0))))
+
+    def risk_weight(self, p: float) -> int:
+        """Soft weight against a stacking the model accepts with P = ``p`` (0: none)."""
+        return min(1000, round(RISK_WEIGHT * self.risk(p)))
 
 
 @lru_cache(maxsize=1)
@@ -128,60 +148,56 @@ def feature_groups(profiles: list[Profile]) -> list[list[int]]:
     return list(groups.values())
 
 
-def _pairs(lo: list[int], up: list[int], same: bool) -> list[tuple[int, int]]:
-    """Item index pairs of two groups (one group with itself: each unordered pair once)."""
-    if same:
-        return [(a, b) for k, a in enumerate(lo) for b in lo[k + 1 :]]
-    return [(a, b) for a in lo for b in up]
-
-
 @dataclass(frozen=True)
 class GroupDecision:
     """The model's verdict on one pair of feature groups: people put ``lower`` (item indices)
-    below ``upper`` with probability ``p``; ``same`` when both are one group."""
+    below ``upper`` with probability ``p`` >= 0.5. ``hard``: ``lower`` must not rest on
+    ``upper``; ``against``: soft weight against ``lower`` on ``upper``; ``unsure``: soft weight
+    against ``upper`` on ``lower`` too (the order people prefer, where they may reject it)."""
 
     lower: list[int]
     upper: list[int]
     p: float
     hard: bool
-    soft: bool
-    same: bool
+    against: int
+    unsure: int
     reason: str
 
     def pairs(self) -> list[tuple[int, int]]:
         """The (lower, upper) item index pairs it covers."""
-        return _pairs(self.lower, self.upper, self.same)
+        return [(a, b) for a in self.lower for b in self.upper]
 
 
 def group_decisions(
-    profiles: list[Profile], model: StackingModel, hard_p: float = HARD_P, soft_p: float = SOFT_P
+    profiles: list[Profile], model: StackingModel, hard_p: float = HARD_P
 ) -> list[GroupDecision]:
     """The model once per pair of ``feature_groups`` (the cost grows with the number of distinct
-    items, not of item pairs); only pairs with P >= ``min(hard_p, soft_p)``."""
+    items, not of item pairs); pairs within one group (copies of an item) get nothing."""
     groups = feature_groups(profiles)
     reps = [profiles[g[0]] for g in groups]
     scores = [model.score(p) for p in reps]
     out = []
     for gi in range(len(groups)):
-        for gj in range(gi, len(groups)):
+        for gj in range(gi + 1, len(groups)):
             d = scores[gi] - scores[gj]
             q = _sigmoid(abs(d))
-            if q < hard_p and q < soft_p:
+            against, unsure = model.risk_weight(1.0 - q), model.risk_weight(q)
+            if q < hard_p and not against and not unsure:
                 continue
             lo, up = (gi, gj) if d >= 0 else (gj, gi)
             reason = why(model, reps[lo], reps[up])
-            out.append(GroupDecision(groups[lo], groups[up], q, q >= hard_p, q >= soft_p, gi == gj, reason))
+            out.append(GroupDecision(groups[lo], groups[up], q, q >= hard_p, against, unsure, reason))
     return out
 
 
 def derive_learned(
-    profiles: list[Profile],
-    model: StackingModel | None = None,
-    hard_p: float = HARD_P,
-    soft_p: float = SOFT_P,
+    profiles: list[Profile], model: StackingModel | None = None, hard_p: float = HARD_P
 ) -> tuple[list[NoStackOn], list[PreferBelow]]:
     """Hard ``no_stack_on`` for pairs with P >= ``hard_p`` (the item people put above must not
-    be below) and soft ``prefer_below`` for P >= ``soft_p`` (weight 1 + 10 (P - 0.5), rounded).
+    be below) and soft ``prefer_below`` weighted by the risk that people reject a stacking
+    (``StackingModel.risk_weight``): against the order people disfavour (rule ``learned_below``)
+    and, where even the order they favour is at risk, against that one too (rule
+    ``learned_unsure``: rather not stacked at all).
 
     ``group_decisions`` expanded to the item pairs, in the order of the per-pair loop over
     ``learned_pairs`` (same constraints, same order). The output has one constraint per item
@@ -189,31 +205,29 @@ def derive_learned(
     # (lower item index, higher item index, constraint): sorted into the per-pair loop's order
     hard: list[tuple[int, int, NoStackOn]] = []
     soft: list[tuple[int, int, PreferBelow]] = []
-    for g in group_decisions(profiles, model or default_model(), hard_p, soft_p):
+    for g in group_decisions(profiles, model or default_model(), hard_p):
         lo, up = profiles[g.lower[0]], profiles[g.upper[0]]
+        pairs = [(min(a, b), max(a, b), profiles[a].item.id, profiles[b].item.id) for a, b in g.pairs()]
         if g.hard:
             text = f"{lo.label} on {up.label}: P(person puts the {up.label} above) {g.p:.2f}; {g.reason}"
-            hard += [
-                (min(a, b), max(a, b), _no_stack(profiles[b].item.id, profiles[a].item.id, text))
-                for a, b in g.pairs()
-            ]
-        if g.soft:
+            hard += [(i, j, _no_stack(b, a, text, "learned_order")) for i, j, a, b in pairs]
+        if g.against:
             text = f"P(person puts the {lo.label} below) {g.p:.2f}; {g.reason}"
-            weight = max(1, round(1 + 10 * (g.p - 0.5)))
-            soft += [
-                (min(a, b), max(a, b), _prefer(profiles[a].item.id, profiles[b].item.id, weight, text))
-                for a, b in g.pairs()
-            ]
+            soft += [(i, j, _prefer(a, b, g.against, text, "learned_below")) for i, j, a, b in pairs]
+        if g.unsure:
+            text = (
+                f"rather not stacked: P(person puts the {lo.label} below the {up.label}) only {g.p:.2f}, "
+                f"people may reject either order"
+            )
+            soft += [(i, j, _prefer(b, a, g.unsure, text, "learned_unsure")) for i, j, a, b in pairs]
     hard.sort(key=lambda t: (t[0], t[1]))
     soft.sort(key=lambda t: (t[0], t[1]))
     return [c for _, _, c in hard], [c for _, _, c in soft]
 
 
-def _no_stack(bottom: str, top: str, reason: str) -> NoStackOn:
-    return NoStackOn(bottom=bottom, top=top, reason=reason, source=SOURCE, rule="learned_order")
+def _no_stack(bottom: str, top: str, reason: str, rule: str) -> NoStackOn:
+    return NoStackOn(bottom=bottom, top=top, reason=reason, source=SOURCE, rule=rule)
 
 
-def _prefer(lower: str, upper: str, weight: int, reason: str) -> PreferBelow:
-    return PreferBelow(
-        lower=lower, upper=upper, weight=weight, reason=reason, source=SOURCE, rule="learned_below"
-    )
+def _prefer(lower: str, upper: str, weight: int, reason: str, rule: str) -> PreferBelow:
+    return PreferBelow(lower=lower, upper=upper, weight=weight, reason=reason, source=SOURCE, rule=rule)

@@ -214,8 +214,10 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     prefer: dict[tuple[int, int], int] = {}
     for pb in scene.constraints.prefer_below:
         lo, up = idx[pb.lower], idx[pb.upper]
-        if (lo, up) not in prefer and (lo, up) not in hard and (up, lo) not in hard:
-            prefer[(lo, up)] = pb.weight  # a hard rule on the pair makes the preference moot
+        if (lo, up) not in prefer and (up, lo) not in hard:
+            # moot only where lo may not rest on up; where up may not rest on lo it still
+            # weighs against the one stacking left, lo on up (learned "rather not stacked")
+            prefer[(lo, up)] = pb.weight
     prob = Problem(
         scene,
         g,
