@@ -55,7 +55,8 @@ def derive(
 ) -> tuple[Scene, ConstraintDerivation]:
     """The scene with generated constraints merged into its own (and upright set where the
     generator says so), and the record of what was generated. A scene beyond the supported
-    size (``ipack.solve.api.MAX_ITEMS``) is refused before any rule runs."""
+    size (``ipack.solve.api.MAX_ITEMS``: the constraints are pairwise) is refused before any
+    rule runs; deriving them cannot stop early, so a short limit can pass here already."""
     from ipack.solve.api import check_size
 
     check_size(scene)
@@ -95,11 +96,15 @@ def plan(
 
     check_time_limit(time_limit)
     run, record = derive(scene, constraints, cache=cache)
-    limit = time_limit if time_limit is not None else run.settings.time_limit
+    full = time_limit if time_limit is not None else run.settings.time_limit
+    limit = full
     if not run.settings.deterministic:  # generating the constraints counts against the limit
-        limit = max(1e-6, limit - record.seconds)
+        limit = max(1e-6, full - record.seconds)
     out = solve(run, solver, limit, explain=explain)
     out.derivation = record
+    if not run.settings.deterministic and record.seconds >= full:
+        note = f"deriving the constraints took {record.seconds:.2f} s of the {full:g} s time limit"
+        out.message = f"{note}; {out.message}" if out.message else note
     return out
 
 
