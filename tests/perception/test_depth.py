@@ -144,3 +144,23 @@ def test_intrinsics_errors(tmp_path):
     )
     with pytest.raises(SceneError, match="rigid"):
         Camera.from_json(p)
+
+
+def test_strong_white_noise_still_finds_the_items():
+    """10 mm white noise per pixel (well above a real sensor's at 0.9 m): the workspace and the
+    step/crease thresholds follow the noise measured on the table, so items are still found."""
+    rng = np.random.default_rng(3)
+    sets = [random_tabletop(6, rng) for _ in range(2)]
+    results = [evaluate_frame(look_down_camera(), s, 0.01, k) for k, s in enumerate(sets)]
+    tp, total = sum(r["tp"] for r in results), sum(r["items"] for r in results)
+    assert tp >= 0.8 * total
+    assert float(np.median([e for r in results for e in r["errors"]])) < 0.03
+
+
+def test_bench_report_is_a_model():
+    from ipack.bench.perception import SyntheticReport, perception_markdown, run_perception_bench
+
+    rep = run_perception_bench(scenes=1, items=3, noises=(0.0,), seed=2)
+    assert isinstance(rep, SyntheticReport) and rep.rows[0].recall == 1.0
+    assert "| 0.0 | 1.000 |" in perception_markdown(rep, 1, 3)
+    assert rep.model_dump(mode="json")["rows"][0]["items"] == 3

@@ -49,14 +49,14 @@ def _cluster_frame(tilt: float):
 def test_touching_and_stacked_items_stay_apart(tilt):
     fr = _cluster_frame(tilt)
     r = evaluate_realistic(fr, "clean", seed=1)
-    assert r["required"] == 6
-    assert r["tp"] == 6 and r["phantoms"] == 0
-    assert min(r["ious"]) > 0.5
-    assert sorted(r["errors"])[2] < 0.01  # most within 1 cm (stacked heights from the item below)
+    assert r.required == 6
+    assert r.tp == 6 and r.phantoms == 0
+    assert min(r.ious) > 0.5
+    assert sorted(r.errors)[2] < 0.01  # most within 1 cm (stacked heights from the item below)
 
 
 def test_stacked_heights_and_clusters_under_sensor_noise():
     fr = _cluster_frame(45.0)
     r = evaluate_realistic(fr, "realistic", seed=1)
-    assert r["tp"] >= 5 and r["phantoms"] <= 2
-    assert sorted(r["errors"])[2] < 0.01
+    assert r.tp >= 5 and r.phantoms <= 2
+    assert sorted(r.errors)[2] < 0.01

@@ -7,12 +7,68 @@ import statistics
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel
 
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import detect, fit_plane, table_frame
 from ipack.perception.geometry import measure, world_points
 from ipack.perception.synthetic import Solid, look_down_camera, render
 from ipack.perception.tracking import mask_iou
+
+
+class SyntheticRow(BaseModel):
+    """One noise level of the synthetic bench (dims errors in metres)."""
+
+    noise_m: float
+    recall: float | None
+    precision: float | None
+    median_dims_error_m: float | None
+    p95_dims_error_m: float | None
+    max_dims_error_m: float | None
+    items: int
+
+
+class SyntheticReport(BaseModel):
+    config: dict[str, Any]
+    rows: list[SyntheticRow]
+
+
+class FrameResult(BaseModel):
+    """One realistic frame against its ground truth."""
+
+    tp: int
+    required: int
+    detections: int
+    phantoms: int
+    ious: list[float]
+    errors: list[float]
+    errors_visible: list[float]
+    seconds: float
+    cpu_seconds: float
+
+
+class RealisticRow(BaseModel):
+    """One row of the realistic bench (a condition over ``frames`` frames)."""
+
+    row: str
+    frames: int
+    items: int
+    recall: float | None
+    precision: float | None
+    phantoms_per_10_frames: float | None
+    mean_mask_iou: float | None
+    median_dims_error_m: float | None
+    p90_dims_error_m: float | None
+    visible_items: int
+    median_dims_error_visible_m: float | None
+    p90_dims_error_visible_m: float | None
+    median_seconds: float | None
+    median_cpu_seconds: float | None
+
+
+class RealisticReport(BaseModel):
+    config: dict[str, Any]
+    rows: list[RealisticRow]
 
 
 def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26, gap: float = 0.03) -> list[Solid]:
@@ -66,7 +122,8 @@ def run_perception_bench(
     items: int = 6,
     noises: tuple[float, ...] = (0.0, 0.001, 0.002, 0.005, 0.01),
     seed: int = 0,
-) -> dict[str, Any]:
+) -> SyntheticReport:
+    """Recall, precision and dims error of the depth detector per white-noise level."""
     cam = look_down_camera()
     rng = np.random.default_rng(seed)
     sets = [random_tabletop(items, rng) for _ in range(scenes)]
@@ -79,32 +136,27 @@ def run_perception_bench(
             tp, det, tot = tp + r["tp"], det + r["detections"], tot + r["items"]
             errs += r["errors"]
         rows.append(
-            {
-                "noise_m": noise,
-                "recall": tp / tot if tot else None,
-                "precision": tp / det if det else None,
-                "median_dims_error_m": statistics.median(errs) if errs else None,
-                "p95_dims_error_m": float(np.quantile(errs, 0.95)) if errs else None,
-                "max_dims_error_m": max(errs) if errs else None,
-                "items": tot,
-            }
+            SyntheticRow(
+                noise_m=noise,
+                recall=tp / tot if tot else None,
+                precision=tp / det if det else None,
+                median_dims_error_m=statistics.median(errs) if errs else None,
+                p95_dims_error_m=float(np.quantile(errs, 0.95)) if errs else None,
+                max_dims_error_m=max(errs) if errs else None,
+                items=tot,
+            )
         )
-    return {
-        "config": {
-            "scenes": scenes,
-            "items": items,
-            "seed": seed,
-            "camera": "640x480, f=600 px, 0.9 m above the table, looking down",
-        },
-        "rows": rows,
-    }
+    camera = "640x480, f=600 px, 0.9 m above the table, looking down"
+    return SyntheticReport(
+        config={"scenes": scenes, "items": items, "seed": seed, "camera": camera}, rows=rows
+    )
 
 
 def _num(v: float | None) -> str:
     return "-" if v is None else f"{v:.3f}"
 
 
-def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
+def perception_markdown(rep: SyntheticReport, scenes: int, items: int) -> str:
     """The perception report as a markdown table (dims in mm)."""
 
     def mm(v: float | None) -> str:
@@ -114,20 +166,19 @@ def perception_markdown(rep: dict[str, Any], scenes: int, items: int) -> str:
         "| depth noise [mm] | recall | precision | median dims error [mm] | p95 [mm] | max [mm] |",
         "|---|---|---|---|---|---|",
     ]
-    for r in rep["rows"]:
+    for r in rep.rows:
         lines.append(
-            f"| {r['noise_m'] * 1000:.1f} | {_num(r['recall'])} | {_num(r['precision'])} | "
-            f"{mm(r['median_dims_error_m'])} | {mm(r['p95_dims_error_m'])} | "
-            f"{mm(r['max_dims_error_m'])} |"
+            f"| {r.noise_m * 1000:.1f} | {_num(r.recall)} | {_num(r.precision)} | "
+            f"{mm(r.median_dims_error_m)} | {mm(r.p95_dims_error_m)} | {mm(r.max_dims_error_m)} |"
         )
-    return f"{scenes} scenes x {items} items ({rep['config']['camera']})\n" + "\n".join(lines) + "\n"
+    return f"{scenes} scenes x {items} items ({rep.config['camera']})\n" + "\n".join(lines) + "\n"
 
 
 REALISTIC_TILTS = (0.0, 15.0, 30.0, 45.0, 60.0)
 REALISTIC_NOISES = ("clean", "low", "realistic", "high")
 
 
-def evaluate_realistic(frame: Any, noise: str, seed: int) -> dict[str, Any]:
+def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
     """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
     frame with sensor noise; match detections to the true items by mask IoU >= 0.5."""
     import time
@@ -177,54 +228,54 @@ def evaluate_realistic(frame: Any, noise: str, seed: int) -> dict[str, Any]:
             errors.append(max(abs(got[0] - true[0]), abs(got[1] - true[1]), abs(got[2] - true[2])))
             if seen[k] >= 0.9:
                 errors_visible.append(errors[-1])
-    return {
-        "tp": len(used_t & required),
-        "required": len(required),
-        "detections": len(dets),
-        "phantoms": len(dets) - len(used_d),
-        "ious": ious,
-        "errors": errors,
-        "errors_visible": errors_visible,
-        "seconds": seconds,
-        "cpu_seconds": cpu,
-    }
+    return FrameResult(
+        tp=len(used_t & required),
+        required=len(required),
+        detections=len(dets),
+        phantoms=len(dets) - len(used_d),
+        ious=ious,
+        errors=errors,
+        errors_visible=errors_visible,
+        seconds=seconds,
+        cpu_seconds=cpu,
+    )
 
 
-def _row(label: str, results: list[dict[str, Any]]) -> dict[str, Any]:
-    tp = sum(r["tp"] for r in results)
-    req = sum(r["required"] for r in results)
-    det = sum(r["detections"] for r in results)
-    ph = sum(r["phantoms"] for r in results)
-    errs = [e for r in results for e in r["errors"]]
-    vis = [e for r in results for e in r["errors_visible"]]
-    ious = [e for r in results for e in r["ious"]]
-    return {
-        "row": label,
-        "frames": len(results),
-        "items": req,
-        "recall": tp / req if req else None,
-        "precision": (det - ph) / det if det else None,
-        "phantoms_per_10_frames": 10 * ph / len(results) if results else None,
-        "mean_mask_iou": float(np.mean(ious)) if ious else None,
-        "median_dims_error_m": statistics.median(errs) if errs else None,
-        "p90_dims_error_m": float(np.quantile(errs, 0.9)) if errs else None,
-        "visible_items": len(vis),
-        "median_dims_error_visible_m": statistics.median(vis) if vis else None,
-        "p90_dims_error_visible_m": float(np.quantile(vis, 0.9)) if vis else None,
-        "median_seconds": statistics.median(r["seconds"] for r in results) if results else None,
-        "median_cpu_seconds": statistics.median(r["cpu_seconds"] for r in results) if results else None,
-    }
+def _row(label: str, results: list[FrameResult]) -> RealisticRow:
+    tp = sum(r.tp for r in results)
+    req = sum(r.required for r in results)
+    det = sum(r.detections for r in results)
+    ph = sum(r.phantoms for r in results)
+    errs = [e for r in results for e in r.errors]
+    vis = [e for r in results for e in r.errors_visible]
+    ious = [e for r in results for e in r.ious]
+    return RealisticRow(
+        row=label,
+        frames=len(results),
+        items=req,
+        recall=tp / req if req else None,
+        precision=(det - ph) / det if det else None,
+        phantoms_per_10_frames=10 * ph / len(results) if results else None,
+        mean_mask_iou=float(np.mean(ious)) if ious else None,
+        median_dims_error_m=statistics.median(errs) if errs else None,
+        p90_dims_error_m=float(np.quantile(errs, 0.9)) if errs else None,
+        visible_items=len(vis),
+        median_dims_error_visible_m=statistics.median(vis) if vis else None,
+        p90_dims_error_visible_m=float(np.quantile(vis, 0.9)) if vis else None,
+        median_seconds=statistics.median(r.seconds for r in results) if results else None,
+        median_cpu_seconds=statistics.median(r.cpu_seconds for r in results) if results else None,
+    )
 
 
-def run_realistic_bench(frames: int = 10, seed: int = 0) -> dict[str, Any]:
+def run_realistic_bench(frames: int = 10, seed: int = 0) -> RealisticReport:
     """Recall, phantoms, mask IoU, dims error and time per frame on PyBullet-rendered rooms,
     one factor at a time around 45 degrees / realistic noise / clutter: by tilt, by noise
     level, by clutter."""
     from ipack.perception.room import realistic_frame
 
-    cache: dict[tuple[float, bool, str], list[dict[str, Any]]] = {}
+    cache: dict[tuple[float, bool, str], list[FrameResult]] = {}
 
-    def cell(tilt: float, clutter: bool, noise: str) -> list[dict[str, Any]]:
+    def cell(tilt: float, clutter: bool, noise: str) -> list[FrameResult]:
         key = (tilt, clutter, noise)
         if key not in cache:
             out = []
@@ -239,18 +290,17 @@ def run_realistic_bench(frames: int = 10, seed: int = 0) -> dict[str, Any]:
     rows = [_row(f"tilt {t:.0f} deg", cell(t, True, "realistic")) for t in REALISTIC_TILTS]
     rows += [_row(f"noise {n}", cell(45.0, True, n)) for n in REALISTIC_NOISES]
     rows += [_row(f"clutter {c}", cell(45.0, c == "cluttered", "realistic")) for c in ("sparse", "cluttered")]
-    return {
-        "config": {
-            "frames": frames,
-            "seed": seed,
-            "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
-            "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
-        },
-        "rows": rows,
+    config = {
+        "frames": frames,
+        "seed": seed,
+        "frame_seeds": f"{seed * 1000}..{seed * 1000 + frames - 1}",
+        "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
+        "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
     }
+    return RealisticReport(config=config, rows=rows)
 
 
-def realistic_markdown(rep: dict[str, Any]) -> str:
+def realistic_markdown(rep: RealisticReport) -> str:
     """The realistic bench as a markdown table (dims error and times in mm and s)."""
 
     def f(v: float | None, k: float = 1.0, d: int = 1) -> str:
@@ -262,15 +312,13 @@ def realistic_markdown(rep: dict[str, Any]) -> str:
         "s / frame (CPU) |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for r in rep["rows"]:
+    for r in rep.rows:
         lines.append(
-            f"| {r['row']} | {r['frames']} | {r['items']} | {f(r['recall'], d=3)} | "
-            f"{f(r['precision'], d=3)} | "
-            f"{f(r['phantoms_per_10_frames'])} | {f(r['mean_mask_iou'], d=3)} | "
-            f"{f(r['median_dims_error_m'], 1000)} / {f(r['p90_dims_error_m'], 1000)} | "
-            f"{f(r['median_dims_error_visible_m'], 1000)} / {f(r['p90_dims_error_visible_m'], 1000)} "
-            f"({r['visible_items']}) | "
-            f"{f(r['median_seconds'], d=2)} | {f(r['median_cpu_seconds'], d=2)} |"
+            f"| {r.row} | {r.frames} | {r.items} | {f(r.recall, d=3)} | {f(r.precision, d=3)} | "
+            f"{f(r.phantoms_per_10_frames)} | {f(r.mean_mask_iou, d=3)} | "
+            f"{f(r.median_dims_error_m, 1000)} / {f(r.p90_dims_error_m, 1000)} | "
+            f"{f(r.median_dims_error_visible_m, 1000)} / {f(r.p90_dims_error_visible_m, 1000)} "
+            f"({r.visible_items}) | {f(r.median_seconds, d=2)} | {f(r.median_cpu_seconds, d=2)} |"
         )
-    c = rep["config"]
+    c = rep.config
     return f"{c['camera']}; rows vary one factor around: {c['default']}\n" + "\n".join(lines) + "\n"

@@ -128,16 +128,16 @@ def bench_perception(
     if realistic:
         from ipack.bench.perception import run_realistic_bench
 
-        rep = run_realistic_bench(frames, seed)
+        real = run_realistic_bench(frames, seed)
         if as_json:
-            emit_json(rep)
+            emit_json(real.model_dump(mode="json"))
         else:
-            sys.stdout.write(realistic_markdown(rep))
+            sys.stdout.write(realistic_markdown(real))
         return
     levels = tuple(float(v) for v in noise.split(","))
     rep = run_perception_bench(scenes, items, levels, seed)
     if as_json:
-        emit_json(rep)
+        emit_json(rep.model_dump(mode="json"))
         return
     sys.stdout.write(perception_markdown(rep, scenes, items))
 

@@ -85,7 +85,60 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     q90 = float(np.quantile(z, 0.9))
     height = float(np.median(z[z >= q90 - top_window]))
     L, W, yaw, centre = footprint(points_w[:, :2])
+    ball = sphere_fit(points_w)
+    if ball is not None and abs(ball[2] - ball[3]) < 0.25 * ball[3] and max(L, W) < 2.6 * ball[3]:
+        d = 2 * ball[3]  # a ball resting on the table: its visible cap under-measures every side
+        return Measured(dims=(d, d, d), centre=(ball[0], ball[1]), yaw=0.0, points=len(points_w))
+    disc = circle_fit(points_w[:, :2])
+    if disc is not None and L < 1.25 * W and 2 * disc[2] < 1.3 * L:
+        d = max(2 * disc[2], L)  # an upright round item: the arc seen gives the radius
+        return Measured(dims=(d, d, height), centre=(disc[0], disc[1]), yaw=0.0, points=len(points_w))
     return Measured(dims=(L, W, height), centre=centre, yaw=yaw, points=len(points_w))
+
+
+def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
+    """(cx, cy, cz, r) of a least-squares sphere through the points when they lie on one (median
+    residual within max(3 mm, 6 % of r), 90th percentile within 15 % of r), else None."""
+    if len(p) < 50:
+        return None
+    A = np.c_[2 * p, np.ones(len(p))]
+    sol, *_ = np.linalg.lstsq(A, (p**2).sum(axis=1), rcond=None)
+    c = sol[:3]
+    r2 = float(sol[3] + c @ c)
+    if r2 <= 0:
+        return None
+    r = float(np.sqrt(r2))
+    res = np.abs(np.linalg.norm(p - c, axis=1) - r)
+    if not 0.02 <= r <= 0.15 or np.median(res) > max(0.003, 0.06 * r) or np.quantile(res, 0.9) > 0.15 * r:
+        return None
+    return float(c[0]), float(c[1]), float(c[2]), r
+
+
+def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
+    """(cx, cy, r) of a circle through the footprint's outline (convex hull vertices) when the
+    outline is round (median residual within 4 % of r, 80th percentile within 8 %), else None."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    xy = main_blob(xy)
+    if len(xy) < 30:
+        return None
+    try:
+        hull = xy[ConvexHull(xy).vertices]
+    except (QhullError, ValueError):
+        return None
+    if len(hull) < 8:
+        return None
+    A = np.c_[2 * hull, np.ones(len(hull))]
+    sol, *_ = np.linalg.lstsq(A, (hull**2).sum(axis=1), rcond=None)
+    c = sol[:2]
+    r2 = float(sol[2] + c @ c)
+    if r2 <= 0:
+        return None
+    r = float(np.sqrt(r2))
+    res = np.abs(np.linalg.norm(hull - c, axis=1) - r)
+    if not 0.01 <= r <= 0.15 or np.median(res) > 0.04 * r or np.quantile(res, 0.8) > 0.08 * r:
+        return None
+    return float(c[0]), float(c[1]), r
 
 
 def footprint(xy: np.ndarray) -> tuple[float, float, float, tuple[float, float]]:

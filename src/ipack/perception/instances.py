@@ -8,7 +8,13 @@ import numpy as np
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection, Plane
 from ipack.perception.segment import _fill, cues, isolated_pixels, merge, oversegment
-from ipack.perception.support import ITEM_MAX_HEIGHT, Workspace, _basis, find_workspace, inside_extent
+from ipack.perception.support import (
+    ITEM_MAX_HEIGHT,
+    Workspace,
+    _basis,
+    find_workspace,
+    inside_extent,
+)
 
 
 def segment_frame(
@@ -48,7 +54,7 @@ def segment_frame(
         sl = (slice(max(ys.min() - 8, 0), ys.max() + 9), slice(max(xs.min() - 8, 0), xs.max() + 9))
         dz = _fill(depth[sl], fg[sl])
         pts = (camera.rays()[sl] * dz[..., None]).copy()
-        c = cues(dz, pts, region[sl], None if rgb is None else rgb[sl], fg[sl])
+        c = cues(dz, pts, region[sl], None if rgb is None else rgb[sl], fg[sl], ws.noise)
         merged = merge(oversegment(region[sl], c), c, min_pixels)
         merged = join_split_supports(merged, np.nan_to_num(ws.height[sl]), c.lab)
         lab[sl] = absorb_fragments(merged, fg[sl], min_pixels)
@@ -64,6 +70,12 @@ def segment_frame(
         if (~inside_extent(pts_k, ws.extent)).mean() > 0.5:
             ws.warnings.append(
                 f"a structure at pixels {_box(sl)} stands mostly outside the table: not an item, left out"
+            )
+            continue
+        if len(ws.extent) and _on_edge_line(pts_k, ws.extent):
+            ws.warnings.append(
+                f"a structure at pixels {_box(sl)} rises along the table's edge (its foot is the edge "
+                "line, the table hides the rest): not an item, left out"
             )
             continue
         if _rises_from_below(lab == k, depth, below):
@@ -133,6 +145,14 @@ def _rises_from_below(mask: np.ndarray, depth: np.ndarray, below: np.ndarray) ->
         return False
     near = ndimage.maximum_filter(np.where(m, d, 0.0), 7)
     return int((np.abs(d[ring] - near[ring]) < 0.03).sum()) >= 10
+
+
+def _on_edge_line(uv: np.ndarray, extent: np.ndarray, band: float = 0.015) -> bool:
+    """Nearly all of the region's points have their foot within ``band`` of the extent's
+    boundary: a surface rising just behind the table's edge (a robot pedestal, a cabinet),
+    whose foot the table hides; an item on the table has a top whose feet lie inside."""
+    inside = -(uv @ extent[:, :2].T + extent[:, 2]).max(axis=1)  # distance inside the hull
+    return float((inside < band).mean()) > 0.85
 
 
 def _fragment(m: np.ndarray, measured: int, min_pixels: int) -> bool:

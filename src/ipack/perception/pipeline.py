@@ -75,25 +75,27 @@ def _snap(measured: tuple[float, float, float], standard: tuple[float, float, fl
     return all(abs(x - y) <= STANDARD_TOLERANCE * y for x, y in zip(a, b))
 
 
-def _floating(mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace) -> bool:
-    """The region's lowest points are well above the table and the table is seen right below
-    them (so nothing hides a support): it hangs above the table, e.g. an arm."""
+def _floating(mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace) -> str | None:
+    """Why the region is no item standing on the table, if it is none: its lowest points are
+    well above the table and the table is seen right below them (nothing hides a support: it
+    hangs above the table, e.g. an arm), or what is below them lies outside the image (a
+    structure rising beyond the image border, which cannot be measured)."""
     from ipack.perception.geometry import world_points
 
     T = ws.T_world_camera
     pw = world_points(depth_m, mask, camera, T)
     if len(pw) < 10 or float(np.quantile(pw[:, 2], 0.03)) < 0.04:
-        return False
+        return None
     rim = pw[pw[:, 2] <= np.quantile(pw[:, 2], 0.03) + 0.01].copy()
     rim[:, 2] = 0.0
     cam = (rim - T[:3, 3]) @ T[:3, :3]  # world -> camera
     uv = np.floor(camera.project(cam[cam[:, 2] > 0])).astype(int)
     ok = (uv[:, 0] >= 0) & (uv[:, 0] < camera.width) & (uv[:, 1] >= 0) & (uv[:, 1] < camera.height)
+    if not len(ok) or float(ok.mean()) < 0.5:
+        return "rises from below the image border above the table's level (cannot be measured)"
     u, v = uv[ok, 0], uv[ok, 1]
-    if not len(u):
-        return False
     table = np.abs(np.nan_to_num(ws.height[v, u], nan=1.0)) < 0.015
-    return float((table & ~mask[v, u]).mean()) > 0.5
+    return "hangs above the table (an arm?)" if float((table & ~mask[v, u]).mean()) > 0.5 else None
 
 
 def _fits_some(dims: tuple[float, float, float], containers: list[Container]) -> bool:
@@ -129,8 +131,8 @@ def _measured_items(
     for k, (d, m) in enumerate(zip(dets, measured)):
         if m is None:
             warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
-        elif on[k] is None and _floating(d.mask, depth_m, camera, ws):
-            warnings.append(f"a region at pixels {d.box} hangs above the table (an arm?): left out")
+        elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws)):
+            warnings.append(f"a region at pixels {d.box} {why}: not an item, left out")
         elif not _fits_some(m.dims, containers):
             dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
             warnings.append(
@@ -141,6 +143,89 @@ def _measured_items(
     index = {k: i for i, k in enumerate(keep)}
     sup = [index.get(on[k]) if on[k] is not None else None for k in keep]  # type: ignore[arg-type]
     return [dets[k] for k in keep], [measured[k] for k in keep], sup, warnings  # type: ignore[misc]
+
+
+def _dims_and_mass(
+    m: Measured,
+    label: str,
+    named: bool,
+    v: object | None,
+    size_lookup: SizeLookup | None,
+    sources: dict[str, list[float] | float | str],
+) -> tuple[tuple[float, float, float], float, str | None]:
+    """Fused dims and mass of one item (sources recorded in ``sources``) and a size conflict
+    between the measurement and the named class, if any."""
+    dims = m.dims
+    kb_dims, kb_mass, family = _kb_estimate(label) if named else (None, None, "")
+    conflict = size_conflict(m.dims, kb_dims, label) if kb_dims is not None else None
+    if conflict:
+        sources["size_conflict"] = conflict
+    if v is not None:
+        sources["vlm_dims"] = list(v.dims)  # type: ignore[attr-defined]
+        sources["vlm_mass"] = v.mass  # type: ignore[attr-defined]
+    if kb_dims is not None:
+        sources["kb_dims"] = list(kb_dims)
+        sources["kb_mass"] = round(kb_mass or 0.0, 4)
+    used = "depth"
+    if size_lookup is not None and (looked := size_lookup(label, dims)) is not None:
+        dims, used = tuple(looked), "size_lookup"  # type: ignore[assignment]
+    elif kb_dims is not None and family in STANDARD_FAMILIES and _snap(dims, kb_dims):
+        dims, used = (max(kb_dims[:2]), min(kb_dims[:2]), kb_dims[2]), "kb_standard"
+    sources["dims_used"] = used
+    if v is not None:
+        mass, msrc = float(v.mass), "vlm"  # type: ignore[attr-defined]
+    elif kb_mass is not None:
+        mass, msrc = kb_mass, "kb"
+    else:
+        mass, msrc = float(np.prod(dims)) * DEFAULT_DENSITY, "volume_estimate"
+    sources["mass_used"] = msrc
+    return dims, mass, conflict
+
+
+@dataclass
+class _Frame:
+    """What every item of one frame shares."""
+
+    camera: Camera
+    detector: str
+    vlm: bool
+    size_lookup: SizeLookup | None
+
+
+def _item(
+    k: int, d: Detection, m: Measured, on: int | None, v: object | None, user: str, f: _Frame
+) -> tuple[Item, list[str]]:
+    """Item ``k`` (1-based label number) and its warnings."""
+    label = getattr(v, "name", "") or user or f"object {k}"
+    named = v is not None or bool(user)
+    sources: dict[str, list[float] | float | str] = {"depth_dims": [round(x, 4) for x in m.dims]}
+    if on is not None:
+        sources["rests_on"] = f"item{on + 1}"
+    dims, mass, conflict = _dims_and_mass(m, label, named, v, f.size_lookup, sources)
+    warnings = [f"item{k} ({label}): {conflict}"] if conflict else []
+    conf = float(getattr(v, "confidence", 0.5 if not f.vlm else 1.0)) * (0.5 if conflict else 1.0)
+    cam = f.camera
+    if d.box[0] <= 0 or d.box[1] <= 0 or d.box[2] >= cam.width or d.box[3] >= cam.height:
+        conf *= 0.5
+        warnings.append(f"item{k} ({label}) touches the image border: it may be cut off")
+    obs = Observation(
+        detector=f.detector,
+        pose=(m.centre[0], m.centre[1], m.yaw),
+        box=d.box,
+        mask_rle=encode(d.mask),
+        image_size=(cam.width, cam.height),
+        label_number=k,
+        sources=sources,
+        confidence=min(1.0, conf),
+    )
+    item = Item(
+        id=f"item{k}",
+        name=label if named else "",
+        dims=tuple(round(max(x, 0.005), 4) for x in dims),
+        mass=max(round(mass, 4), 0.001),
+        observed=obs,
+    )
+    return item, warnings
 
 
 def perceive(
@@ -184,66 +269,15 @@ def perceive(
 
         seen, stats = select_items(png, numbers, vlm)
         chosen = {s.number: s for s in seen}
+    frame = _Frame(camera=camera, detector=detector, vlm=bool(vlm), size_lookup=size_lookup)
     items = []
     for k, (d, m) in enumerate(zip(dets, measured), start=1):
         user = given[k - 1] if given else ""
         if (vlm and k not in chosen) or user.lower() in SKIP:
             continue
-        v = chosen.get(k)
-        label = getattr(v, "name", "") or user or f"object {k}"
-        named = v is not None or bool(user)
-        sources: dict[str, list[float] | float | str] = {"depth_dims": [round(x, 4) for x in m.dims]}
-        if resting_on[k - 1] is not None:
-            sources["rests_on"] = f"item{resting_on[k - 1] + 1}"  # type: ignore[operator]
-        dims = m.dims
-        kb_dims, kb_mass, family = _kb_estimate(label) if named else (None, None, "")
-        conflict = size_conflict(m.dims, kb_dims, label) if kb_dims is not None else None
-        if conflict:
-            sources["size_conflict"] = conflict
-            warnings.append(f"item{k} ({label}): {conflict}")
-        if v is not None:
-            sources["vlm_dims"] = list(v.dims)  # type: ignore[attr-defined]
-            sources["vlm_mass"] = v.mass  # type: ignore[attr-defined]
-        if kb_dims is not None:
-            sources["kb_dims"] = list(kb_dims)
-            sources["kb_mass"] = round(kb_mass or 0.0, 4)
-        used = "depth"
-        if size_lookup is not None and (looked := size_lookup(label, dims)) is not None:
-            dims, used = tuple(looked), "size_lookup"  # type: ignore[assignment]
-        elif kb_dims is not None and family in STANDARD_FAMILIES and _snap(dims, kb_dims):
-            dims, used = (max(kb_dims[:2]), min(kb_dims[:2]), kb_dims[2]), "kb_standard"
-        sources["dims_used"] = used
-        if v is not None:
-            mass, msrc = float(v.mass), "vlm"  # type: ignore[attr-defined]
-        elif kb_mass is not None:
-            mass, msrc = kb_mass, "kb"
-        else:
-            mass, msrc = float(np.prod(dims)) * DEFAULT_DENSITY, "volume_estimate"
-        sources["mass_used"] = msrc
-        conf = float(getattr(v, "confidence", 0.5 if not vlm else 1.0)) * (0.5 if conflict else 1.0)
-        touches = d.box[0] <= 0 or d.box[1] <= 0 or d.box[2] >= camera.width or d.box[3] >= camera.height
-        if touches:
-            conf *= 0.5
-            warnings.append(f"item{k} ({label}) touches the image border: it may be cut off")
-        obs = Observation(
-            detector=detector,
-            pose=(m.centre[0], m.centre[1], m.yaw),
-            box=d.box,
-            mask_rle=encode(d.mask),
-            image_size=(camera.width, camera.height),
-            label_number=k,
-            sources=sources,
-            confidence=min(1.0, conf),
-        )
-        items.append(
-            Item(
-                id=f"item{k}",
-                name=label if named else "",
-                dims=tuple(round(max(x, 0.005), 4) for x in dims),
-                mass=max(round(mass, 4), 0.001),
-                observed=obs,
-            )
-        )
+        item, item_warnings = _item(k, d, m, resting_on[k - 1], chosen.get(k), user, frame)
+        items.append(item)
+        warnings += item_warnings
     if not items:
         raise IpackError("no items found in the frame" + (" (the VLM selected none)" if vlm else ""))
     scene = Scene(name=name, items=items, containers=containers).with_settings(

@@ -20,6 +20,7 @@ from ipack.perception.support import depth_sigma
 CONCAVE = -0.3  # (n1 - n2) . (x1 - x2) / |x1 - x2| below this: a concave crease
 CONVEX = 0.25
 COLOUR_CLOSE = 12.0  # Lab chroma distance (+ a quarter of the lightness difference)
+NECK = 2.0  # px: a distance peak this much above its neck seeds its own segment
 SOLIDITY = 0.7  # a merged union must fill at least this much of its convex hull
 
 
@@ -123,31 +124,39 @@ class Cues:
     conv_v: np.ndarray
     colour: np.ndarray  # Lab gradient magnitude
     lab: np.ndarray  # (H, W, 3)
+    reliable: np.ndarray | None = None  # bool: most of the window has its own depth
 
 
 def cues(
-    depth_m: np.ndarray, pts: np.ndarray, fg: np.ndarray, rgb: np.ndarray | None, measured: np.ndarray
+    depth_m: np.ndarray,
+    pts: np.ndarray,
+    fg: np.ndarray,
+    rgb: np.ndarray | None,
+    measured: np.ndarray,
+    noise: float = 0.0,
 ) -> Cues:
     """Depth jumps, convexity and colour edges inside the foreground (``measured``: pixels
-    with their own depth; geometric evidence comes from those only)."""
+    with their own depth; geometric evidence comes from those only; ``noise``: the depth noise
+    measured on the table, which raises the thresholds where it exceeds a stereo camera's)."""
     from scipy import ndimage
 
     sk = _skimage()
-    w = (fg & measured).astype(float)
-    den = ndimage.uniform_filter(w, 3)
-    dz = np.where(den > 0.1, ndimage.uniform_filter(depth_m * w, 3) / np.maximum(den, 1e-9), depth_m)
-    jump = ndimage.binary_dilation(steps(dz, 0.67 * (0.01 + 2 * depth_sigma(dz))))
-    ps = _smooth_points(pts, fg & measured, 11)
+    dz = ndimage.median_filter(depth_m, 3)  # keeps steps sharp (a mean spreads them into ramps)
+    sigma = np.maximum(depth_sigma(dz), 0.6 * noise)
+    near = ndimage.binary_dilation(measured, iterations=2)
+    jump = ndimage.binary_dilation(steps(dz, 0.67 * (0.01 + 2 * sigma)) & near)
+    ps = _smooth_points(pts, fg & measured, 11 if noise < 0.006 else 17)
     ch, cv = _convexity(ps, _normals(ps, 4), 6)
     seen = ndimage.uniform_filter((fg & measured).astype(float), 11) > 0.3  # enough own depth
     ch, cv = np.where(seen, ch, 0.0), np.where(seen, cv, 0.0)
+    reliable = ndimage.uniform_filter((fg & measured).astype(float), 11) > 0.6
     if rgb is not None:
         lab = sk.color.rgb2lab(rgb)
         g = sum(ndimage.sobel(lab[..., c], 0) ** 2 + ndimage.sobel(lab[..., c], 1) ** 2 for c in range(3))
         colour = np.sqrt(g) / 8.0
     else:
         lab, colour = np.zeros(depth_m.shape + (3,)), np.zeros(depth_m.shape)
-    return Cues(jump=jump, measured=measured, conv_h=ch, conv_v=cv, colour=colour, lab=lab)
+    return Cues(jump=jump, measured=measured, conv_h=ch, conv_v=cv, colour=colour, lab=lab, reliable=reliable)
 
 
 def oversegment(fg: np.ndarray, c: Cues) -> np.ndarray:
@@ -157,13 +166,11 @@ def oversegment(fg: np.ndarray, c: Cues) -> np.ndarray:
     sk = _skimage()
     concave = np.clip((-np.minimum(c.conv_h, c.conv_v) - 0.25) / 0.35, 0, 1)
     edge = np.maximum.reduce([c.jump.astype(float), concave, np.clip(c.colour / 25.0, 0, 0.8)])
-    seeds = ndimage.binary_erosion(fg & (edge < 0.35), iterations=1)
-    markers, n = ndimage.label(seeds)
-    if n:
-        sizes = np.bincount(markers.ravel())
-        small = sizes < 20
-        small[0] = False
-        markers[small[markers]] = 0
+    low = fg & (edge < 0.35)
+    dist = ndimage.distance_transform_edt(low)
+    # one marker per distance peak: a gap in an edge leaves a neck, which splits the marker
+    seeds = (sk.morphology.h_maxima(dist, NECK) > 0) & (dist >= 3)
+    markers, _ = ndimage.label(seeds, structure=np.ones((3, 3)))
     lab = sk.segmentation.watershed(edge, markers, mask=fg)
     rest, m = ndimage.label(fg & (lab == 0))  # foreground pieces no marker reached
     lab[rest > 0] = rest[rest > 0] + lab.max()
@@ -173,16 +180,19 @@ def oversegment(fg: np.ndarray, c: Cues) -> np.ndarray:
 def _pairs(lab: np.ndarray, c: Cues) -> dict[tuple[int, int], np.ndarray]:
     """(a, b) -> [boundary length, jumps, concave, convex] along the 4-neighbour boundary."""
     stats: dict[tuple[int, int], np.ndarray] = {}
-    for a, b, ja, jb, ca, cb in (
-        (lab[:, :-1], lab[:, 1:], c.jump[:, :-1], c.jump[:, 1:], c.conv_h[:, :-1], c.conv_h[:, 1:]),
-        (lab[:-1], lab[1:], c.jump[:-1], c.jump[1:], c.conv_v[:-1], c.conv_v[1:]),
+    rel = c.reliable if c.reliable is not None else np.ones(lab.shape, bool)
+    for a, b, ja, jb, ca, cb, ra, rb in (
+        (lab[:, :-1], lab[:, 1:], c.jump[:, :-1], c.jump[:, 1:], c.conv_h[:, :-1], c.conv_h[:, 1:])
+        + (rel[:, :-1], rel[:, 1:]),
+        (lab[:-1], lab[1:], c.jump[:-1], c.jump[1:], c.conv_v[:-1], c.conv_v[1:], rel[:-1], rel[1:]),
     ):
         sel = (a != b) & (a > 0) & (b > 0)
         lo, hi = np.minimum(a[sel], b[sel]), np.maximum(a[sel], b[sel])
         conv = (ca[sel] + cb[sel]) / 2
+        sure = ra[sel] & rb[sel]  # creases count where the depth is mostly measured (not in holes)
         key = lo.astype(np.int64) * (lab.max() + 1) + hi
         uk, inv = np.unique(key, return_inverse=True)
-        cols = [np.ones_like(conv), (ja[sel] | jb[sel]).astype(float), conv < CONCAVE, conv > CONVEX]
+        cols = [np.ones_like(conv), (ja[sel] | jb[sel]).astype(float), (conv < CONCAVE) & sure, conv > CONVEX]
         sums = np.stack([np.bincount(inv, weights=v, minlength=len(uk)) for v in cols], axis=1)
         for k, s in zip(uk, sums):
             pair = (int(k // (lab.max() + 1)), int(k % (lab.max() + 1)))
@@ -196,8 +206,62 @@ def _solidity(mask: np.ndarray) -> float:
     crop = mask[ys.min() : ys.max() + 1, xs.min() : xs.max() + 1]
     if crop.shape[0] < 3 or crop.shape[1] < 3:
         return 1.0
+    from scipy import ndimage
+
+    crop = ndimage.binary_closing(np.pad(crop, 3), iterations=3)  # gaps between pieces of one item
     hull = sk.morphology.convex_hull_image(crop)
     return float(crop.sum() / max(hull.sum(), 1))
+
+
+class _Clusters:
+    """Union-find over segments that keeps, per pair of clusters, the summed boundary
+    statistics of all their segment pairs (so a short cue-free contact cannot join two items
+    whose long common boundary is a crease or a step)."""
+
+    def __init__(self, n: int, stats: dict[tuple[int, int], np.ndarray]):
+        self.parent = list(range(n + 1))
+        self.members: dict[int, list[int]] = {k: [k] for k in range(n + 1)}
+        self.between: dict[int, dict[int, np.ndarray]] = {k: {} for k in range(n + 1)}
+        for (a, b), v in stats.items():
+            self.between[a][b] = self.between[b][a] = v.copy()
+
+    def root(self, k: int) -> int:
+        while self.parent[k] != k:
+            self.parent[k] = self.parent[self.parent[k]]
+            k = self.parent[k]
+        return k
+
+    def union(self, ra: int, rb: int) -> None:
+        self.parent[rb] = ra
+        self.members[ra] += self.members.pop(rb)
+        for other, v in self.between.pop(rb).items():
+            nb = self.between[other]
+            del nb[rb]
+            if other == ra:
+                continue
+            nb[ra] = nb.get(ra, 0) + v
+            self.between[ra][other] = nb[ra]
+        self.between[ra].pop(rb, None)
+
+
+def _colour_distance(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """(Lab distance: chroma + a quarter of the lightness difference; shading-free distance:
+    chroma scaled to a common lightness, as a face in shadow has the same hue, less chroma)."""
+    dc = float(np.hypot(*(a[1:] - b[1:])) + 0.25 * abs(a[0] - b[0]))
+    ds = float(np.hypot(*(a[1:] / max(a[0], 25.0) - b[1:] / max(b[0], 25.0))) * 50.0)
+    return dc, ds
+
+
+def _may_join(v: np.ndarray, dc: float, ds: float, fragment: bool) -> bool:
+    """The whole boundary between two clusters has no step and no dominant concave crease,
+    and it bends convexly (or curves gently) with the same hue, or is flat with the same
+    colour, or one side is a fragment."""
+    nb, jumps, conc, conv = (float(x) for x in v)
+    if nb < 3 or jumps / nb > 0.35 or (conc / nb > 0.3 and conc > 0.5 * conv):
+        return False
+    if fragment or dc < COLOUR_CLOSE:
+        return True
+    return (conv / nb > 0.45 and dc < 3 * COLOUR_CLOSE) or (conc / nb < 0.1 and ds < 0.5 * COLOUR_CLOSE)
 
 
 def merge(lab: np.ndarray, c: Cues, min_pixels: int) -> np.ndarray:
@@ -209,36 +273,29 @@ def merge(lab: np.ndarray, c: Cues, min_pixels: int) -> np.ndarray:
     colour = np.stack(
         [np.bincount(lab.ravel(), weights=c.lab[..., k].ravel(), minlength=n + 1) for k in range(3)], 1
     )
-    parent = list(range(n + 1))
-    members: dict[int, list[int]] = {k: [k] for k in range(n + 1)}
-
-    def root(k: int) -> int:
-        while parent[k] != k:
-            parent[k] = parent[parent[k]]
-            k = parent[k]
-        return k
-
     stats = _pairs(lab, c)
+    cl = _Clusters(n, stats)
+    solid = {k: 1.0 for k in range(n + 1)}
     order = sorted(stats.items(), key=lambda kv: (kv[1][1] + kv[1][2]) / kv[1][0] - 0.01 * kv[1][0])
-    for (a, b), (nb, jumps, conc, conv) in order:
-        if nb < 3 or jumps / nb > 0.35 or conc / nb > 0.3:
-            continue
-        ra, rb = root(a), root(b)
+    for (a, b), _ in order:
+        ra, rb = cl.root(a), cl.root(b)
         if ra == rb:
             continue
         small, big = sorted((area[ra], area[rb]))
         fragment = small < max(0.6 * min_pixels, 0.08 * big)
-        ma, mb = colour[ra] / area[ra], colour[rb] / area[rb]
-        dc = float(np.hypot(*(ma[1:] - mb[1:])) + 0.25 * abs(ma[0] - mb[0]))
-        if not (fragment or (conv / nb > 0.5 and dc < 3 * COLOUR_CLOSE) or dc < COLOUR_CLOSE):
+        dc, ds = _colour_distance(colour[ra] / area[ra], colour[rb] / area[rb])
+        if not _may_join(cl.between[ra][rb], dc, ds, fragment):
             continue
-        if not fragment and _solidity(np.isin(lab, members[ra] + members[rb])) < SOLIDITY:
-            continue
-        parent[rb] = ra
-        members[ra] += members.pop(rb)
+        v = cl.between[ra][rb]
+        if not fragment and not (v[3] / v[0] > 0.6 and v[2] / v[0] < 0.1):  # a convex edge: one solid
+            sol = _solidity(np.isin(lab, cl.members[ra] + cl.members[rb]))
+            if sol < min(SOLIDITY, 0.9 * min(solid[ra], solid[rb])):
+                continue
+            solid[ra] = sol
+        cl.union(ra, rb)
         area[ra] += area[rb]
         colour[ra] += colour[rb]
-    roots = np.array([root(k) for k in range(n + 1)])
+    roots = np.array([cl.root(k) for k in range(n + 1)])
     out = roots[lab]
     _, out = np.unique(out, return_inverse=True)
     return out.reshape(lab.shape)

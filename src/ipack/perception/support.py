@@ -40,6 +40,7 @@ class Workspace:
     height: np.ndarray
     warnings: list[str] = field(default_factory=list)
     depth: np.ndarray | None = None  # the cleaned depth (flying and specular pixels dropped)
+    noise: float = 0.0  # m: robust std of the depth noise on the table
 
 
 def _ransac(pts: np.ndarray, tol: np.ndarray, rng: np.random.Generator, iterations: int) -> np.ndarray:
@@ -120,9 +121,13 @@ def _extent(pts: np.ndarray, plane: Plane, h: np.ndarray, valid: np.ndarray) -> 
     from scipy.spatial import ConvexHull, QhullError
 
     z = np.where(valid, pts[..., 2], 1.0)
-    inl = valid & (np.abs(h) < 2.5 * depth_sigma(z) + 0.002)
-    small = inl[::2, ::2] & _facing(pts[::2, ::2], plane.n)  # not where walls cross the plane
-    zs = z[::2, ::2]
+    w = valid.astype(float)
+    den = np.maximum(ndimage.uniform_filter(w, 5), 1e-9)
+    hs = ndimage.uniform_filter(np.where(valid, h, 0.0), 5) / den  # noise well above a sensor's
+    inl = valid & ((np.abs(h) < 2.5 * depth_sigma(z) + 0.002) | (np.abs(hs) < 2.5 * depth_sigma(z)))
+    ps = np.stack([ndimage.uniform_filter(np.nan_to_num(pts[..., c]) * w, 5) / den for c in range(3)], -1)
+    small = inl[::2, ::2] & _facing(ps[::2, ::2], plane.n)  # not where walls cross the plane
+    zs = np.where(den > 0.1, ps[..., 2], 100.0)[::2, ::2]  # small holes do not disconnect
     small &= ndimage.maximum_filter(zs, 3) - ndimage.minimum_filter(zs, 3) < 0.03 + 0.02 * zs  # 3D-connected
     lab, n = ndimage.label(ndimage.binary_opening(small, iterations=2))
     if n == 0:
@@ -240,13 +245,16 @@ def find_workspace(
     table = np.abs(hs[main]) if main.any() else np.zeros(1)
     thr = max(min_height, 3.0 * 1.4826 * float(np.median(table)))
     raw = 1.4826 * float(np.median(np.abs(np.nan_to_num(h[main])))) if main.any() else 0.0
-    above = valid & (hs > thr) & (np.nan_to_num(h, nan=-1.0) > max(0.5 * thr, 2.0 * raw))
+    hm = ndimage.median_filter(np.nan_to_num(h, nan=0.0), 5)  # edge-preserving: no bleed onto the table
+    above = valid & (hs > thr) & (hm > max(0.5 * thr, 0.5 * raw)) & (np.nan_to_num(h, nan=-1.0) > 0.5 * thr)
     above = ndimage.binary_opening(above, iterations=1)
     inside = np.zeros_like(above)
     inside[above] = inside_extent(pts[above] @ _basis(plane.n), eq) | _foot_unseen(pts[above], plane, camera)
     fg = above & inside & (np.nan_to_num(h) <= max_height)
     warnings = _left_out(above & ~fg, pts, T, inside, min_pixels)
-    return Workspace(plane=plane, extent=eq, T_world_camera=T, foreground=fg, height=h, warnings=warnings)
+    return Workspace(
+        plane=plane, extent=eq, T_world_camera=T, foreground=fg, height=h, warnings=warnings, noise=raw
+    )
 
 
 def _left_out(
