@@ -75,3 +75,35 @@ def test_unknown_split_is_one_clear_error():
         run_split_bench("people")
     r = run_cli("bench", "semantics", "--split", "people")
     assert r.returncode == 2 and "unknown split 'people'" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_breakdown_names_the_scenes_knowledge_costs_or_violates():
+    from rich.console import Console
+
+    from ipack.bench.semantics_split import _breakdown
+
+    def row(scene, method, density, violations=()):
+        return {
+            "fold": "f",
+            "scene": scene,
+            "method": method,
+            "density": density,
+            "box": [0.2, 0.2, 0.2],
+            "C": len(violations),
+            "violations": [list(v) for v in violations],
+            "kept_upright": 0,
+            "no_contact": 0,
+        }
+
+    trials = [
+        row("same", "vanilla", 0.6),
+        row("same", "both", 0.6),
+        row("worse", "vanilla", 0.6),
+        row("worse", "both", 0.5),
+        row("bad", "vanilla", 0.6),
+        row("bad", "both", 0.6, [("013_apple", "017_orange")]),
+    ]
+    console = Console(record=True, width=200)
+    _breakdown(console, trials)
+    out = console.export_text()
+    assert "worse" in out and "013_apple < 017_orange" in out and "same" not in out

@@ -331,6 +331,7 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
         f"density loss = 1 - mean density / vanilla's on the same scenes; '... without apart/upright': "
         f"the {n_free} scenes where no method keeps items apart (chemical, wet, raw meat) or upright"
     )
+    _breakdown(console, report["trials"])
     if report["by_class"]:
         bc = Table(title="per held-out class: violations involving it per scene", title_justify="left")
         for col in ("class", *METHODS, "worse than vanilla"):
@@ -339,3 +340,31 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
             worse = [m for m in METHODS[1:] if row[m] > row["vanilla"]]
             bc.add_row(c, *(format(row[m], ".2f") for m in METHODS), ", ".join(worse) or "-")
         console.print(bc)
+
+
+def _breakdown(console: Console, trials: list[dict[str, Any]]) -> None:
+    """The scenes where ``both`` (knowledge) is violated or needs a larger box than vanilla:
+    both boxes, what it keeps upright or apart, and the pairs people reject (lower, upper)."""
+    rows = {(t["fold"], t["scene"], t["method"]): t for t in trials}
+    t = Table(title="scenes where knowledge (both) costs density or is violated", title_justify="left")
+    for col in (
+        "scene",
+        "vanilla box / density",
+        "both box / density",
+        "upright, apart",
+        "violated (lower < upper)",
+    ):
+        t.add_column(col)
+    box = lambda r: (
+        "-" if r["box"] is None else " x ".join(f"{v:.3f}" for v in r["box"]) + f" / {r['density']:.3f}"
+    )
+    for (fold, scene, m), b in rows.items():
+        v = rows.get((fold, scene, "vanilla"))
+        if m != "both" or v is None or b["density"] is None or v["density"] is None:
+            continue
+        if not b["C"] and b["density"] >= v["density"] - 1e-9:
+            continue
+        viol = ", ".join(f"{lo} < {up}" for lo, up in b["violations"]) or "-"
+        t.add_row(scene, box(v), box(b), f"{b['kept_upright']}, {b['no_contact']}", viol)
+    if t.row_count:
+        console.print(t)
