@@ -10,8 +10,10 @@ the low-level solve of a scene as given.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import replace
 
 from ipack.model import ConstraintDerivation, Plan, Scene
@@ -50,6 +52,19 @@ def _disable_cache(gen: object) -> None:
         _disable_cache(member)
 
 
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Cyclic garbage collection paused: the constraints are many small acyclic objects (63,000
+    at 300 items) and the collector's passes over them took 40 % of the rules at 1,000 items."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def derive(
     scene: Scene, constraints: GeneratorSpec = "knowledge", *, cache: bool = True
 ) -> tuple[Scene, ConstraintDerivation]:
@@ -62,7 +77,8 @@ def derive(
     check_size(scene)
     gen = generator(constraints, cache=cache)
     t0 = time.perf_counter()
-    out, d = apply_generator(scene, gen)
+    with _collector_paused():
+        out, d = apply_generator(scene, gen)
     record = ConstraintDerivation(
         generator=gen.name,
         source=d.source,
