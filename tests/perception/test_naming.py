@@ -61,3 +61,40 @@ def test_names_errors():
         parse_names("a,,b", 3)
     assert size_conflict((0.07, 0.066, 0.1), (0.066, 0.066, 0.101), "soup can") is None
     assert size_conflict((0.1, 0.101, 0.066), (0.066, 0.066, 0.101), "soup can") is None  # on its side
+
+
+def test_label_names_a_perceived_scene_and_flags_contradictions(tmp_path):
+    """``ipack label SCENE``: the numbers are asked for in label order (Enter keeps, '-' drops)."""
+    from typer.testing import CliRunner
+
+    from ipack.cli.app import app
+    from ipack.model import load_scene, save_json
+    from ipack.perception.naming import label_order, name_scene
+    from tests.conftest import run_cli
+
+    cam = look_down_camera()
+    rgb, depth, _ = render(cam, SOLIDS)
+    res = perceive(rgb, depth, cam)
+    num = _numbers(res)
+    path = tmp_path / "scene.json"
+    save_json(res.scene, path)
+    answers = [""] * 3
+    answers[num[1] - 1], answers[num[2] - 1] = "soup can", "-"
+    out = CliRunner().invoke(app, ["label", str(path)], input="\n".join(answers) + "\n")
+    assert out.exit_code == 0, out.output
+    named = sorted(load_scene(path).items, key=label_order)
+    assert len(named) == 2 and [it.observed.label_number for it in named] == sorted([num[0], num[1]])
+    soup = next(it for it in named if it.name == "soup can")
+    assert soup.observed.sources["mass_used"] == "kb" and "size_conflict" not in soup.observed.sources
+    kept = next(it for it in named if it.observed.label_number == num[0])
+    assert kept.name == "" and kept.mass == res.scene.items[num[0] - 1].mass  # Enter keeps it as it was
+    # a box called a soup can is flagged, and '-' on every item is an error
+    wrong, warnings = name_scene(res.scene, ["", "", ""][: num[2] - 1] + ["soup can"])
+    flagged = next(it for it in wrong.items if it.observed.label_number == num[2])
+    assert "contradicts a typical 'soup can'" in flagged.observed.sources["size_conflict"]
+    assert flagged.observed.confidence < res.scene.items[num[2] - 1].observed.confidence
+    assert any("contradicts" in w for w in warnings)
+    with pytest.raises(IpackError, match="every item is marked"):
+        name_scene(res.scene, "-, -, -")
+    bad = run_cli("label", str(path), "--names", "a, b, c, d")
+    assert bad.returncode == 2 and "4 names for 2 numbered items" in bad.stderr + bad.stdout

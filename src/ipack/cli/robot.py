@@ -233,6 +233,36 @@ def perceive(
 
 
 @app.command()
+def label(
+    scene: Path = typer.Argument(..., metavar="SCENE", help="A scene written by ipack perceive."),
+    names: Optional[str] = NamesOpt,
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Default: overwrite SCENE."),
+) -> None:
+    """Show the numbered items of a perceived scene and ask for their names (or take --names);
+    flags sizes that contradict a name; writes the named scene."""
+    from ipack.perception.naming import label_order, name_scene
+
+    sc = load_scene(scene)
+    ann = scene.with_name(scene.stem + "_annotated.png")
+    if ann.exists():
+        console.print(f"numbered labels: {ann}", highlight=False)
+    answers: str | list[str] = names or []
+    if names is None:
+        for it in sorted(sc.items, key=label_order):
+            n = it.observed.label_number if it.observed is not None else None
+            dims = " x ".join(f"{v * 1000:.0f}" for v in it.dims)
+            box = f" at pixels {it.observed.box}" if it.observed is not None else ""
+            now = f" [{it.name}]" if it.name else ""
+            ask = f"{n or it.id}: {dims} mm{box}{now}; name ('-' = no item, Enter = keep)"
+            answers.append(typer.prompt(ask, default="", show_default=False).strip())  # type: ignore[union-attr]
+    named, warnings = name_scene(sc, answers)
+    for w in warnings:
+        err_console.print(f"[yellow]warning[/]: {w}", highlight=False)
+    save_json(named, output or scene)
+    console.print(f"wrote {output or scene} ({len(named.items)} items)", highlight=False)
+
+
+@app.command()
 def run(
     rgb: Path = typer.Argument(..., metavar="RGB"),
     depth: Path = typer.Argument(..., metavar="DEPTH"),

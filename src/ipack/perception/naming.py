@@ -3,9 +3,15 @@ annotated image, and a check of each measured size against the named class's typ
 
 from __future__ import annotations
 
+import json
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ipack.errors import IpackError
+
+if TYPE_CHECKING:
+    from ipack.model import Item, Scene
 
 SKIP = {"-", "skip", "none"}  # a label the user says is no item
 
@@ -36,3 +42,57 @@ def size_conflict(
         return None
     fmt = lambda d: " x ".join(f"{v * 1000:.0f}" for v in d)
     return f"measured {fmt(a)} mm contradicts a typical '{name}' ({fmt(b)} mm): wrong name or region?"
+
+
+def name_scene(scene: Scene, names: str | list[str]) -> tuple[Scene, list[str]]:
+    """A perceived scene with its items named in the order of their label numbers ('-' drops
+    an item; in a list, '' keeps the item as it is): the knowledge base supplies the mass where
+    the depth gave only a volume estimate, and a measured size that contradicts the named class
+    is flagged (``observed.sources['size_conflict']``, confidence halved). Returns the scene
+    and warnings."""
+    from ipack.perception.pipeline import _kb_estimate
+
+    items = sorted(scene.items, key=label_order)
+    if isinstance(names, str):
+        given = parse_names(names, len(items)) or []
+    else:  # one answer per label, '' = keep
+        given = (parse_names([n or "-" for n in names], len(items)) or []) and [n.strip() for n in names]
+        given += [""] * (len(items) - len(given))
+    dropped = {it.id for it, n in zip(items, given) if n.lower() in SKIP}
+    named_in = json.dumps(scene.constraints.model_dump())
+    used = {i for i in dropped if json.dumps(i) in named_in}
+    if used:
+        raise IpackError(f"--names: {', '.join(sorted(used))} appear in constraints; cannot mark them '-'")
+    out, warnings = [], []
+    for it, name in zip(items, given):
+        if it.id in dropped:
+            continue
+        if not name:
+            out.append(it)
+            continue
+        obs = it.observed
+        sources = dict(obs.sources) if obs is not None else {}
+        depth = sources.get("depth_dims", list(it.dims))
+        measured = tuple(float(v) for v in depth) if isinstance(depth, list) else tuple(it.dims)
+        kb_dims, kb_mass, _ = _kb_estimate(name)
+        update: dict = {"name": name}
+        if kb_mass is not None and sources.get("mass_used") in (None, "volume_estimate"):
+            update["mass"], sources["mass_used"] = max(round(kb_mass, 4), 0.001), "kb"
+        conflict = size_conflict(measured, kb_dims, name) if kb_dims is not None else None  # type: ignore[arg-type]
+        sources.pop("size_conflict", None)
+        if conflict:
+            sources["size_conflict"] = conflict
+            warnings.append(f"{it.id} ({name}): {conflict}")
+        if obs is not None:
+            conf = obs.confidence * (0.5 if conflict else 1.0)
+            update["observed"] = obs.model_copy(update={"sources": sources, "confidence": conf})
+        out.append(it.model_copy(update=update))
+    if not out:
+        raise IpackError("--names: every item is marked '-'; nothing left to pack")
+    return type(scene)(**{**dict(scene), "items": tuple(out)}), warnings
+
+
+def label_order(item: Item) -> int:
+    """Sort key: the item's label number (unnumbered items last)."""
+    n = item.observed.label_number if item.observed is not None else None
+    return n if n is not None else 10**6
