@@ -9,31 +9,18 @@ time limit (clamped) and a per-request deadline (504). Optional API-key auth via
 
 from __future__ import annotations
 
-import asyncio
-import contextlib
 import os
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any, TypeVar
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from ipack.errors import (
-    IpackError,
-    MissingDependencyError,
-    PlanInvalidError,
-    ProviderError,
-    SceneError,
-    SimulationError,
-)
+from ipack.errors import IpackError, MissingDependencyError
 from ipack.model import Constraints, Plan, Scene
-from ipack.service.generators import DEFAULT_GENERATORS, GeneratorPolicy, check_operator_specs
-from ipack.service.guard import install_guards, tokens_equal
-from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
+from ipack.service.generators import DEFAULT_GENERATORS
+from ipack.service.guard import install_guards
+from ipack.solve.minbox import BoxShape, Protocol
 from ipack.verify import ViolationKind
-
-T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -131,191 +118,24 @@ GEN_DOC = (
 def create_app(config: ServiceConfig | None = None) -> Any:
     """The FastAPI application (``uvicorn`` serves it; ``ipack serve`` starts both)."""
     try:
-        from fastapi import Depends, FastAPI, Header, HTTPException, Query
-        from fastapi.responses import JSONResponse
+        from fastapi import FastAPI
+
+        from ipack.service import routes
     except ImportError:
         raise MissingDependencyError("fastapi", "service", "ipack serve") from None
     from ipack import __version__
-    from ipack.solve import available
 
-    cfg = config or ServiceConfig()
-    check_operator_specs(cfg.generators)
-    policy = GeneratorPolicy(cfg.generators)
-    pool = ThreadPoolExecutor(max_workers=cfg.workers, thread_name_prefix="ipack-solve")
-    slots = asyncio.Semaphore(cfg.workers + cfg.queue)
-    state: dict[str, Any] = {"in_flight": 0}
-    errors: dict[int | str, dict[str, Any]] = {
-        c: {"model": ErrorBody} for c in (401, 413, 422, 502, 503, 504)
-    }
-
-    @contextlib.asynccontextmanager
-    async def lifespan(_: Any) -> Any:
-        yield
-        pool.shutdown(wait=False, cancel_futures=True)
-
+    runtime = routes.Runtime(config or ServiceConfig())
     app = FastAPI(
         title="ipack",
-        lifespan=lifespan,
+        lifespan=routes.lifespan,
         version=__version__,
         description="Constraint-aware packing of groceries into boxes. Units: metres,"
         " kilograms; container frame: origin at the inner floor's min "
         "corner, z up; quaternions (w, x, y, z).",
     )
-
-    install_guards(app, cfg.max_body_bytes)
-    key = cfg.api_key.encode("utf-8") if cfg.api_key is not None else None
-
-    def auth(x_api_key: str | None = Header(None)) -> None:
-        if key is None:
-            return
-        if x_api_key is None or not tokens_equal(x_api_key, key):
-            raise HTTPException(401, "missing or wrong X-API-Key header")
-
-    def limit_scene(scene: Scene, field: str = "") -> Scene:
-        loc = f"{field}." if field else ""
-        if len(scene.items) > cfg.max_items:
-            raise HTTPException(
-                422,
-                [
-                    {
-                        "loc": ["body", *([field] if field else []), "items"],
-                        "msg": f"{loc}items: {len(scene.items)} items exceed the limit of {cfg.max_items}",
-                        "type": "too_long",
-                    }
-                ],
-            )
-        if len(scene.containers) > cfg.max_containers:
-            raise HTTPException(
-                422,
-                [
-                    {
-                        "loc": ["body", *([field] if field else []), "containers"],
-                        "msg": f"{loc}containers: {len(scene.containers)} "
-                        f"exceed the limit of {cfg.max_containers}",
-                        "type": "too_long",
-                    }
-                ],
-            )
-        return scene.with_settings(time_limit=min(scene.settings.time_limit, cfg.max_time_limit), threads=1)
-
-    async def run(fn: Callable[..., T], *args: Any) -> T:
-        if slots.locked():
-            raise HTTPException(503, "server busy: too many requests in flight; retry later")
-        async with slots:
-            state["in_flight"] += 1
-            try:
-                fut = asyncio.get_running_loop().run_in_executor(pool, fn, *args)
-                return await asyncio.wait_for(fut, cfg.request_deadline)
-            except TimeoutError:
-                raise HTTPException(
-                    504, f"request exceeded the {cfg.request_deadline:.0f} s deadline"
-                ) from None
-            finally:
-                state["in_flight"] -= 1
-
-    @app.exception_handler(IpackError)
-    async def _ipack_error(request: Any, exc: IpackError) -> JSONResponse:
-        if isinstance(exc, ProviderError):
-            code = 502
-        elif isinstance(exc, MissingDependencyError):
-            code = 501
-        elif isinstance(exc, (PlanInvalidError, SimulationError)):  # ipack's fault, not the client's
-            code = 500
-        else:
-            code = 422
-        return JSONResponse({"detail": str(exc)}, status_code=code)
-
-    def _plan(scene: Scene, spec: str) -> Plan:
-        from ipack.pipeline import plan
-
-        return plan(scene, policy.build(spec))
-
-    def _minbox(req: MinboxRequest, scene: Scene) -> MinBoxResult:
-        from ipack.pipeline import minbox
-
-        return minbox(
-            scene,
-            policy.build(req.constraints),
-            shape=req.shape,
-            protocol=req.protocol,
-            tol=req.tol,
-            max_calls=cfg.max_minbox_calls,
-        )
-
-    @app.get("/v1/health", response_model=Health)
-    async def health() -> Health:
-        return Health(status="ok", workers=cfg.workers, in_flight=state["in_flight"])
-
-    @app.get(
-        "/v1/version", response_model=Version, dependencies=[Depends(auth)], responses={401: errors[401]}
-    )
-    async def version() -> Version:
-        return Version(ipack=__version__, solvers=available(), generators=policy.names)
-
-    @app.post("/v1/plan", response_model=Plan, dependencies=[Depends(auth)], responses=errors)
-    async def plan_endpoint(
-        scene: Scene,
-        constraints: str = Query(
-            "knowledge",
-            max_length=500,
-            description=GEN_DOC,
-        ),
-    ) -> Plan:
-        """Pack the scene into its cheapest feasible container; the plan is validated."""
-        policy.check(constraints)
-        return await run(_plan, limit_scene(scene), constraints)
-
-    @app.post("/v1/minbox", response_model=MinBoxResult, dependencies=[Depends(auth)], responses=errors)
-    async def minbox_endpoint(req: MinboxRequest) -> MinBoxResult:
-        """Search the smallest box of a family that holds every item."""
-        policy.check(req.constraints)
-        return await run(_minbox, req, limit_scene(req.scene, "scene"))
-
-    @app.post(
-        "/v1/constraints", response_model=ConstraintsResponse, dependencies=[Depends(auth)], responses=errors
-    )
-    async def constraints_endpoint(
-        scene: Scene, generator: str = Query("knowledge", max_length=500, description=GEN_DOC)
-    ) -> ConstraintsResponse:
-        """The constraints a generator derives, each with its reason and source."""
-        policy.check(generator)
-        limit_scene(scene)
-        d = await run(lambda: policy.build(generator).generate(scene))
-        return ConstraintsResponse(
-            constraints=d.constraints, upright=sorted(d.upright), warnings=d.warnings, source=d.source
-        )
-
-    @app.post("/v1/score", response_model=ScoreResponse, dependencies=[Depends(auth)], responses=errors)
-    async def score_endpoint(req: ScoreRequest) -> ScoreResponse:
-        """C and N_o of a plan (BoxED preference table) and the validator's verdict."""
-        from ipack.metrics import consistency, density, load_preferences
-        from ipack.verify import validate
-
-        limit_scene(req.scene, "scene")
-        if len(req.plan.placements) > cfg.max_items:
-            raise HTTPException(422, "plan.placements: too many placements")
-
-        def work() -> ScoreResponse:
-            rep = validate(req.scene, req.plan)
-            if "prefs" not in state:  # the table is read once per server
-                state["prefs"] = load_preferences()
-            try:
-                c = consistency(req.scene, req.plan, state["prefs"], theta=req.theta, strict=False)
-            except (KeyError, ValueError) as e:
-                raise SceneError(f"plan does not match the scene: {e}") from None
-            dens = density(req.scene, req.plan) if req.plan.container_dims else None
-            return ScoreResponse(
-                C=c.c,
-                N_o=c.n_o,
-                density=dens,
-                violations=[StackViolation(lower=a, upper=b, p=v) for a, b, v in c.violations],
-                unscored=c.unscored,
-                valid=rep.ok,
-                problems=[
-                    Problem(kind=v.kind, items=list(v.items), message=v.message) for v in rep.violations[:100]
-                ],
-            )
-
-        return await run(work)
-
+    app.state.ipack = runtime
+    install_guards(app, runtime.cfg.max_body_bytes)
+    app.add_exception_handler(IpackError, routes.ipack_error)
+    app.include_router(routes.router)
     return app

@@ -1,21 +1,15 @@
 """The survey server (FastAPI): participants rank cards bottom-first; admins see the counts, the
 estimated P(a below b) as a heatmap, and export the table as CSV."""
 
-import hashlib
-import hmac
-import random
-import secrets
 from pathlib import Path
 from typing import Any
-from urllib.parse import parse_qs
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ipack.errors import MissingDependencyError, SceneError
-from ipack.service.guard import install_guards, tokens_equal
-from ipack.survey.page import admin_page, login_page, participant_page
-from ipack.survey.store import Rejected, SurveyItem, SurveyStore
+from ipack.service.guard import install_guards
+from ipack.survey.store import SurveyItem
 
 _HEX32 = r"^[0-9a-f]{32}$"
 
@@ -105,130 +99,19 @@ def create_survey_app(
 ) -> Any:
     """The app; ``admin_token`` None generates one (read it from ``app.state.admin_token``)."""
     try:
-        from fastapi import Cookie, FastAPI, Header, HTTPException, Query, Request
-        from fastapi.responses import (
-            FileResponse,
-            HTMLResponse,
-            JSONResponse,
-            PlainTextResponse,
-            RedirectResponse,
-        )
+        from fastapi import FastAPI
+
+        from ipack.survey import routes
     except ImportError:
         raise MissingDependencyError("fastapi", "survey", "ipack survey serve") from None
     if subset < 2:
         raise SceneError("subset size must be at least 2")
-    store = SurveyStore(db)
-    store.set_items(items)
-    images = {it.id: it.image for it in items if it.image}
-    token = admin_token or secrets.token_urlsafe(24)
-    secret = token.encode("utf-8")
-    cookie_value = hmac.new(secret, b"ipack-survey-admin-cookie", hashlib.sha256).hexdigest()
-    rng = random.Random(seed)
+    rt = routes.SurveyRuntime(db, items, subset, consent, admin_token, min_seconds, max_seconds, seed)
     app = FastAPI(title="ipack survey")
     install_guards(app, max_body_bytes)
-    app.state.admin_token = token
-    app.state.store = store
-
-    def admin(x_admin_token: str | None, cookie: str | None, token_q: str | None) -> None:
-        if token_q is not None:
-            raise HTTPException(
-                400,
-                "the admin token does not go in the URL (URLs land in access logs): send the header "
-                "X-Admin-Token, or log in once at /admin/ (a cookie then carries it)",
-            )
-        if x_admin_token is not None and tokens_equal(x_admin_token, secret):
-            return
-        if cookie is not None and tokens_equal(cookie, cookie_value.encode()):
-            return
-        raise HTTPException(401, "admin token missing or wrong (header X-Admin-Token, or log in at /admin/)")
-
-    @app.exception_handler(Rejected)
-    async def _rejected(request: Any, exc: Rejected) -> JSONResponse:
-        return JSONResponse({"detail": str(exc)}, status_code=exc.status)
-
-    @app.get("/favicon.ico", include_in_schema=False)
-    def favicon() -> Any:
-        from fastapi import Response
-
-        return Response(status_code=204)
-
-    @app.get("/", response_class=HTMLResponse)
-    def page() -> str:
-        return participant_page(consent)
-
-    @app.post("/api/session", response_model=SessionResponse)
-    def session(req: SessionRequest) -> SessionResponse:
-        sid = secrets.token_hex(16)
-        chosen = store.new_session(sid, req.participant, subset, rng)
-        return SessionResponse(
-            session_id=sid,
-            items=[
-                SessionItem(id=it.id, name=it.name, image=f"images/{it.id}" if it.image else None)
-                for it in chosen
-            ],
-        )
-
-    @app.post("/api/submit", response_model=Receipt)
-    def submit(sub: Submission) -> Receipt:
-        return Receipt(**store.submit(sub.session_id, sub.participant, sub.order, min_seconds, max_seconds))
-
-    @app.get("/images/{item_id}")
-    def image(item_id: str) -> Any:
-        if item_id not in images:
-            raise HTTPException(404, f"no image for item '{item_id}'")
-        return FileResponse(images[item_id])
-
-    @app.get("/admin/", response_class=HTMLResponse)
-    def admin_view(
-        x_admin_token: str | None = Header(None),
-        ipack_admin: str | None = Cookie(None),
-        token_q: str | None = Query(None, alias="token", include_in_schema=False),
-    ) -> Any:
-        try:
-            admin(x_admin_token, ipack_admin, token_q)
-        except HTTPException as e:
-            if e.status_code != 401:
-                raise
-            # a first visit gets the login form as a page (200); a wrong header or cookie is a 401
-            presented = x_admin_token is not None or ipack_admin is not None
-            return HTMLResponse(login_page(wrong=False), status_code=401 if presented else 200)
-        return admin_page(store.stats(), store.counts(), [it.id for it in store.items()])
-
-    @app.post("/admin/login", response_class=HTMLResponse)
-    async def login(request: Request) -> Any:
-        """The login form posts the token in the body; the answer sets an HttpOnly cookie."""
-        form = parse_qs((await request.body()).decode("utf-8", "replace"))
-        given = (form.get("token") or [""])[0]
-        if not hmac.compare_digest(given.encode("utf-8"), secret):
-            return HTMLResponse(login_page(wrong=True), status_code=401)
-        out = RedirectResponse("/admin/", status_code=303)
-        out.set_cookie(
-            "ipack_admin", cookie_value, max_age=12 * 3600, path="/admin", httponly=True, samesite="strict"
-        )
-        return out
-
-    @app.post("/admin/logout")
-    def logout() -> Any:
-        out = RedirectResponse("/admin/", status_code=303)
-        out.delete_cookie("ipack_admin", path="/admin")
-        return out
-
-    @app.get("/admin/stats")
-    def admin_stats(
-        x_admin_token: str | None = Header(None),
-        ipack_admin: str | None = Cookie(None),
-        token_q: str | None = Query(None, alias="token", include_in_schema=False),
-    ) -> dict:
-        admin(x_admin_token, ipack_admin, token_q)
-        return store.stats()
-
-    @app.get("/admin/export.csv", response_class=PlainTextResponse)
-    def export(
-        x_admin_token: str | None = Header(None),
-        ipack_admin: str | None = Cookie(None),
-        token_q: str | None = Query(None, alias="token", include_in_schema=False),
-    ) -> Any:
-        admin(x_admin_token, ipack_admin, token_q)
-        return PlainTextResponse(store.counts().to_csv(), media_type="text/csv")
-
+    app.state.admin_token = rt.token
+    app.state.store = rt.store
+    app.state.survey = rt
+    app.add_exception_handler(routes.Rejected, routes.rejected)
+    app.include_router(routes.router)
     return app
