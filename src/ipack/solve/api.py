@@ -47,7 +47,8 @@ def check_size(scene: Scene) -> None:
         raise SceneError(
             f"scene '{short(scene.name)}' has {n:,} items; ipack supports at most {MAX_ITEMS} items per "
             f"scene: the knowledge constraints are pairwise (about {_pairs(n):,} for {n:,} items) and "
-            "deriving them takes minutes beyond that; split the order over several boxes"
+            "deriving them cannot stop at the time limit (about 6 s at 300 items, 80 s at 1,000 on a "
+            "2-core machine); split the order over several boxes"
         )
 
 
