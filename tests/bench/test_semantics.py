@@ -107,3 +107,14 @@ def test_breakdown_names_the_scenes_knowledge_costs_or_violates():
     _breakdown(console, trials)
     out = console.export_text()
     assert "worse" in out and "013_apple < 017_orange" in out and "same" not in out
+
+
+def test_a_free_box_search_is_never_less_dense_than_the_box_family():
+    # the free search starts from the family's box and its layout, so it can only shrink it
+    fold = class_folds(4, 1, seed=1)[2]
+    sc = fold.scenes[0].with_settings(time_limit=2, deterministic=True, threads=1)
+    family = trial(fold, sc, "rules", "cpsat", "ipack", 0.4)
+    free = trial(fold, sc, "rules", "cpsat", "ipack", 0.4, shape="free")
+    assert family["density"] is not None and free["density"] is not None
+    assert free["density"] >= family["density"] - 1e-9
+    assert free["constraints"] == family["constraints"]

@@ -155,10 +155,12 @@ def _runner(method: str, model: StackingModel) -> Callable[[Scene], Scene]:
     return lambda sc: apply_generator(sc, gen)[0]
 
 
-def trial(fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta: float) -> dict[str, Any]:
+def trial(
+    fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta: float, shape: str = "paper"
+) -> dict[str, Any]:
     """Constraints of ``method`` (with the fold's model), min-box, density and the fold's C."""
     run = _runner(method, fold.model)(sc)
-    res = minbox(run, solver=solver, protocol=protocol)
+    res = minbox(run, solver=solver, protocol=protocol, shape=shape)
     row: dict[str, Any] = {
         "fold": fold.name,
         "scene": sc.name,
@@ -205,8 +207,10 @@ def run_split_bench(
     protocol: str = "paper",
     theta: float = 0.4,
     progress: bool = True,
+    shape: str = "paper",
 ) -> dict[str, Any]:
-    """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only."""
+    """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only.
+    ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box)."""
     if split not in SPLITS:
         raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
     fs = participant_folds(folds, n, seed) if split == "participants" else class_folds(k, n, seed)
@@ -218,7 +222,7 @@ def run_split_bench(
                 sc = sc.with_settings(time_limit=time_limit)
                 for m in METHODS:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
-                    trials.append(trial(fold, sc, m, solver, protocol, theta))
+                    trials.append(trial(fold, sc, m, solver, protocol, theta, shape))
                     bar.advance(task)
     return {
         "config": {
@@ -230,6 +234,7 @@ def run_split_bench(
             "solver": solver,
             "time_limit": time_limit,
             "protocol": protocol,
+            "shape": shape,
             "theta": theta,
         },
         "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
@@ -297,7 +302,8 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
         console.print(f"{f['name']}: {sizes}; {f['scenes']} planned scenes", highlight=False)
     t = Table(
         title=f"bench semantics --split {cfg['split']}: {cfg['folds']} folds x {cfg['n']} scenes, seed "
-        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']} (scores on unseen "
+        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, shape {cfg.get('shape', 'paper')}, "
+        f"theta {cfg['theta']} (scores on unseen "
         + ("participants" if cfg["split"] == "participants" else "classes and participants")
         + " only)",
         title_justify="left",

@@ -33,6 +33,7 @@ def bench_semantics(
     ),
     k: int = typer.Option(4, "--k", help="Classes held out per fold (--split classes)."),
     folds: int = typer.Option(4, "--folds", help="Participant folds (--split participants)."),
+    shape: str = typer.Option("paper", "--shape", help="paper (the authors' box family) or free (--split)."),
     as_json: bool = JsonOpt,
 ) -> None:
     """Vanilla vs knowledge-base vs oracle constraints: median density and aC; with --split,
@@ -53,6 +54,7 @@ def bench_semantics(
             protocol=protocol,
             theta=theta,
             progress=not as_json,
+            shape=shape,
         )
         if as_json:
             emit_json(rep)
