@@ -106,6 +106,72 @@ def _schema_errors(e: ValidationError) -> list[str]:
     return out
 
 
+def _pair_errors(
+    known: set[str], kind: str, k: int, xy: tuple[str, str], fields: tuple[str, str]
+) -> list[str]:
+    """Why row ``k`` of ``kind`` pairing ``xy`` is refused: unknown ids, or an item with itself."""
+    errors = [
+        f"{kind}[{k}].{f}: unknown item id {v!r} (known ids: {', '.join(sorted(known)[:40])})"
+        for f, v in zip(fields, xy)
+        if v not in known
+    ]
+    if not errors and xy[0] == xy[1]:
+        errors.append(f"{kind}[{k}]: pairs an item with itself ({xy[0]!r})")
+    return errors
+
+
+def _stacks(
+    ans: ConstraintAnswer,
+    known: set[str],
+    source: str,
+    hardware: bool,
+    errors: list[str],
+    warnings: list[str],
+) -> dict[tuple[str, str], NoStackOn]:
+    """The no_stack_on (and, in hardware mode, unstable_stacking) rows as constraints, once each."""
+    stacks: dict[tuple[str, str], NoStackOn] = {}
+    for kind, rows in (("no_stack_on", ans.no_stack_on), ("unstable_stacking", ans.unstable_stacking)):
+        for k, p in enumerate(rows):
+            bad = _pair_errors(known, kind, k, (p.bottom, p.top), ("bottom", "top"))
+            errors += bad
+            if bad:
+                continue
+            if kind == "unstable_stacking" and not hardware:
+                warnings.append(
+                    f"{source}: unstable_stacking[{k}] ({p.top!r} on {p.bottom!r}) "
+                    "ignored: not in hardware mode"
+                )
+                continue
+            pair = (p.bottom, p.top)
+            if pair in stacks:
+                warnings.append(f"{source}: {kind}[{k}] repeats '{p.top}' on '{p.bottom}'; kept once")
+                continue
+            stacks[pair] = NoStackOn(
+                bottom=p.bottom, top=p.top, reason=p.reason[:300], source=source, rule=kind
+            )
+    return stacks
+
+
+def _contacts(
+    ans: ConstraintAnswer, known: set[str], source: str, gap: float, errors: list[str], warnings: list[str]
+) -> dict[frozenset[str], NoContact]:
+    """The no_contact rows as constraints with ``gap``, once per unordered pair."""
+    contacts: dict[frozenset[str], NoContact] = {}
+    for k, c in enumerate(ans.no_contact):
+        bad = _pair_errors(known, "no_contact", k, (c.a, c.b), ("a", "b"))
+        errors += bad
+        if bad:
+            continue
+        both = frozenset((c.a, c.b))
+        if both in contacts:
+            warnings.append(f"{source}: no_contact[{k}] repeats '{c.a}'/'{c.b}'; kept once")
+            continue
+        contacts[both] = NoContact(
+            a=c.a, b=c.b, gap=gap, reason=c.reason[:300], source=source, rule="no_contact"
+        )
+    return contacts
+
+
 def parse_constraints(text: str, ids: list[str], source: str, hardware: bool, gap: float) -> Parsed:
     """Validate a constraint answer against the scene's item ``ids``.
 
@@ -126,49 +192,8 @@ def parse_constraints(text: str, ids: list[str], source: str, hardware: bool, ga
         raise AnswerInvalid(_schema_errors(e)) from None
     known = set(ids)
     errors: list[str] = []
-
-    def check(kind: str, k: int, x: str, y: str, fx: str, fy: str) -> bool:
-        ok = True
-        for f, v in ((fx, x), (fy, y)):
-            if v not in known:
-                errors.append(
-                    f"{kind}[{k}].{f}: unknown item id {v!r} (known ids: {', '.join(sorted(known)[:40])})"
-                )
-                ok = False
-        if ok and x == y:
-            errors.append(f"{kind}[{k}]: pairs an item with itself ({x!r})")
-            ok = False
-        return ok
-
-    stacks: dict[tuple[str, str], NoStackOn] = {}
-    for kind, rows in (("no_stack_on", ans.no_stack_on), ("unstable_stacking", ans.unstable_stacking)):
-        for k, p in enumerate(rows):
-            if not check(kind, k, p.bottom, p.top, "bottom", "top"):
-                continue
-            if kind == "unstable_stacking" and not hardware:
-                warnings.append(
-                    f"{source}: unstable_stacking[{k}] ({p.top!r} on {p.bottom!r}) "
-                    "ignored: not in hardware mode"
-                )
-                continue
-            pair = (p.bottom, p.top)
-            if pair in stacks:
-                warnings.append(f"{source}: {kind}[{k}] repeats '{p.top}' on '{p.bottom}'; kept once")
-                continue
-            stacks[pair] = NoStackOn(
-                bottom=p.bottom, top=p.top, reason=p.reason[:300], source=source, rule=kind
-            )
-    contacts: dict[frozenset[str], NoContact] = {}
-    for k, c in enumerate(ans.no_contact):
-        if not check("no_contact", k, c.a, c.b, "a", "b"):
-            continue
-        both = frozenset((c.a, c.b))
-        if both in contacts:
-            warnings.append(f"{source}: no_contact[{k}] repeats '{c.a}'/'{c.b}'; kept once")
-            continue
-        contacts[both] = NoContact(
-            a=c.a, b=c.b, gap=gap, reason=c.reason[:300], source=source, rule="no_contact"
-        )
+    stacks = _stacks(ans, known, source, hardware, errors, warnings)
+    contacts = _contacts(ans, known, source, gap, errors, warnings)
     if errors:
         raise AnswerInvalid(errors)
     return Parsed(

@@ -24,7 +24,7 @@ from ipack.semantics.llm.answers import (
     parse_constraints,
 )
 from ipack.semantics.llm.cache import AnswerCache, cache_enabled, cache_key
-from ipack.semantics.llm.providers import ChatProvider, Message, make_provider
+from ipack.semantics.llm.providers import ChatProvider, ChatResult, Message, make_provider
 from ipack.semantics.llm.spec import LLMSpec, parse_spec
 from ipack.typed import DEFAULT_CONTACT_GAP
 
@@ -43,6 +43,53 @@ def prompt(name: str) -> dict[str, str]:
 def schema_of(model: type) -> dict[str, Any]:
     """JSON schema of an answer model (strict-mode compatible: all keys required)."""
     return model.model_json_schema()  # type: ignore[attr-defined]  # a pydantic model class
+
+
+def _answer_key(
+    provider: ChatProvider, template: dict[str, str], schema: dict[str, Any], key_parts: dict[str, Any]
+) -> str:
+    """The cache key of a question: what was asked, of which model, under which prompt and schema."""
+    spec = provider.spec
+    return cache_key(
+        {
+            **key_parts,
+            "provider": spec.provider,
+            "model": spec.model,
+            "base_url": spec.base_url,
+            "version": template["version"],
+            "schema": schema,
+            "temperature": spec.temperature,
+            "json": spec.json_mode,
+        }
+    )
+
+
+def _cached(
+    cache: AnswerCache,
+    key: str,
+    parse: Callable[[str], Parsed],
+    provider: ChatProvider,
+    stats: dict[str, Any],
+) -> Parsed | None:
+    """A cached answer that still validates (its token counts go into ``stats``), else None."""
+    hit = cache.get(key, provider.spec.ttl)
+    if hit is None:
+        return None
+    try:
+        parsed = parse(hit[0])
+    except AnswerInvalid:
+        log.warning("llm:%s: ignoring a cached answer that no longer validates", provider.spec.label)
+        return None
+    stats |= {"cached": True, **{k: hit[1].get(k, 0) for k in ("input_tokens", "output_tokens")}}
+    return parsed
+
+
+def _count(stats: dict[str, Any], res: ChatResult) -> None:
+    """Add one chat result's requests, latency and tokens to ``stats``."""
+    stats["requests"] += res.http_attempts
+    stats["latency_s"] += res.latency_s
+    stats["input_tokens"] += res.input_tokens
+    stats["output_tokens"] += res.output_tokens
 
 
 def ask(
@@ -70,38 +117,19 @@ def ask(
         "cached": False,
     }
     use_cache = spec.cache and cache_enabled()
-    key = cache_key(
-        {
-            **key_parts,
-            "provider": spec.provider,
-            "model": spec.model,
-            "base_url": spec.base_url,
-            "version": template["version"],
-            "schema": schema,
-            "temperature": spec.temperature,
-            "json": spec.json_mode,
-        }
-    )
+    key = _answer_key(provider, template, schema, key_parts)
     cache = AnswerCache() if use_cache else None
     if cache is not None:
-        hit = cache.get(key, spec.ttl)
-        if hit is not None:
-            try:
-                parsed = parse(hit[0])
-                stats |= {"cached": True, **{k: hit[1].get(k, 0) for k in ("input_tokens", "output_tokens")}}
-                return parsed, stats
-            except AnswerInvalid:
-                log.warning("llm:%s: ignoring a cached answer that no longer validates", spec.label)
+        parsed = _cached(cache, key, parse, provider, stats)
+        if parsed is not None:
+            return parsed, stats
     deadline = time.monotonic() + spec.deadline
     messages = [first]
     max_tokens = spec.max_tokens
     errors: list[str] = []
     for attempt in range(spec.reasks + 1):
         res = provider.chat(system, messages, schema, answer_model.__name__, max_tokens, deadline)
-        stats["requests"] += res.http_attempts
-        stats["latency_s"] += res.latency_s
-        stats["input_tokens"] += res.input_tokens
-        stats["output_tokens"] += res.output_tokens
+        _count(stats, res)
         if res.finish == "refusal":
             raise ProviderError(f"llm:{spec.label} refused to answer: {(res.refusal or res.text)[:300]!r}")
         if res.finish == "length":
