@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ipack.errors import MissingDependencyError
-from ipack.model import Item, Plan, Scene
+from ipack.model import Item, Placement, Plan, Scene
 from ipack.viz.instructions import instructions, write_steps
 from ipack.viz.shapes import BOX_EDGES, PALETTE, colour, item_mesh, outline
 
@@ -74,71 +74,8 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
     ordered = sorted(plan.placements, key=lambda q: q.order)
     owner: list[int] = [-1]
     for p in ordered:
-        item = items.get(p.item_id)
-        label = item.label if item is not None else p.item_id
-        text = _hover(item, p, plan)
-        verts, tris = item_mesh(p, item)
-        xs, ys, zs = (list(c) for c in zip(*verts))
-        i, j, k = (list(c) for c in zip(*tris))
-        traces.append(
-            go.Mesh3d(
-                x=xs,
-                y=ys,
-                z=zs,
-                i=i,
-                j=j,
-                k=k,
-                color=colour(p.order),
-                opacity=0.8,
-                flatshading=True,
-                name=f"{p.order + 1}. {label}",
-                hovertext=text,
-                hoverinfo="text",
-                showlegend=True,
-                meta={"item_id": p.item_id},
-            )
-        )
-        ex: list[float | None] = []
-        ey: list[float | None] = []
-        ez: list[float | None] = []
-        for line in outline(p, item):
-            for x, y, z in line:
-                ex.append(x)
-                ey.append(y)
-                ez.append(z)
-            ex.append(None)
-            ey.append(None)
-            ez.append(None)
-        traces.append(
-            go.Scatter3d(
-                x=ex,
-                y=ey,
-                z=ez,
-                mode="lines",
-                showlegend=False,
-                line={"color": "#222", "width": 2},
-                hoverinfo="skip",
-            )
-        )
-        traces.append(
-            go.Scatter3d(
-                x=[p.center[0] * 1000],
-                y=[p.center[1] * 1000],
-                z=[(p.position[2] + p.dims[2]) * 1000],
-                mode="text",
-                text=[f"{p.order + 1}. {label}"],
-                showlegend=False,
-                hovertext=[text],
-                hoverinfo="text",
-            )
-        )
+        traces += _item_traces(go, plan, p, items.get(p.item_id))
         owner += [p.order] * 3
-    steps = []
-    for n in range(len(ordered) + 1):
-        vis = [o < n for o in owner]
-        vis[0] = True
-        nxt = f": {ordered[n - 1].item_id}" if n else ""
-        steps.append({"method": "restyle", "args": [{"visible": vis}], "label": f"{n}{nxt}"})
     fig = go.Figure(traces)
     title = (
         f"{plan.scene_name or 'plan'} in {plan.container_id}: "
@@ -157,7 +94,7 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
         sliders=[
             {
                 "active": len(ordered),
-                "steps": steps,
+                "steps": _steps(ordered, owner),
                 "currentvalue": {"prefix": "placed items: "},
                 "x": 0.05,
                 "len": 0.9,
@@ -170,6 +107,67 @@ def plan_figure(plan: Plan, scene: Scene | None = None) -> Any:
         legend={"itemsizing": "constant"},
     )
     return fig
+
+
+def _item_traces(go: Any, plan: Plan, p: Placement, item: Item | None) -> list[Any]:
+    """One placed item's three traces: its mesh, its outline and its label."""
+    label = item.label if item is not None else p.item_id
+    text = _hover(item, p, plan)
+    verts, tris = item_mesh(p, item)
+    xs, ys, zs = (list(c) for c in zip(*verts))
+    i, j, k = (list(c) for c in zip(*tris))
+    mesh = go.Mesh3d(
+        x=xs,
+        y=ys,
+        z=zs,
+        i=i,
+        j=j,
+        k=k,
+        color=colour(p.order),
+        opacity=0.8,
+        flatshading=True,
+        name=f"{p.order + 1}. {label}",
+        hovertext=text,
+        hoverinfo="text",
+        showlegend=True,
+        meta={"item_id": p.item_id},
+    )
+    ex: list[float | None] = []
+    ey: list[float | None] = []
+    ez: list[float | None] = []
+    for line in outline(p, item):
+        for x, y, z in line:
+            ex.append(x)
+            ey.append(y)
+            ez.append(z)
+        ex.append(None)
+        ey.append(None)
+        ez.append(None)
+    edges = go.Scatter3d(
+        x=ex, y=ey, z=ez, mode="lines", showlegend=False, line={"color": "#222", "width": 2}, hoverinfo="skip"
+    )
+    tag = go.Scatter3d(
+        x=[p.center[0] * 1000],
+        y=[p.center[1] * 1000],
+        z=[(p.position[2] + p.dims[2]) * 1000],
+        mode="text",
+        text=[f"{p.order + 1}. {label}"],
+        showlegend=False,
+        hovertext=[text],
+        hoverinfo="text",
+    )
+    return [mesh, edges, tag]
+
+
+def _steps(ordered: list[Placement], owner: list[int]) -> list[dict[str, Any]]:
+    """Slider steps: step n shows the container and the first n items placed."""
+    steps = []
+    for n in range(len(ordered) + 1):
+        vis = [o < n for o in owner]
+        vis[0] = True
+        nxt = f": {ordered[n - 1].item_id}" if n else ""
+        steps.append({"method": "restyle", "args": [{"visible": vis}], "label": f"{n}{nxt}"})
+    return steps
 
 
 def _container_trace(plan: Plan, dims: tuple[float, float, float]) -> Any:
