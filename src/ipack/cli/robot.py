@@ -362,13 +362,10 @@ def sim(
             out.mkdir(parents=True, exist_ok=True)
             (out / "result.json").write_text(json.dumps(res.to_json(), indent=2), encoding="utf-8")
             ep.snapshot(str(out / "final.png"))
-            if gif and ep.frames:
-                from PIL import Image
+            if gif:
+                from ipack.viz.animation import write_gif
 
-                frames = [Image.fromarray(f) for f in ep.frames]
-                frames[0].save(
-                    out / "episode.gif", save_all=True, append_images=frames[1:], duration=100, loop=0
-                )
+                write_gif(ep.frames, out / "episode.gif")
     finally:
         ep.close()
     if as_json:
