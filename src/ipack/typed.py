@@ -16,6 +16,10 @@ MAX_MASS = 1e6
 Length = Annotated[float, Field(gt=0, le=MAX_LENGTH, allow_inf_nan=False, strict=True)]
 #: A non-negative length in metres.
 NonNegLength = Annotated[float, Field(ge=0, le=MAX_LENGTH, allow_inf_nan=False, strict=True)]
+#: Largest volume (m^3) a scene may state (the bound item volumes had when typed as a length).
+MAX_VOLUME = 1000.0
+#: A volume in cubic metres (strictly positive, finite, at most MAX_VOLUME).
+Volume = Annotated[float, Field(gt=0, le=MAX_VOLUME, allow_inf_nan=False, strict=True)]
 #: A mass in kilograms.
 Mass = Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False, strict=True)]
 #: A count, index or seed handed to a solver: an integer (not 1.0, not true) below 2^31.

@@ -7,7 +7,7 @@ from functools import lru_cache
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from ipack.typed import Int32, Length, Mass
+from ipack.typed import Int32, Length, Mass, Volume
 
 
 class Shape(str, Enum):
@@ -90,7 +90,7 @@ class Item(BaseModel):
         "(poor bases: fruit, punnets, lidded cups and tubs, bottles), else yes. Only a box's top "
         "and an upright cylinder's top are flat.",
     )
-    volume: Length | None = Field(
+    volume: Volume | None = Field(
         None, description="True volume in m^3 (e.g. convex hull) for density; default l*w*h."
     )
     allowed_orientations: tuple[Int32, ...] | None = Field(
