@@ -15,8 +15,8 @@ import statistics
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Any
 
+from pydantic import BaseModel
 from rich.console import Console
 from rich.table import Table
 
@@ -25,6 +25,7 @@ from ipack.bench.methods import get_method
 from ipack.errors import IpackError
 from ipack.model import Scene
 from ipack.solve.minbox import minbox
+from ipack.typed import Vec3
 
 #: (method, its reference): knowledge constraints on, then off
 DEFAULT_METHODS = ["ipack", "paper-milp", "vanilla", "paper-milp:none"]
@@ -36,12 +37,80 @@ def _spec(name: str) -> str:
     return f"{name}:scene" if name in _BACKENDS else name
 
 
-def run_one(scene: Scene, spec: str, protocol: str, shape: str, time_limit: float) -> dict[str, Any]:
+class SolverTrial(BaseModel):
+    """One min-box search of one scene with one method (failures recorded, never raised)."""
+
+    scene: str
+    method: str
+    status: str = "ok"  # ok, no-box or error
+    error: str = ""
+    time_s: float = 0.0
+    density: float | None = None
+    dims: Vec3 | None = None
+    calls: int = 0
+    solver_calls: int = 0
+    max_call_s: float = 0.0
+    validated: bool = False
+    decided: dict[str, int] = {}  # what settled the box checks, with counts
+
+
+class MethodSummary(BaseModel):
+    """One method's trials: counts, medians and how the checks were decided."""
+
+    trials: int
+    ok: int
+    validated: int
+    median_density: float | None
+    median_time_s: float | None
+    max_time_s: float | None
+    median_calls: int | float | None  # an int for an odd number of trials, as statistics.median gives
+    decided: dict[str, int]
+
+
+class SceneRatio(BaseModel):
+    """One scene of a (method, reference) pair: reference time / method time, both densities."""
+
+    scene: str
+    time_ratio: float
+    density: float | None
+    density_ref: float | None
+    not_worse: bool
+
+
+class PairRatios(BaseModel):
+    """A method against the paper's MILP with the same constraints, scene by scene."""
+
+    method: str
+    reference: str
+    scenes: list[SceneRatio]
+    median_time_ratio: float | None
+    min_time_ratio: float | None
+    density_not_worse: int
+
+
+class SolverBenchConfig(BaseModel):
+    n: int
+    seed: int
+    time_limit: float
+    protocol: str
+    shape: str
+    methods: list[str]
+
+
+class SolverBenchReport(BaseModel):
+    """``ipack bench solvers``: every trial, per-method summaries, ratios to the paper's MILP."""
+
+    config: SolverBenchConfig
+    trials: list[SolverTrial]
+    summary: dict[str, MethodSummary]
+    ratios: list[PairRatios]
+
+
+def run_one(scene: Scene, spec: str, protocol: str, shape: str, time_limit: float) -> SolverTrial:
     """One min-box search of ``scene`` with method ``spec``: density, time, calls, validity and
     how each check was decided. Failures are recorded, never raised."""
     method = get_method(spec)
     run = method.prepare(scene).with_settings(time_limit=time_limit, threads=1)
-    row: dict[str, Any] = {"scene": scene.name, "method": spec, "status": "ok", "error": ""}
     t0 = time.perf_counter()
     try:
         res = minbox(
@@ -52,9 +121,17 @@ def run_one(scene: Scene, spec: str, protocol: str, shape: str, time_limit: floa
             check=method.check if method.external else None,
         )
     except (IpackError, ImportError) as e:
-        row.update(status="error", error=f"{type(e).__name__}: {e}", time_s=time.perf_counter() - t0)
-        return row
-    row.update(
+        return SolverTrial(
+            scene=scene.name,
+            method=spec,
+            status="error",
+            error=f"{type(e).__name__}: {e}",
+            time_s=time.perf_counter() - t0,
+        )
+    return SolverTrial(
+        scene=scene.name,
+        method=spec,
+        status="ok" if res.plan is not None else "no-box",
         time_s=time.perf_counter() - t0,
         density=res.density,
         dims=res.dims,
@@ -64,27 +141,24 @@ def run_one(scene: Scene, spec: str, protocol: str, shape: str, time_limit: floa
         validated=bool(res.plan is not None and res.plan.validated),
         decided=dict(Counter(c.decided_by for c in res.calls)),
     )
-    if res.plan is None:
-        row["status"] = "no-box"
-    return row
 
 
-def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    ok = [r for r in rows if r["status"] == "ok"]
-    times = [r["time_s"] for r in ok]
+def _summary(rows: list[SolverTrial]) -> MethodSummary:
+    ok = [r for r in rows if r.status == "ok"]
+    times = [r.time_s for r in ok]
     decided: Counter[str] = Counter()
     for r in ok:
-        decided.update(r["decided"])
-    return {
-        "trials": len(rows),
-        "ok": len(ok),
-        "validated": sum(r["validated"] for r in ok),
-        "median_density": statistics.median(r["density"] for r in ok) if ok else None,
-        "median_time_s": statistics.median(times) if times else None,
-        "max_time_s": max(times) if times else None,
-        "median_calls": statistics.median(r["calls"] for r in ok) if ok else None,
-        "decided": dict(decided),
-    }
+        decided.update(r.decided)
+    return MethodSummary(
+        trials=len(rows),
+        ok=len(ok),
+        validated=sum(r.validated for r in ok),
+        median_density=statistics.median(r.density for r in ok if r.density is not None) if ok else None,
+        median_time_s=statistics.median(times) if times else None,
+        max_time_s=max(times) if times else None,
+        median_calls=statistics.median(r.calls for r in ok) if ok else None,
+        decided=dict(decided),
+    )
 
 
 def _pairs(methods: list[str]) -> list[tuple[str, str]]:
@@ -97,32 +171,33 @@ def _pairs(methods: list[str]) -> list[tuple[str, str]]:
     ]
 
 
-def _ratios(rows: list[dict[str, Any]], pair: tuple[str, str]) -> dict[str, Any]:
-    by = {(r["scene"], r["method"]): r for r in rows}
-    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+def _ratios(rows: list[SolverTrial], pair: tuple[str, str]) -> PairRatios:
+    by = {(r.scene, r.method): r for r in rows}
+    scenes = list(dict.fromkeys(r.scene for r in rows))
     out = []
     for s in scenes:
         a, b = by.get((s, pair[0])), by.get((s, pair[1]))
-        if not a or not b or a["status"] != "ok" or b["status"] != "ok":
+        if not a or not b or a.status != "ok" or b.status != "ok":
             continue
+        assert a.density is not None and b.density is not None  # an ok search found a box
         out.append(
-            {
-                "scene": s,
-                "time_ratio": b["time_s"] / max(a["time_s"], 1e-9),
-                "density": a["density"],
-                "density_ref": b["density"],
-                "not_worse": a["density"] >= b["density"] - 1e-9,
-            }
+            SceneRatio(
+                scene=s,
+                time_ratio=b.time_s / max(a.time_s, 1e-9),
+                density=a.density,
+                density_ref=b.density,
+                not_worse=a.density >= b.density - 1e-9,
+            )
         )
-    rs = [r["time_ratio"] for r in out]
-    return {
-        "method": pair[0],
-        "reference": pair[1],
-        "scenes": out,
-        "median_time_ratio": statistics.median(rs) if rs else None,
-        "min_time_ratio": min(rs) if rs else None,
-        "density_not_worse": sum(r["not_worse"] for r in out),
-    }
+    rs = [r.time_ratio for r in out]
+    return PairRatios(
+        method=pair[0],
+        reference=pair[1],
+        scenes=out,
+        median_time_ratio=statistics.median(rs) if rs else None,
+        min_time_ratio=min(rs) if rs else None,
+        density_not_worse=sum(r.not_worse for r in out),
+    )
 
 
 def run_solver_bench(
@@ -135,7 +210,7 @@ def run_solver_bench(
     csv_path: Path | None = None,
     progress: bool = True,
     executor: str = "serial",
-) -> dict[str, Any]:
+) -> SolverBenchReport:
     """Run min-box on ``n`` seeded scenes with each method (``solvers``: method names or
     backends; default ipack, paper-milp, vanilla, paper-milp:none), serially; return every
     trial, per-method summaries and the scene-by-scene ratios to the paper's MILP."""
@@ -144,7 +219,7 @@ def run_solver_bench(
     methods = [_spec(s) for s in (solvers or DEFAULT_METHODS)]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
-    rows: list[dict[str, Any]] = []
+    rows: list[SolverTrial] = []
     scenes = grocery_scenes(n, seed)
     for k, sc in enumerate(scenes):
         for m in methods:
@@ -153,41 +228,37 @@ def run_solver_bench(
             print(f"scene {k + 1}/{len(scenes)} done", flush=True)
     if csv_path:
         _write_csv(rows, csv_path)
-    return {
-        "config": {
-            "n": n,
-            "seed": seed,
-            "time_limit": time_limit,
-            "protocol": protocol,
-            "shape": shape,
-            "methods": methods,
-        },
-        "trials": rows,
-        "summary": {m: _summary([r for r in rows if r["method"] == m]) for m in methods},
-        "ratios": [_ratios(rows, p) for p in _pairs(methods)],
-    }
+    return SolverBenchReport(
+        config=SolverBenchConfig(
+            n=n, seed=seed, time_limit=time_limit, protocol=protocol, shape=shape, methods=methods
+        ),
+        trials=rows,
+        summary={m: _summary([r for r in rows if r.method == m]) for m in methods},
+        ratios=[_ratios(rows, p) for p in _pairs(methods)],
+    )
 
 
-def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+def _write_csv(rows: list[SolverTrial], path: Path) -> None:
     import csv
 
-    keys = list(dict.fromkeys(k for r in rows for k in r))
+    dicts = [r.model_dump() for r in rows]
+    keys = list(dict.fromkeys(k for r in dicts for k in r))
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
-        w.writerows(rows)
+        w.writerows(dicts)
 
 
 def _f(v: float | None, fmt: str) -> str:
     return "-" if v is None else format(v, fmt)
 
 
-def print_report(console: Console, report: dict[str, Any]) -> None:
+def print_report(console: Console, report: SolverBenchReport) -> None:
     """Per-method medians, how the checks were decided, and the ratios to the paper's MILP."""
-    cfg = report["config"]
+    cfg = report.config
     t = Table(
-        title=f"bench solvers: {cfg['n']} scenes, seed {cfg['seed']}, protocol {cfg['protocol']}, "
-        f"shape {cfg['shape']}, {cfg['time_limit']:g} s per solve, one thread",
+        title=f"bench solvers: {cfg.n} scenes, seed {cfg.seed}, protocol {cfg.protocol}, "
+        f"shape {cfg.shape}, {cfg.time_limit:g} s per solve, one thread",
         title_justify="left",
     )
     for col in (
@@ -200,33 +271,33 @@ def print_report(console: Console, report: dict[str, Any]) -> None:
         "decided by (all checks)",
     ):
         t.add_column(col)
-    for name, s in report["summary"].items():
+    for name, s in report.summary.items():
         t.add_row(
             name,
-            _f(s["median_density"], ".3f"),
-            _f(s["median_time_s"], ".3f"),
-            _f(s["max_time_s"], ".2f"),
-            _f(s["median_calls"], ".0f"),
-            f"{s['validated']}/{s['trials']}",
-            ", ".join(f"{k} {v}" for k, v in sorted(s["decided"].items(), key=lambda kv: -kv[1])),
+            _f(s.median_density, ".3f"),
+            _f(s.median_time_s, ".3f"),
+            _f(s.max_time_s, ".2f"),
+            _f(s.median_calls, ".0f"),
+            f"{s.validated}/{s.trials}",
+            ", ".join(f"{k} {v}" for k, v in sorted(s.decided.items(), key=lambda kv: -kv[1])),
         )
     console.print(t)
-    for rep in report["ratios"]:
-        r = Table(title=f"{rep['reference']} / {rep['method']}, scene by scene", title_justify="left")
-        for col in ("scene", "time ratio", f"density {rep['method']}", f"density {rep['reference']}"):
+    for rep in report.ratios:
+        r = Table(title=f"{rep.reference} / {rep.method}, scene by scene", title_justify="left")
+        for col in ("scene", "time ratio", f"density {rep.method}", f"density {rep.reference}"):
             r.add_column(col)
-        for row in rep["scenes"]:
+        for row in rep.scenes:
             r.add_row(
-                row["scene"],
-                f"{row['time_ratio']:.3g}x",
-                _f(row["density"], ".3f"),
-                _f(row["density_ref"], ".3f") + ("" if row["not_worse"] else " (higher)"),
+                row.scene,
+                f"{row.time_ratio:.3g}x",
+                _f(row.density, ".3f"),
+                _f(row.density_ref, ".3f") + ("" if row.not_worse else " (higher)"),
             )
         console.print(r)
         console.print(
-            f"{rep['reference']} / {rep['method']}: median time ratio "
-            f"{_f(rep['median_time_ratio'], '.3g')}x, "
-            f"smallest {_f(rep['min_time_ratio'], '.3g')}x; density equal or better on "
-            f"{rep['density_not_worse']}/{len(rep['scenes'])} scenes",
+            f"{rep.reference} / {rep.method}: median time ratio "
+            f"{_f(rep.median_time_ratio, '.3g')}x, "
+            f"smallest {_f(rep.min_time_ratio, '.3g')}x; density equal or better on "
+            f"{rep.density_not_worse}/{len(rep.scenes)} scenes",
             highlight=False,
         )

@@ -47,7 +47,7 @@ def bench_solvers(
         progress=not as_json,
     )
     if as_json:
-        emit_json(report)
+        emit_json(report.model_dump(mode="json"))
     else:
         print_report(console, report)
 
