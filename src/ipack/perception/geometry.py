@@ -115,8 +115,9 @@ def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
 
 
 def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
-    """(cx, cy, r) of a circle through the footprint's outline (convex hull vertices) when the
-    outline is round (median residual within 4 % of r, 80th percentile within 8 %), else None."""
+    """(cx, cy, r) of a circle through the footprint's outline (its convex hull, vertices and
+    points along the edges) when the outline is round (median residual within 4 % of r, 80th
+    percentile within 8 %), else None."""
     from scipy.spatial import ConvexHull, QhullError
 
     xy = main_blob(xy)
@@ -128,6 +129,8 @@ def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
         return None
     if len(hull) < 8:
         return None
+    nxt = np.roll(hull, -1, axis=0)  # points along the outline's edges too: a box's straight
+    hull = np.concatenate([hull + t * (nxt - hull) for t in (0.0, 0.25, 0.5, 0.75)])  # sides fail
     A = np.c_[2 * hull, np.ones(len(hull))]
     sol, *_ = np.linalg.lstsq(A, (hull**2).sum(axis=1), rcond=None)
     c = sol[:2]
