@@ -206,18 +206,25 @@ def _unsupported(
             continue
         if not scene.item(j).flat_top(q.orientation):
             continue
-        patches.append((px0, py0, px1, py1))
+        cx, cy = scene.item(j).top_inset(q.orientation)  # a round top holds a centre inside
+        span = (
+            max(x0, q.position[0] + cx),
+            max(y0, q.position[1] + cy),
+            min(x1, q.position[0] + q.dims[0] - cx),
+            min(y1, q.position[1] + q.dims[1] - cy),
+        )
+        patches.append(((px0, py0, px1, py1), span))
     where = f"item '{i}' at z = {z:.4f} m"
     if not patches:
         return f"{where} floats: no flat top (box, upright cylinder, good stacking base) below it"
-    area = sum((b[2] - b[0]) * (b[3] - b[1]) for b in patches)
+    area = sum((b[2] - b[0]) * (b[3] - b[1]) for b, _ in patches)
     share = area / (p.dims[0] * p.dims[1])
     if share < s.min_support - tol:
         return f"{where} rests {share:.0%} of its footprint on flat tops (min_support {s.min_support:.0%})"
     cx, cy, mg = p.center[0], p.center[1], s.support_margin - tol
     if not (
-        min(b[0] for b in patches) + mg <= cx <= max(b[2] for b in patches) - mg
-        and min(b[1] for b in patches) + mg <= cy <= max(b[3] for b in patches) - mg
+        min(b[0] for _, b in patches) + mg <= cx <= max(b[2] for _, b in patches) - mg
+        and min(b[1] for _, b in patches) + mg <= cy <= max(b[3] for _, b in patches) - mg
     ):
         return f"{where} tips: the centre of its footprint lies outside the tops that carry it"
     return ""

@@ -116,3 +116,44 @@ def test_recorded_shape_must_match_the_scene():
         }
     )
     assert {v.kind for v in validate(sc, axis).violations} == {"shape"}
+
+
+def test_a_centre_beyond_a_round_rim_tips():
+    """The strawberry on the can that the 50-scene stability bench saw tip 21 degrees: 61 % of
+    its footprint over the can's bounding square and its centre inside that square, but outside
+    the round top (the rectangle inscribed in the top holds a centre; a box top holds it all)."""
+    can = Item(id="can", dims=(0.102, 0.102, 0.139), shape=Shape.CYLINDER)
+    berry = Item(id="berry", dims=(0.044, 0.044, 0.055))
+    sc = _scene(can, berry)
+    rows = [("can", (0.001, 0.03, 0), 0), ("berry", (0.059, 0.013, 0.139), 0)]
+    assert any("centre" in m for m in _support(sc, rows))
+    # the same footprint on a box of the can's size stands
+    block = Item(id="can", dims=(0.102, 0.102, 0.139))
+    assert _support(_scene(block, berry), rows) == []
+    # centred on the can it stands
+    assert _support(sc, [("can", (0.001, 0.03, 0), 0), ("berry", (0.03, 0.059, 0.139), 0)]) == []
+
+
+@pytest.mark.parametrize("solver", ["cpsat", "scip", "greedy"])
+def test_every_backend_holds_centres_inside_a_round_rim(solver: str):
+    """Four 25 mm slabs on the top of a can that fills the box floor: on a box top they all
+    stand; on the can's round top the two outer slabs' centres lie beyond the inscribed
+    rectangle, so the exact backends prove the scene infeasible and greedy finds nothing."""
+    from ipack.solve import plan
+    from ipack.verify import validate
+
+    if solver == "scip":
+        pytest.importorskip("pyscipopt")
+    box = Container(id="c", dims=(0.1, 0.1, 0.2))
+    slabs = [Item(id=f"s{k}", dims=(0.025, 0.1, 0.02), stack_base=False, upright=True) for k in range(4)]
+    for shape, stands in ((Shape.BOX, True), (Shape.CYLINDER, False)):
+        base = Item(id="base", dims=(0.1, 0.1, 0.12), shape=shape, upright=True)
+        sc = Scene(items=[base, *slabs], containers=[box]).with_settings(
+            time_limit=5, threads=1, deterministic=True, padding=0
+        )
+        p = plan(sc, solver=solver)
+        assert p.status.has_solution == stands, (shape, p.status)
+        if stands:
+            assert validate(sc, p).ok
+        elif solver != "greedy":
+            assert p.status.value == "infeasible"

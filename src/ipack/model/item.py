@@ -61,6 +61,11 @@ class Observation(BaseModel):
     confidence: float = Field(1.0, ge=0.0, le=1.0)
 
 
+#: An ellipse's (a round top's) inscribed rectangle leaves (1 - 1/sqrt(2)) / 2 of each side of
+#: the bounding rectangle free on each side (sides a/sqrt(2) x b/sqrt(2)).
+INSCRIBED_INSET = (1 - 0.5**0.5) / 2
+
+
 class Item(BaseModel):
     """One item. ``dims = [l, w, h]`` in metres along the item's own x, y, z axes."""
 
@@ -164,6 +169,18 @@ class Item(BaseModel):
             return False
         shape = self.resolved_shape
         return shape is Shape.BOX or (shape is Shape.CYLINDER and self.placed_axis(k) == 2)
+
+    def top_inset(self, k: int) -> tuple[float, float]:
+        """How far (x, y, metres) the top that holds a resting item's centre lies inside this
+        item's footprint in orientation ``k``: 0 for a box; for an upright cylinder the
+        rectangle inscribed in its round top (``INSCRIBED_INSET`` of each side on each side),
+        so a centre over the corners of the bounding square, beyond the rim, tips."""
+        if self.resolved_shape is not Shape.CYLINDER or not self.flat_top(k):
+            return (0.0, 0.0)
+        from ipack.model.orientation import placed_dims
+
+        a, b, _ = placed_dims(self.dims, k)
+        return (INSCRIBED_INSET * a, INSCRIBED_INSET * b)
 
     @property
     def box_volume(self) -> float:

@@ -237,12 +237,23 @@ class CpSatModel:
                 m.Add(PERMILLE * sum(areas) >= need * self._area(i)).OnlyEnforceIf(fl.Not())
             else:
                 m.Add(fl == 1)
-            if prob.centre_rule:
+            if prob.centre_rule or any(prob.items[j].round_top for j, _ in patches):
                 self._centre(i, fl, patches)
+
+    def _inset(self, j: int, a: int) -> Any:
+        """j's grid inset along axis ``a`` of the top that holds a centre (the rectangle in an
+        upright cylinder's round top), linear in its orientation literals."""
+        bools, ors = self.obool[j]
+        it = self.prob.items[j]
+        cs = [it.inset_of(k)[a] for k, _ in ors]
+        if len(ors) == 1 or len(set(cs)) == 1:
+            return cs[0]
+        return sum(b * c for (_, b), c in zip(bools, cs))
 
     def _centre(self, i: int, fl: Any, patches: list[tuple[int, Any]]) -> None:
         """i's real footprint centre lies inside the rectangle spanned by its supported
-        patches, ``margin`` inside: on each side some supporter's patch reaches past it."""
+        patches, ``margin`` inside: on each side some supporter's patch reaches past it. A
+        round top counts with the rectangle inscribed in it (``GridItem.inset``)."""
         m, d, dd = self.m, self.d, self.dd
         mg = 2 * self.prob.margin
         for a, pos in ((0, self.x), (1, self.y)):
@@ -251,11 +262,12 @@ class CpSatModel:
             m.Add(2 * dd[i][a] >= d[i][a] + mg).OnlyEnforceIf(fl.Not())
             lo, hi = [fl], [fl]
             for j, s in patches:
+                c = self._inset(j, a)
                 left = m.NewBoolVar(f"cl{a}_{i}_{j}")
-                m.Add(2 * pos[j] + mg <= 2 * pos[i] + dd[i][a]).OnlyEnforceIf(left)
+                m.Add(2 * (pos[j] + c) + mg <= 2 * pos[i] + dd[i][a]).OnlyEnforceIf(left)
                 m.AddImplication(left, s)
                 right = m.NewBoolVar(f"cr{a}_{i}_{j}")
-                m.Add(2 * pos[i] + d[i][a] + mg <= 2 * (pos[j] + dd[j][a])).OnlyEnforceIf(right)
+                m.Add(2 * pos[i] + d[i][a] + mg <= 2 * (pos[j] + dd[j][a] - c)).OnlyEnforceIf(right)
                 m.AddImplication(right, s)
                 lo.append(left)
                 hi.append(right)

@@ -33,6 +33,15 @@ class _Packer:
         self.L, self.W, self.H = box.dims
         self.pad = prob.pad
         self.down = [dict(zip((d for _, d in it.orients), it.down)) for it in prob.items]
+        #: per item, placed dims -> inset of the top that holds a centre (round tops; the
+        #: largest where a flat and a lying orientation share the dims)
+        self.inset: list[dict[tuple[int, int, int], tuple[int, int]]] = []
+        for it in prob.items:
+            ins: dict[tuple[int, int, int], tuple[int, int]] = {}
+            for (_, d), c in zip(it.orients, it.inset):
+                old = ins.get(d, (0, 0))
+                ins[d] = (max(old[0], c[0]), max(old[1], c[1]))
+            self.inset.append(ins)
         self.gap: dict[tuple[int, int], int] = {}
         self.gmax: dict[int, int] = {}
         for a, b, g in prob.no_contact:
@@ -118,16 +127,19 @@ class _Packer:
         lo = self.down[i][d]
         area = 0
         bounds = []
+        round_top = False
         for k, xk, yk, dk in on_top:
             hk = self.down[k][dk]
             ox = min(x + lo[0], xk + hk[0]) - max(x, xk)
             oy = min(y + lo[1], yk + hk[1]) - max(y, yk)
             if ox >= 1 and oy >= 1:
                 area += ox * oy
-                bounds.append((xk, yk, xk + hk[0], yk + hk[1]))
+                cx, cy = self.inset[k].get(dk, (0, 0))
+                bounds.append((xk + cx, yk + cy, xk + hk[0] - cx, yk + hk[1] - cy))
+                round_top = round_top or cx > 0 or cy > 0
         if not bounds or PERMILLE * area < self.prob.support_permille * d[0] * d[1]:
             return False
-        if not self.prob.centre_rule:
+        if not (self.prob.centre_rule or round_top):
             return True
         mg = 2 * self.prob.margin
         return (

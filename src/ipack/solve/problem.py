@@ -44,6 +44,10 @@ class GridItem:
     #: aligned with ``orients``: whether the top is flat and may carry items in that orientation
     #: (a box's top, an upright cylinder's top, of a good stacking base; ``Item.flat_top``)
     flat: tuple[bool, ...] = ()
+    #: aligned with ``orients``: (x, y) grid units, rounded up, by which the top that holds a
+    #: resting item's centre lies inside the footprint (an upright cylinder's round top:
+    #: ``Item.top_inset``; 0 for a box)
+    inset: tuple[tuple[int, int], ...] = ()
 
     def down_of(self, k: int) -> tuple[int, int, int]:
         """Rounded-down placed dims of orientation ``k``."""
@@ -58,6 +62,18 @@ class GridItem:
             if kk == k:
                 return f
         raise KeyError(k)
+
+    def inset_of(self, k: int) -> tuple[int, int]:
+        """Grid inset of the centre-holding top in orientation ``k`` ((0, 0) for a box)."""
+        for (kk, _), c in zip(self.orients, self.inset):
+            if kk == k:
+                return c
+        return (0, 0)
+
+    @property
+    def round_top(self) -> bool:
+        """Whether some flat top of this item is round (its centre rule needs the inset)."""
+        return any(c != (0, 0) for c in self.inset)
 
     @property
     def ever_flat(self) -> bool:
@@ -186,7 +202,10 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
         flat = tuple(f for (_, f) in seen)
         down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
         vol = min(d[0] * d[1] * d[2] for _, d in orients)
-        items.append(GridItem(it.id, orients, it.mass, vol, down, flat))  # type: ignore[arg-type]
+        inset = tuple(
+            (to_grid_up(cx, g), to_grid_up(cy, g)) for cx, cy in (it.top_inset(k) for k, _ in orients)
+        )
+        items.append(GridItem(it.id, orients, it.mass, vol, down, flat, inset))  # type: ignore[arg-type]
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(

@@ -196,12 +196,18 @@ class _MilpModel:
             m.addCons(need - (pos[j] + dn[j][a] - pos[i]) <= big * (1 - s))
             m.addCons(need - dn[j][a] <= big * (1 - s))
             m.addCons(need - dn[i][a] <= big * (1 - s))
-        if self.prob.centre_rule:  # real centre of i over j's real footprint, margin inside
+        if self.prob.centre_rule or self.prob.items[j].round_top:
+            # real centre of i over j's real footprint (a round top: the rectangle inscribed
+            # in it), margin inside
+            from pyscipopt import quicksum
+
             mg = 2 * self.prob.margin
-            m.addCons(2 * x[j] + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
-            m.addCons(2 * x[i] + d[i][0] - 2 * x[j] - 2 * dn[j][0] + mg <= big * (1 - s))
-            m.addCons(2 * y[j] + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
-            m.addCons(2 * y[i] + d[i][1] - 2 * y[j] - 2 * dn[j][1] + mg <= big * (1 - s))
+            ob = self.obin[j][0]
+            cx, cy = (quicksum(v * self.prob.items[j].inset_of(k)[a] for k, v in ob) for a in (0, 1))
+            m.addCons(2 * (x[j] + cx) + mg - 2 * x[i] - dn[i][0] <= big * (1 - s))
+            m.addCons(2 * x[i] + d[i][0] - 2 * (x[j] + dn[j][0] - cx) + mg <= big * (1 - s))
+            m.addCons(2 * (y[j] + cy) + mg - 2 * y[i] - dn[i][1] <= big * (1 - s))
+            m.addCons(2 * y[i] + d[i][1] - 2 * (y[j] + dn[j][1] - cy) + mg <= big * (1 - s))
             m.addCons(mg + d[i][0] - 2 * dn[i][0] <= big * (1 - s))
             m.addCons(mg + d[i][1] - 2 * dn[i][1] <= big * (1 - s))
 

@@ -75,11 +75,13 @@ def support_of(
 
 
 def support_patches(
-    lo: np.ndarray, hi: np.ndarray, items: np.ndarray, sups: np.ndarray
+    lo: np.ndarray, hi: np.ndarray, items: np.ndarray, sups: np.ndarray, inset: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per item (one row per box): how many supporters, the area of their patches under its
     footprint (summed in supporter order, as a plain sum would), and the rectangle the
-    patches span (x0, y0, x1, y1)."""
+    patches span (x0, y0, x1, y1). ``inset`` (one (x, y) row per box) shrinks each
+    supporter's top for the span only: a round top holds a centre only over the rectangle
+    inscribed in it."""
     n = len(lo)
     k = np.lexsort((sups, items))
     items, sups = items[k], sups[k]
@@ -88,6 +90,9 @@ def support_patches(
     count = np.bincount(items, minlength=n)
     area = np.zeros(n)
     np.add.at(area, items, (p1[:, 0] - p0[:, 0]) * (p1[:, 1] - p0[:, 1]))
+    if inset is not None:
+        p0 = np.maximum(lo[items, :2], lo[sups, :2] + inset[sups])
+        p1 = np.minimum(hi[items, :2], hi[sups, :2] - inset[sups])
     span = np.empty((n, 4))
     span[:, :2], span[:, 2:] = np.inf, -np.inf
     np.minimum.at(span[:, 0], items, p0[:, 0])

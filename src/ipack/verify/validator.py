@@ -182,7 +182,9 @@ def _check_pairs(
     _check_constraint_rules(scene, plan, ids, lo, hi, rep, tol)
     if s.support:
         centre = np.array([p.center[:2] for p in pls], dtype=float)
-        _check_support(scene, ids, lo, hi, dims[:, 0] * dims[:, 1], centre, _cat(supports), rep, tol)
+        inset = np.array([it.top_inset(p.orientation) for it, p in zip(items, pls)], dtype=float)
+        geo = (lo, hi, dims[:, 0] * dims[:, 1], centre, inset)
+        _check_support(scene, ids, geo, _cat(supports), rep, tol)
     return [(ids[ia], ids[ib]) for ia, ib in sorted_pairs(*_cat(wrong_order))]
 
 
@@ -222,20 +224,19 @@ def _check_constraint_rules(
 def _check_support(
     scene: Scene,
     ids: list[str],
-    lo: np.ndarray,
-    hi: np.ndarray,
-    foot: np.ndarray,
-    centre: np.ndarray,
+    geo: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     pairs: tuple[np.ndarray, np.ndarray],
     rep: Report,
     tol: float,
 ) -> None:
     """Every item off the floor stands on flat tops at its bottom whose patches under its
     footprint cover ``min_support`` of it and span a rectangle holding its centre
-    (``support_margin`` inside)."""
+    (``support_margin`` inside; a round top holds it only over its inscribed rectangle).
+    ``geo``: per item, lower and upper corners, footprint area, footprint centre, top inset."""
     s = scene.settings
     stol = s.grid + tol
-    count, area, span = support_patches(lo, hi, *pairs)
+    lo, hi, foot, centre, inset = geo
+    count, area, span = support_patches(lo, hi, *pairs, inset=inset)
     mg = s.support_margin - tol
     for n in np.flatnonzero(lo[:, 2] > stol).tolist():
         where = f"item '{ids[n]}' at z = {lo[n, 2]:.4f} m"
