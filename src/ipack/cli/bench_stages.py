@@ -160,9 +160,11 @@ def bench_system(
     rep = run_system_bench(tuple(int(v) for v in sizes.split(",")), trials, seed, containers, constraints)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(json.dumps(rep, indent=2, default=str), encoding="utf-8")
+        (out / "results.json").write_text(
+            json.dumps(rep.model_dump(mode="json"), indent=2, default=str), encoding="utf-8"
+        )
     if as_json:
-        emit_json(rep)
+        emit_json(rep.model_dump(mode="json"))
         return
     sys.stdout.write(system_markdown(rep))
 
