@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 from ipack.errors import ItemFitError, SceneError, short
-from ipack.model import Container, Scene
+from ipack.model import Container, Item, Scene
 from ipack.model.orientation import placed_dims
 
 _EPS = 1e-9
@@ -167,6 +167,23 @@ def _check_range(what: str, dims: tuple[float, ...], g: float) -> None:
         )
 
 
+def _grid_item(scene: Scene, it: Item, g: float) -> GridItem:
+    """``it`` on the grid: its distinct allowed orientations (dims rounded up, with whether
+    the top is flat), dims rounded down, and the insets of its round tops."""
+    seen: dict[tuple[tuple[int, int, int], bool], int] = {}
+    for k in scene.allowed_orientations(it):
+        d = tuple(to_grid_up(v, g) for v in placed_dims(it.dims, k))
+        if min(d) <= 0:
+            raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
+        seen.setdefault((d, it.flat_top(k)), k)  # type: ignore[arg-type]
+    orients = tuple((k, d) for (d, _), k in seen.items())
+    flat = tuple(f for (_, f) in seen)
+    down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
+    vol = min(d[0] * d[1] * d[2] for _, d in orients)
+    inset = tuple((to_grid_up(cx, g), to_grid_up(cy, g)) for cx, cy in (it.top_inset(k) for k, _ in orients))
+    return GridItem(it.id, orients, it.mass, vol, down, flat, inset)  # type: ignore[arg-type]
+
+
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
     """Reduce ``scene`` to the grid. Raises ItemFitError if an item fits no container."""
     s = scene.settings
@@ -190,22 +207,7 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
                 f"container '{c.id}' has max_mass but item(s) {unknown} have no "
                 "mass: give every item a mass or drop max_mass"
             )
-    items = []
-    for it in scene.items:
-        seen: dict[tuple[tuple[int, int, int], bool], int] = {}
-        for k in scene.allowed_orientations(it):
-            d = tuple(to_grid_up(v, g) for v in placed_dims(it.dims, k))
-            if min(d) <= 0:
-                raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
-            seen.setdefault((d, it.flat_top(k)), k)  # type: ignore[arg-type]
-        orients = tuple((k, d) for (d, _), k in seen.items())
-        flat = tuple(f for (_, f) in seen)
-        down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
-        vol = min(d[0] * d[1] * d[2] for _, d in orients)
-        inset = tuple(
-            (to_grid_up(cx, g), to_grid_up(cy, g)) for cx, cy in (it.top_inset(k) for k, _ in orients)
-        )
-        items.append(GridItem(it.id, orients, it.mass, vol, down, flat, inset))  # type: ignore[arg-type]
+    items = [_grid_item(scene, it, g) for it in scene.items]
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(
