@@ -227,8 +227,8 @@ def bench_robustness(
     size: int = typer.Option(
         100,
         "--size",
-        help="Scenes, bodies and submissions per category; "
-        "time-limit rows at 10, 100, ... up to this many items.",
+        help="Scenes, bodies and submissions per category (the time-limit rows always plan "
+        "10, 100, the supported size, 1,000 and 10,000 items).",
     ),
     seed: int = typer.Option(0, "--seed"),
     time_limit: float = typer.Option(2.0, "--time-limit", help="Seconds per plan in the time-limit rows."),
