@@ -156,11 +156,20 @@ def _runner(method: str, model: StackingModel) -> Callable[[Scene], Scene]:
 
 
 def trial(
-    fold: Fold, sc: Scene, method: str, solver: str, protocol: str, theta: float, shape: str = "paper"
+    fold: Fold,
+    sc: Scene,
+    method: str,
+    solver: str,
+    protocol: str,
+    theta: float,
+    shape: str = "paper",
+    prefer_growth: float = 0.0,
 ) -> dict[str, Any]:
-    """Constraints of ``method`` (with the fold's model), min-box, density and the fold's C."""
+    """Constraints of ``method`` (with the fold's model), min-box, density and the fold's C.
+    ``prefer_growth``: the min-box search may grow the box by up to this share of its volume
+    where that honours more soft preferences (ipack protocol, CP-SAT)."""
     run = _runner(method, fold.model)(sc)
-    res = minbox(run, solver=solver, protocol=protocol, shape=shape)
+    res = minbox(run, solver=solver, protocol=protocol, shape=shape, prefer_growth=prefer_growth)
     row: dict[str, Any] = {
         "fold": fold.name,
         "scene": sc.name,
@@ -208,6 +217,7 @@ def run_split_bench(
     theta: float = 0.4,
     progress: bool = True,
     shape: str = "paper",
+    prefer_growth: float = 0.0,
 ) -> dict[str, Any]:
     """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only.
     ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box)."""
@@ -222,7 +232,7 @@ def run_split_bench(
                 sc = sc.with_settings(time_limit=time_limit)
                 for m in METHODS:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
-                    trials.append(trial(fold, sc, m, solver, protocol, theta, shape))
+                    trials.append(trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth))
                     bar.advance(task)
     return {
         "config": {
@@ -235,6 +245,7 @@ def run_split_bench(
             "time_limit": time_limit,
             "protocol": protocol,
             "shape": shape,
+            "prefer_growth": prefer_growth,
             "theta": theta,
         },
         "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
