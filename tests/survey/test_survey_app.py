@@ -190,7 +190,8 @@ def test_200_concurrent_submissions_none_lost_or_duplicated(server, capsys):
     orders = [list(reversed([i["id"] for i in s["items"]])) for s in sessions]
 
     async def run() -> list[tuple[int, float]]:
-        limits = httpx.Limits(max_connections=200)
+        # one connection per request: no keep-alive reuse racing the server's idle timeout
+        limits = httpx.Limits(max_connections=250, max_keepalive_connections=0)
         async with httpx.AsyncClient(timeout=120, limits=limits) as c:
 
             async def one(k: int) -> tuple[int, float]:

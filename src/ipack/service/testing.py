@@ -35,7 +35,16 @@ def serve_app(app: Any, port: int | None = None) -> Iterator[str]:
         raise MissingDependencyError("uvicorn", "service", "serving over HTTP") from None
     port = port or free_port()
     server = uvicorn.Server(
-        uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", backlog=2048)
+        uvicorn.Config(
+            # keep-alive well above any stall of a loaded machine: a server closing an idle
+            # connection while the client reuses it is a ReadError on the client, not a test result
+            app,
+            host="127.0.0.1",
+            port=port,
+            log_level="warning",
+            backlog=2048,
+            timeout_keep_alive=60,
+        )
     )
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
