@@ -75,17 +75,33 @@ def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
     return xy[lab[ij[:, 0], ij[:, 1]] == int(np.argmax(counts))]
 
 
+def top_height(z: np.ndarray, top_window: float = 0.015, share: float = 0.08) -> float:
+    """The height of an item's top: the highest level (``top_window`` wide) that holds at least
+    ``share`` of the points (a top face; the side walls spread over every level, and a few
+    points of something standing on it or mixed pixels above it hold no level), the median of
+    the points there; without such a level, the median of the points within ``top_window``
+    below the 90th percentile (robust to depth noise, which a maximum is not)."""
+    zs = np.sort(z)
+    lo = np.searchsorted(zs, zs - top_window / 2)
+    hi = np.searchsorted(zs, zs + top_window / 2, side="right")
+    full = np.nonzero(hi - lo >= max(share * len(zs), 10))[0]
+    if len(full):
+        k = int(full[-1])
+        return float(np.median(zs[lo[k] : hi[k]]))
+    q90 = float(np.quantile(z, 0.9))
+    return float(np.median(z[z >= q90 - top_window]))
+
+
 def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
-    """Footprint rectangle of the points' xy (outliers trimmed) and the height of their top:
-    the median of the points within ``top_window`` below the 90th percentile of z (robust to
-    depth noise, which a maximum is not)."""
+    """Footprint rectangle of the points' xy (outliers trimmed), the height of their top
+    (``top_height``), or a ball / an upright round item when the points fit one."""
     if len(points_w) < 10:
         raise ValueError("too few points to measure")
-    z = points_w[:, 2]
-    q90 = float(np.quantile(z, 0.9))
-    height = float(np.median(z[z >= q90 - top_window]))
+    height = top_height(points_w[:, 2], top_window)
     L, W, yaw, centre = footprint(points_w[:, :2])
-    ball = sphere_fit(points_w)
+    ball = resting_ball_fit(points_w) or sphere_fit(points_w)
+    if ball is not None and not crown_seen(points_w, *ball):
+        ball = None
     if ball is not None and abs(ball[2] - ball[3]) < 0.25 * ball[3] and max(L, W) < 2.6 * ball[3]:
         d = 2 * ball[3]  # a ball resting on the table: its visible cap under-measures every side
         return Measured(dims=(d, d, d), centre=(ball[0], ball[1]), yaw=0.0, points=len(points_w))
@@ -93,7 +109,48 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     if disc is not None and L < 1.25 * W and 2 * disc[2] < 1.3 * L:
         d = max(2 * disc[2], L)  # an upright round item: the arc seen gives the radius
         return Measured(dims=(d, d, height), centre=(disc[0], disc[1]), yaw=0.0, points=len(points_w))
+    arc = arc_fit(points_w[:, :2])
+    if arc is not None and 0.9 * L <= 2 * arc[2] <= 1.5 * L:
+        d = 2 * arc[2]  # a round item seen in part: the visible arc gives the whole circle
+        return Measured(dims=(d, d, height), centre=(arc[0], arc[1]), yaw=0.0, points=len(points_w))
     return Measured(dims=(L, W, height), centre=centre, yaw=yaw, points=len(points_w))
+
+
+def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
+    """(cx, cy, r, r) of a ball resting on the table (centre r above z = 0) through the points
+    (robust least squares; a visible cap alone pins the radius poorly, the table contact does
+    not), when they lie on it: median residual within max(3 mm, 6 % of r), 90th percentile
+    within max(6 mm, 15 % of r), the points rise over at least 0.8 r and the crown is seen
+    (the points near the axis reach 2 r: a can's flat top or a tin under a can do not). Else None."""
+    from scipy.optimize import least_squares
+
+    if len(p) < 50 or np.ptp(p[:, 2]) < 0.016:
+        return None
+    q = p if len(p) <= 800 else p[np.random.default_rng(0).choice(len(p), 800, replace=False)]
+    xy0 = np.median(q[:, :2], axis=0)
+    r0 = max(float(np.quantile(q[:, 2], 0.95)) / 2, 0.02)
+
+    def res(x: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(q - np.array([x[0], x[1], x[2]]), axis=1) - x[2]
+
+    try:
+        sol = least_squares(res, [xy0[0], xy0[1], r0], loss="soft_l1", f_scale=0.003, max_nfev=50)
+    except ValueError:
+        return None
+    cx, cy, r = (float(v) for v in sol.x)
+    e = np.abs(res(sol.x))
+    if not 0.02 <= r <= 0.15 or np.ptp(q[:, 2]) < 0.8 * r:
+        return None
+    if np.median(e) > max(0.003, 0.06 * r) or np.quantile(e, 0.9) > max(0.006, 0.15 * r):
+        return None
+    return (cx, cy, r, r) if crown_seen(q, cx, cy, r, r) else None
+
+
+def crown_seen(p: np.ndarray, cx: float, cy: float, cz: float, r: float) -> bool:
+    """The points near the ball's vertical axis reach its top (cz + r): a ball's crown, not a
+    can's flat top nor a tin whose middle a can on it hides."""
+    top = p[np.hypot(p[:, 0] - cx, p[:, 1] - cy) < 0.4 * r, 2]
+    return len(top) >= 0.05 * len(p) and float(np.median(top)) >= cz + r - max(0.005, 0.1 * r)
 
 
 def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
@@ -140,6 +197,85 @@ def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
     r = float(np.sqrt(r2))
     res = np.abs(np.linalg.norm(hull - c, axis=1) - r)
     if not 0.01 <= r <= 0.15 or np.median(res) > 0.04 * r or np.quantile(res, 0.8) > 0.08 * r:
+        return None
+    return float(c[0]), float(c[1]), r
+
+
+def _outline(xy: np.ndarray, step: float = 0.0015) -> np.ndarray | None:
+    """Points every ``step`` metres along the convex hull of ``xy``, in order."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = xy[ConvexHull(xy).vertices]
+    except (QhullError, ValueError):
+        return None
+    nxt = np.roll(hull, -1, axis=0)
+    seg = np.linalg.norm(nxt - hull, axis=1)
+    parts = [a + np.outer(np.arange(0, s, step) / max(s, 1e-12), b - a) for a, b, s in zip(hull, nxt, seg)]
+    return np.concatenate(parts) if parts else None
+
+
+def _circle(p: np.ndarray) -> tuple[np.ndarray, float] | None:
+    A = np.c_[2 * p, np.ones(len(p))]
+    sol, *_ = np.linalg.lstsq(A, (p**2).sum(axis=1), rcond=None)
+    r2 = float(sol[2] + sol[:2] @ sol[:2])
+    return (sol[:2], float(np.sqrt(r2))) if r2 > 0 else None
+
+
+def _longest_run(flags: np.ndarray) -> np.ndarray:
+    """Indices of the longest cyclic run of True in ``flags``."""
+    if flags.all():
+        return np.arange(len(flags))
+    start = int(np.argmin(flags))  # a False: runs do not wrap past it
+    f = np.roll(flags, -start)
+    best, cur = (0, 0), 0
+    for i, v in enumerate(f):
+        cur = cur + 1 if v else 0
+        if cur > best[1] - best[0]:
+            best = (i - cur + 1, i + 1)
+    return (np.arange(best[0], best[1]) + start) % len(flags)
+
+
+def arc_fit(xy: np.ndarray, min_arc_deg: float = 120.0) -> tuple[float, float, float] | None:
+    """(cx, cy, r) of an upright round item seen in part (an occluded can, a tin under the can
+    on it, a can whose top dropped out): a contiguous stretch of the footprint's outline over at
+    least ``min_arc_deg`` degrees lies on a circle (within max(2 mm, 4 % of r)) and the rest of
+    the outline lies inside it (97 % within max(4 mm, 10 % of r)). Straight sides (a box)
+    never follow a circle that far."""
+    xy = main_blob(xy)
+    if len(xy) < 30:
+        return None
+    p = _outline(xy)
+    if p is None or len(p) < 20:
+        return None
+    rng = np.random.default_rng(0)
+    best: tuple[float, np.ndarray, float] | None = None
+    for tri in rng.integers(0, len(p), (150, 3)):
+        fit = _circle(p[tri])
+        if fit is None or not 0.01 <= fit[1] <= 0.15:
+            continue
+        c, r = fit
+        run = _longest_run(np.abs(np.linalg.norm(p - c, axis=1) - r) < max(0.002, 0.04 * r))
+        if best is None or len(run) > best[0]:
+            best = (len(run), c, r)
+    if best is None:
+        return None
+    n_run, c, r = best
+    for _ in range(2):  # refine on the arc (kept only if the arc does not shrink)
+        run = _longest_run(np.abs(np.linalg.norm(p - c, axis=1) - r) < max(0.002, 0.04 * r))
+        fit = _circle(p[run]) if len(run) >= 10 else None
+        if fit is None:
+            break
+        run2 = _longest_run(np.abs(np.linalg.norm(p - fit[0], axis=1) - fit[1]) < max(0.002, 0.04 * fit[1]))
+        if len(run2) < n_run:
+            break
+        n_run, (c, r) = len(run2), fit
+    res = np.linalg.norm(p - c, axis=1) - r
+    run = _longest_run(np.abs(res) < max(0.002, 0.04 * r))
+    ang = np.unwrap(np.arctan2(*(p[run] - c).T[::-1]))
+    if not 0.01 <= r <= 0.15 or len(run) < 10 or np.degrees(np.ptp(ang)) < min_arc_deg:
+        return None
+    if np.quantile(res, 0.97) > max(0.004, 0.1 * r):  # the outline bulges out of the circle
         return None
     return float(c[0]), float(c[1]), r
 
@@ -215,5 +351,6 @@ def measure_instances(
     for a, sup in enumerate(on):  # a support extends at least under what rests on it
         if sup is not None and (mb := out[sup]) is not None:
             L, W, yaw, centre = footprint(np.concatenate([pts[sup][:, :2], pts[a][:, :2]]))
-            out[sup] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
+            if L > mb.dims[0] + 0.005 or W > mb.dims[1] + 0.005:  # (a disc fit already covers it)
+                out[sup] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
     return out, on

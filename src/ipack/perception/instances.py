@@ -7,7 +7,7 @@ import numpy as np
 
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection, Plane
-from ipack.perception.segment import _fill, cues, isolated_pixels, merge, oversegment
+from ipack.perception.segment import _fill, _skimage, cues, isolated_pixels, merge, oversegment
 from ipack.perception.support import (
     ITEM_MAX_HEIGHT,
     Workspace,
@@ -57,7 +57,10 @@ def segment_frame(
         c = cues(dz, pts, region[sl], None if rgb is None else rgb[sl], fg[sl], ws.noise)
         merged = merge(oversegment(region[sl], c), c, min_pixels)
         merged = join_split_supports(merged, np.nan_to_num(ws.height[sl]), c.lab)
-        lab[sl] = absorb_fragments(merged, fg[sl], min_pixels)
+        merged = absorb_fragments(merged, fg[sl], min_pixels)
+        if rgb is not None:  # pieces of one item that its dropout holes kept apart meet again
+            merged = merge(grow_into_holes(merged, depth[sl] > 0, c.colour), c, min_pixels)
+        lab[sl] = merged
     out = []
     below = np.nan_to_num(ws.height, nan=0.0) < -0.06
     for k, sl in enumerate(ndimage.find_objects(lab), start=1):
@@ -87,6 +90,25 @@ def segment_frame(
         full[sl] = m
         out.append(Detection(mask=full, box=(sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)))
     return out, ws
+
+
+def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, reach: int = 12) -> np.ndarray:
+    """Give the pixels without depth near the segments (dropout on dark or shiny surfaces, the
+    stereo occlusion band, edges) to the segment or the background they join without crossing
+    a colour edge: a watershed over the colour gradient, seeded by the segments and by the
+    measured pixels outside them (the table, the room). Measured pixels keep their label;
+    holes farther than ``reach`` px from every segment stay background."""
+    from scipy import ndimage
+
+    sk = _skimage()
+    n = int(lab.max())
+    if n == 0:
+        return lab
+    near = ndimage.distance_transform_edt(lab == 0) <= reach
+    markers = np.where(lab > 0, lab, np.where(measured, n + 1, 0))
+    grown = sk.segmentation.watershed(colour, markers, mask=near | measured)
+    out = np.where((lab == 0) & ~measured & near & (grown <= n), grown, lab)
+    return out
 
 
 def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray) -> np.ndarray:
