@@ -170,6 +170,13 @@ class Item(BaseModel):
         shape = self.resolved_shape
         return shape is Shape.BOX or (shape is Shape.CYLINDER and self.placed_axis(k) == 2)
 
+    def rolls(self, k: int) -> bool:
+        """Whether the item rolls in orientation ``k``: a round item, or a cylinder lying on
+        its side. Off the floor it must rest wholly over the tops that carry it (a nudge rolls
+        it; on an edge it rolls off)."""
+        shape = self.resolved_shape
+        return shape is Shape.SPHERE or (shape is Shape.CYLINDER and self.placed_axis(k) != 2)
+
     def top_inset(self, k: int) -> tuple[float, float]:
         """How far (x, y, metres) the top that holds a resting item's centre lies inside this
         item's footprint in orientation ``k``: 0 for a box; for an upright cylinder the

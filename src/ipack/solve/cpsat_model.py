@@ -43,6 +43,7 @@ class CpSatModel:
         self.rel: dict[tuple[int, int], list[Any]] = {}
         self.floor: list[Any] = []  # set by _support
         self.sup: dict[tuple[int, int], Any] = {}
+        self.patches: list[list[tuple[int, Any]]] = []  # per item: (supporter, literal), set by _support
         for i, it in enumerate(prob.items):
             if not self._add_item(i, it):
                 self.trivially_infeasible = True
@@ -191,7 +192,7 @@ class CpSatModel:
         prob = self.prob
         n = prob.n
         need = prob.support_permille
-        self.floor, self.sup = [], {}
+        self.floor, self.sup, self.patches = [], {}, []
         for i in range(n):
             fl = m.NewBoolVar(f"floor{i}")
             m.Add(z[i] == 0).OnlyEnforceIf(fl)
@@ -232,6 +233,7 @@ class CpSatModel:
                 self.sup[(i, j)] = s
                 lits.append(s)
             self.floor.append(fl)
+            self.patches.append(patches)
             m.AddBoolOr(lits)
             if areas:
                 m.Add(PERMILLE * sum(areas) >= need * self._area(i)).OnlyEnforceIf(fl.Not())
@@ -239,6 +241,106 @@ class CpSatModel:
                 m.Add(fl == 1)
             if prob.centre_rule or any(prob.items[j].round_top for j, _ in patches):
                 self._centre(i, fl, patches)
+        self._load_path()
+
+    def _rolls(self, i: int) -> Any:
+        """True, False or a literal: whether i rolls as placed (round, or a lying cylinder)."""
+        bools, ors = self.obool[i]
+        it = self.prob.items[i]
+        rolls = [it.roll_of(k) for k, _ in ors]
+        if all(rolls) or not any(rolls):
+            return all(rolls)
+        r = self.m.NewBoolVar(f"roll{i}")
+        self.m.Add(r == sum(b for (_, b), f in zip(bools, rolls) if f))
+        return r
+
+    def _touches(self) -> dict[int, list[tuple[int, Any]]]:
+        """Per item j that may stand on tops with a flat top: (i, t) for every other item i,
+        where t holds whenever i rests on j's top as the validator sees it (i's bottom at j's
+        top or one grid step above it, footprints overlapping: rounding may leave that step)
+        and j is flat as placed. The load-path rule binds on t, not on the support literals,
+        which a solver could leave false for a top it need not count."""
+        m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
+        out: dict[int, list[tuple[int, Any]]] = {}
+        for j, it in enumerate(self.prob.items):
+            if not it.ever_flat or not self.patches[j]:
+                continue
+            flat = self._flat(j)
+            not_flat: list[Any] = []
+            if flat is not True:
+                nf = m.NewBoolVar(f"nflat{j}")
+                m.Add(flat == 0).OnlyEnforceIf(nf)
+                not_flat.append(nf)
+            for i in range(self.prob.n):
+                if i == j:
+                    continue
+                pair = self.rel[(min(i, j), max(i, j))]
+                below = pair[4] if i < j else pair[5]  # i below j
+                if self.prob.pad == 0:
+                    apart = pair[:4]
+                else:
+                    apart = []
+                    for s, (lhs, rhs) in enumerate(
+                        (
+                            (x[i] + d[i][0], x[j]),
+                            (x[j] + d[j][0], x[i]),
+                            (y[i] + d[i][1], y[j]),
+                            (y[j] + d[j][1], y[i]),
+                        )
+                    ):
+                        b = m.NewBoolVar(f"ap{i}_{j}_{s}")
+                        m.Add(lhs <= rhs).OnlyEnforceIf(b)
+                        apart.append(b)
+                far = m.NewBoolVar(f"far{i}_{j}")
+                m.Add(z[i] >= z[j] + d[j][2] + 2).OnlyEnforceIf(far)
+                t = m.NewBoolVar(f"touch{i}_{j}")
+                m.AddBoolOr([t, *apart, below, far, *not_flat])
+                out.setdefault(j, []).append((i, t))
+        return out
+
+    def _load_path(self) -> None:
+        """The load-path rule (``ipack.verify.load_path``): where j stands on tops, the patch of
+        every item resting on j lies inside the rectangle ``[lo, hi]`` spanned by j's supported
+        patches (nothing rests on an overhang), and a rolling j lies wholly inside it. ``lo``
+        is bounded below by some supporter's (inset) top edge, ``hi`` above; neither is clipped
+        to j's footprint, so the rounded-up extents compared with them keep the real rule."""
+        m, d, dd = self.m, self.d, self.dd
+        carried = self._touches()
+        for j in range(self.prob.n):
+            rolls = self._rolls(j)
+            if not self.patches[j] or (j not in carried and rolls is False):
+                continue
+            fl = self.floor[j]
+            for a, pos in ((0, self.x), (1, self.y)):
+                side = self.box.dims[a]
+                lo = m.NewIntVar(0, side, f"slo{a}_{j}")
+                hi = m.NewIntVar(0, side, f"shi{a}_{j}")
+                first, last = [fl], [fl]
+                for k, s in self.patches[j]:
+                    c = self._inset(k, a)
+                    b = m.NewBoolVar(f"sl{a}_{j}_{k}")
+                    m.Add(pos[k] + c <= lo).OnlyEnforceIf(b)
+                    m.AddImplication(b, s)
+                    first.append(b)
+                    b = m.NewBoolVar(f"sh{a}_{j}_{k}")
+                    m.Add(pos[k] + dd[k][a] - c >= hi).OnlyEnforceIf(b)
+                    m.AddImplication(b, s)
+                    last.append(b)
+                m.AddBoolOr(first)
+                m.AddBoolOr(last)
+                if rolls is not False:
+                    on = [fl.Not()] if rolls is True else [fl.Not(), rolls]
+                    m.Add(pos[j] >= lo).OnlyEnforceIf(on)
+                    m.Add(pos[j] + d[j][a] <= hi).OnlyEnforceIf(on)
+                if j in carried:
+                    # the patch starts at max(pos_i, pos_j), ends at min(pos_i + d_i, pos_j + d_j)
+                    edge_lo = m.NewBoolVar(f"el{a}_{j}")
+                    m.Add(pos[j] >= lo).OnlyEnforceIf(edge_lo)
+                    edge_hi = m.NewBoolVar(f"eh{a}_{j}")
+                    m.Add(pos[j] + d[j][a] <= hi).OnlyEnforceIf(edge_hi)
+                    for i, s in carried[j]:
+                        m.Add(pos[i] >= lo).OnlyEnforceIf([s, fl.Not(), edge_lo.Not()])
+                        m.Add(pos[i] + d[i][a] <= hi).OnlyEnforceIf([s, fl.Not(), edge_hi.Not()])
 
     def _inset(self, j: int, a: int) -> Any:
         """j's grid inset along axis ``a`` of the top that holds a centre (the rectangle in an
@@ -287,7 +389,7 @@ class CpSatModel:
         groups: dict[tuple, list[int]] = {}
         for i, it in enumerate(prob.items):
             if not roles[i]:
-                groups.setdefault((it.orients, it.down, it.flat), []).append(i)
+                groups.setdefault((it.orients, it.down, it.flat, it.inset, it.roll), []).append(i)
         for members in groups.values():
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])

@@ -7,6 +7,7 @@ in grid units; ``Problem.grid`` converts back to metres.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -48,6 +49,10 @@ class GridItem:
     #: resting item's centre lies inside the footprint (an upright cylinder's round top:
     #: ``Item.top_inset``; 0 for a box)
     inset: tuple[tuple[int, int], ...] = ()
+    #: aligned with ``orients``: whether the item rolls in that orientation (a round item, a
+    #: lying cylinder: ``Item.rolls``); off the floor its footprint lies wholly over its
+    #: supporters' tops (the load-path rule, ``ipack.verify.load_path``)
+    roll: tuple[bool, ...] = ()
 
     def down_of(self, k: int) -> tuple[int, int, int]:
         """Rounded-down placed dims of orientation ``k``."""
@@ -69,6 +74,18 @@ class GridItem:
             if kk == k:
                 return c
         return (0, 0)
+
+    def roll_of(self, k: int) -> bool:
+        """Whether orientation ``k`` rolls (a round item, a lying cylinder)."""
+        for (kk, _), r in zip(self.orients, self.roll):
+            if kk == k:
+                return r
+        return False
+
+    @property
+    def ever_rolls(self) -> bool:
+        """Whether some allowed orientation rolls."""
+        return any(self.roll)
 
     @property
     def round_top(self) -> bool:
@@ -170,18 +187,33 @@ def _check_range(what: str, dims: tuple[float, ...], g: float) -> None:
 def _grid_item(scene: Scene, it: Item, g: float) -> GridItem:
     """``it`` on the grid: its distinct allowed orientations (dims rounded up, with whether
     the top is flat), dims rounded down, and the insets of its round tops."""
-    seen: dict[tuple[tuple[int, int, int], bool], int] = {}
+    seen: dict[tuple[tuple[int, int, int], bool, bool], int] = {}
     for k in scene.allowed_orientations(it):
         d = tuple(to_grid_up(v, g) for v in placed_dims(it.dims, k))
         if min(d) <= 0:
             raise SceneError(f"item '{it.id}': dims {it.dims} are below the grid {g} m")
-        seen.setdefault((d, it.flat_top(k)), k)  # type: ignore[arg-type]
-    orients = tuple((k, d) for (d, _), k in seen.items())
-    flat = tuple(f for (_, f) in seen)
+        seen.setdefault((d, it.flat_top(k), it.rolls(k)), k)  # type: ignore[arg-type]
+    orients = tuple((k, d) for (d, _, _), k in seen.items())
+    flat = tuple(f for (_, f, _) in seen)
+    roll = tuple(r for (_, _, r) in seen)
     down = tuple(tuple(to_grid_down(v, g) for v in placed_dims(it.dims, k)) for k, _ in orients)
     vol = min(d[0] * d[1] * d[2] for _, d in orients)
     inset = tuple((to_grid_up(cx, g), to_grid_up(cy, g)) for cx, cy in (it.top_inset(k) for k, _ in orients))
-    return GridItem(it.id, orients, it.mass, vol, down, flat, inset)  # type: ignore[arg-type]
+    return GridItem(it.id, orients, it.mass, vol, down, flat, inset, roll)  # type: ignore[arg-type]
+
+
+def _grid_items(scene: Scene, g: float) -> list[GridItem]:
+    """Every item on the grid, reduced once per distinct content: items that differ only in
+    id (and perception provenance) share the reduction. The id counts only where it names the
+    knowledge-base class (no name)."""
+    cache: dict[Item, GridItem] = {}
+    out = []
+    for it in scene.items:
+        key = it.model_copy(update={"id": "-", "name": it.name or it.id, "observed": None})
+        if key not in cache:
+            cache[key] = _grid_item(scene, it, g)
+        out.append(dataclasses.replace(cache[key], id=it.id))
+    return out
 
 
 def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None) -> Problem:
@@ -207,7 +239,7 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
                 f"container '{c.id}' has max_mass but item(s) {unknown} have no "
                 "mass: give every item a mass or drop max_mass"
             )
-    items = [_grid_item(scene, it, g) for it in scene.items]
+    items = _grid_items(scene, g)
     ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
     ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
     boxes = tuple(

@@ -6,7 +6,8 @@ choice among K containers by binaries with big-M relaxation of the unchosen ones
 in grid units (the same conservatively rounded dims the CP-SAT backend uses), positions are
 continuous. Support is linear, hence stricter than CP-SAT's: one flat top carries each item
 (no bridging) and the patch covers sqrt(min_support) of each side (capability ``bridging``
-False); every plan meets the common rule the validator checks.
+False); the load-path rule is exact but for padded side-by-side neighbours of a carried top
+(stricter). Every plan meets the common rule the validator checks.
 """
 
 from __future__ import annotations
@@ -184,6 +185,67 @@ class _MilpModel:
                 lits.append(s)
                 self.svars[(i, j)] = s
             m.addCons(quicksum(lits) >= 1)
+        self._load_path(big)
+
+    def _load_path(self, big: float) -> None:
+        """The load-path rule (``ipack.verify.load_path``): where j stands on a top, every item
+        touching j's top from above keeps its patch inside the rectangle ``[lo, hi]`` that j's
+        supporters' (inset) tops bound, and a rolling j lies wholly inside it. The touch binary
+        is forced by the geometry (no side-by-side relation, i not below j nor two grid steps
+        above its top), so a support binary left at 0 does not escape the rule; side by side
+        uses the padded relations, which is stricter where padding is positive."""
+        from pyscipopt import quicksum
+
+        m, prob, d, dn = self.m, self.prob, self.d, self.dn
+        sups: dict[int, list[tuple[int, Any]]] = {}
+        for (i, j), s in self.svars.items():
+            sups.setdefault(i, []).append((j, s))
+        for j, it in enumerate(prob.items):
+            ob = self.obin[j][0]
+            rolls = [v for k, v in ob if it.roll_of(k)]
+            flat = [v for k, v in ob if it.flat_of(k)]
+            if j not in sups or not (rolls or flat):
+                continue
+            fl = self.fvars[j]
+            touches = self._touches(j, flat, big) if flat else []
+            for a, pos in ((0, self.x), (1, self.y)):
+                lo = m.addVar(lb=-big, ub=big, name=f"slo{a}_{j}")
+                hi = m.addVar(lb=-big, ub=big, name=f"shi{a}_{j}")
+                for k, s in sups[j]:
+                    c = quicksum(v * prob.items[k].inset_of(kk)[a] for kk, v in self.obin[k][0])
+                    m.addCons(lo >= pos[k] + c - big * (1 - s))
+                    m.addCons(hi <= pos[k] + dn[k][a] - c + big * (1 - s))
+                if rolls:
+                    r = quicksum(rolls)
+                    m.addCons(pos[j] >= lo - big * (1 - r) - big * fl)
+                    m.addCons(pos[j] + d[j][a] <= hi + big * (1 - r) + big * fl)
+                if touches:
+                    e_lo = m.addVar(vtype="B", name=f"el{a}_{j}")
+                    m.addCons(pos[j] >= lo - big * (1 - e_lo))
+                    e_hi = m.addVar(vtype="B", name=f"eh{a}_{j}")
+                    m.addCons(pos[j] + d[j][a] <= hi + big * (1 - e_hi))
+                    for i, t in touches:
+                        m.addCons(pos[i] >= lo - big * (1 - t) - big * e_lo - big * fl)
+                        m.addCons(pos[i] + d[i][a] <= hi + big * (1 - t) + big * e_hi + big * fl)
+
+    def _touches(self, j: int, flat: list[Any], big: float) -> list[tuple[int, Any]]:
+        """(i, t) for every other item i: t is 1 whenever i may rest on j's flat top."""
+        from pyscipopt import quicksum
+
+        m, z, d = self.m, self.z, self.d
+        out = []
+        for i in range(self.prob.n):
+            if i == j:
+                continue
+            rel = dict(self.rel[(min(i, j), max(i, j))])
+            below = 4 if i < j else 5  # i below j
+            wit = [v for s, v in rel.items() if s < 4 or s == below]
+            far = m.addVar(vtype="B", name=f"far{i}_{j}")
+            m.addCons(z[i] >= z[j] + d[j][2] + 2 - big * (1 - far))
+            t = m.addVar(vtype="B", name=f"touch{i}_{j}")
+            m.addCons(t + quicksum(wit) + far + (1 - quicksum(flat)) >= 1)
+            out.append((i, t))
+        return out
 
     def _supported_by(self, i: int, j: int, s: Any, r: float, big: float) -> None:
         """With ``s``: i rests on j's top, the patch covers ``r`` of each side, centre inside."""
