@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ipack.model.constraints import Constraints
+from ipack.model.constraints import Constraints, class_ends
 from ipack.model.item import Container, Item
 from ipack.model.orientation import ALL_ORIENTATIONS, UPRIGHT_ORIENTATIONS, placed_dims
 from ipack.typed import DEFAULT_GRID, Int32, Length, NonNegLength
@@ -111,6 +111,7 @@ class Scene(BaseModel):
             _check_pair(nc.describe(), nc.a, nc.b, seen, "a", "b")
         for pb in self.constraints.prefer_below:
             _check_pair(pb.describe(), pb.lower, pb.upper, seen, "lower", "upper")
+        _check_classes(self.constraints, seen)
         return self
 
     def item(self, item_id: str) -> Item:
@@ -170,3 +171,21 @@ def _check_pair(desc: str, a: str, b: str, ids: set[str], fa: str, fb: str) -> N
             raise ValueError(f"constraint names unknown item id '{ref}' in field '{field}': {desc}")
     if a == b:
         raise ValueError(f"constraint pairs item '{a}' with itself: {desc}")
+
+
+def _check_classes(constraints: Constraints, ids: set[str]) -> None:
+    """Every class names known items, each once, and every class constraint known classes."""
+    classes: set[str] = set()
+    for c in constraints.classes:
+        if c.id in classes:
+            raise ValueError(f"duplicate class id '{c.id}'")
+        classes.add(c.id)
+        if len(set(c.items)) != len(c.items):
+            raise ValueError(f"class '{c.id}' lists an item twice")
+        for ref in c.items:
+            if ref not in ids:
+                raise ValueError(f"class '{c.id}' names unknown item id '{ref}'")
+    for cc in constraints.class_constraints:
+        for field, ref in zip(("first", "second"), class_ends(cc)):
+            if ref not in classes:
+                raise ValueError(f"constraint names unknown class '{ref}' ({field} class): {cc.describe()}")
