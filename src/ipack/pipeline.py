@@ -16,8 +16,10 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import replace
 
+from ipack.errors import SceneError, short
 from ipack.model import ConstraintDerivation, Plan, Scene
 from ipack.semantics import ConstraintGenerator, NoConstraints, apply_generator, get_generator
+from ipack.semantics.generators import PAIRS_MAX_ITEMS, KnowledgeGenerator
 from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
 from ipack.typed import Vec3
 
@@ -65,6 +67,19 @@ def _collector_paused() -> Iterator[None]:
             gc.enable()
 
 
+def _check_scales(gen: ConstraintGenerator, scene: Scene) -> None:
+    """Beyond ``PAIRS_MAX_ITEMS`` items only generators that state constraints between classes
+    of items run (``knowledge``, ``none``): the others (LLMs, votes, chains) state one per item
+    pair, and a vote or chain would not carry class constraints through."""
+    n = len(scene.items)
+    if n > PAIRS_MAX_ITEMS and not isinstance(gen, KnowledgeGenerator | NoConstraints):
+        raise SceneError(
+            f"constraint generator '{short(gen.name)}' states constraints per item pair, which does not "
+            f"scale to {n:,} items (at most {PAIRS_MAX_ITEMS}); use 'knowledge' (constraints between "
+            "classes of items) or 'none'"
+        )
+
+
 def derive(
     scene: Scene, constraints: GeneratorSpec = "knowledge", *, cache: bool = True
 ) -> tuple[Scene, ConstraintDerivation]:
@@ -76,6 +91,7 @@ def derive(
 
     check_size(scene)
     gen = generator(constraints, cache=cache)
+    _check_scales(gen, scene)
     t0 = time.perf_counter()
     with _collector_paused():
         out, d = apply_generator(scene, gen)
@@ -146,7 +162,14 @@ def minbox(
     family that holds every item (``ipack.solve.minbox.minbox`` documents the search)."""
     from ipack.solve.minbox import minbox as search
 
+    if len(scene.items) > PAIRS_MAX_ITEMS:
+        raise SceneError(
+            f"scene '{short(scene.name)}' has {len(scene.items):,} items; the box search supports at most "
+            f"{PAIRS_MAX_ITEMS} (it solves the scene many times over): split the order or use 'ipack plan'"
+        )
     run, record = derive(scene, constraints, cache=cache)
+    # the search's backends read item pairs: class constraints become the pairs they stand for
+    run = run.with_constraints(run.constraints.expanded())
     res = search(
         run,
         solver=solver,

@@ -35,4 +35,4 @@ def test_time_limit_rows_refuse_beyond_the_supported_size_and_plan_below():
     assert {10, 100, 1_000, 10_000} <= set(time_limit_sizes()) and MAX_ITEMS in time_limit_sizes()
     small, refused = time_limits([10, MAX_ITEMS + 1], 2.0)
     assert small.tried == 1 and "found by" in small.notes[-1]  # planned (time is the bench's concern)
-    assert refused.passed == 1 and f"at most {MAX_ITEMS} items" in refused.notes[-1]
+    assert refused.passed == 1 and f"at most {MAX_ITEMS:,} items" in refused.notes[-1]

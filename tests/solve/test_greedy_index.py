@@ -106,5 +106,5 @@ def test_two_thousand_cubes_are_packed_and_validated():
 
 
 def test_beyond_the_supported_size_is_one_clear_refusal():
-    with pytest.raises(SceneError, match=f"at most {MAX_ITEMS} items per scene: the knowledge constraints"):
+    with pytest.raises(SceneError, match=f"at most {MAX_ITEMS:,} items per scene: the heuristic"):
         check_size(cubes(MAX_ITEMS + 1, 0.01, (1.0, 1.0, 1.0)))

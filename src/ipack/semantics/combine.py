@@ -27,10 +27,19 @@ Modes: ``rules`` (the written rules only, ipack's behaviour before the model), `
 from __future__ import annotations
 
 from ipack.errors import IpackError
-from ipack.model import NoContact, NoStackOn, PreferBelow
-from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
+from ipack.model import Constraints, NoContact, NoStackOn, PreferBelow
+from ipack.model.constraints import ClassNoContact, ClassNoStackOn, ClassPreferBelow, ItemClass, class_ends
+from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned, group_decisions
 from ipack.semantics.profile import Profile
-from ipack.semantics.rules import derive, derive_preferences
+from ipack.semantics.rules import (
+    SOURCE,
+    contact_answer,
+    derive,
+    derive_preferences,
+    prefer_answer,
+    stack_answer,
+)
+from ipack.typed import DEFAULT_CONTACT_GAP
 
 MODES = ("both", "rules", "learned")
 #: rule of a learned preference against a pair's only allowed stacking ("rather not stacked")
@@ -107,3 +116,135 @@ def agreeing(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow
     go on it)."""
     forbidden = {(c.bottom, c.top) for c in hard}
     return [c for c in soft if (c.lower, c.upper) not in forbidden]
+
+
+def profile_classes(profiles: list[Profile]) -> list[list[int]]:
+    """Indices of ``profiles`` grouped by everything the rules and the model read (label,
+    mass, dims, knowledge-base properties), in order of first appearance: the partition that
+    both ``rules.ProfileGroups`` and ``learned.feature_groups`` refine to."""
+    groups: dict[tuple[object, ...], list[int]] = {}
+    for i, p in enumerate(profiles):
+        groups.setdefault((p.label, p.mass, tuple(p.item.dims), p.props), []).append(i)
+    return list(groups.values())
+
+
+def derive_classes(
+    profiles: list[Profile],
+    mode: str = "both",
+    hardware: bool = False,
+    preferences: bool = True,
+    model: StackingModel | None = None,
+    yielding: frozenset[str] = frozenset(),
+) -> Constraints:
+    """``derive_constraints`` between classes of items (``profile_classes``): the same
+    constraints, each stored once per pair of classes instead of once per item pair, so the
+    work and the output grow with the distinct products, not with the square of the items
+    (``Constraints.expanded`` gives the item pairs)."""
+    if mode not in MODES:
+        raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
+    groups = profile_classes(profiles)
+    reps = [profiles[g[0]] for g in groups]
+    cid = [f"c{k + 1}:{p.label}" for k, p in enumerate(reps)]
+    classes = tuple(
+        ItemClass(id=cid[k], items=tuple(profiles[i].item.id for i in g)) for k, g in enumerate(groups)
+    )
+    # class pairs with at least one pair of distinct items: (g, h) with g != h, or a class of copies
+    pairs = [(g, h) for g in range(len(groups)) for h in range(len(groups)) if g != h or len(groups[g]) > 1]
+    rule_stacks: list[ClassNoStackOn] = []
+    contacts: list[ClassNoContact] = []
+    rule_soft: list[ClassPreferBelow] = []
+    if mode != "learned":
+        stack = stack_answer(hardware)
+        for g, h in pairs:
+            if (st := stack(reps[g], reps[h])) is not None:
+                rule_stacks.append(
+                    ClassNoStackOn(bottom=cid[g], top=cid[h], reason=st[0], source=SOURCE, rule=st[1])
+                )
+            if g <= h and (ct := contact_answer(reps[g], reps[h])) is not None:
+                contacts.append(
+                    ClassNoContact(
+                        a=cid[g], b=cid[h], gap=DEFAULT_CONTACT_GAP, reason=ct[0], source=SOURCE, rule=ct[1]
+                    )
+                )
+            if mode == "rules" and preferences and (pf := prefer_answer(reps[g], reps[h])) is not None:
+                rule_soft.append(
+                    ClassPreferBelow(
+                        lower=cid[g], upper=cid[h], weight=pf[1], reason=pf[0], source=SOURCE, rule=pf[2]
+                    )
+                )
+    if mode == "rules":
+        forbidden = {(c.bottom, c.top) for c in rule_stacks}
+        soft = [c for c in rule_soft if (c.lower, c.upper) not in forbidden]
+        return _class_constraints(classes, [*rule_stacks, *contacts, *soft])
+    m = model or default_model()
+    learned_hard, learned_soft = _learned_classes(profiles, groups, cid, m)
+    kept_soft = learned_soft if preferences else []
+    if mode == "learned":
+        return _class_constraints(classes, [*learned_hard, *_class_not_moot(kept_soft, learned_hard)])
+    index = {c: k for k, c in enumerate(cid)}
+    kept = [
+        c
+        for c in rule_stacks
+        if c.rule not in yielding or m.p_below(reps[index[c.bottom]], reps[index[c.top]]) < HARD_P
+    ]
+    have = {(c.bottom, c.top) for c in kept}
+    kept += [c for c in learned_hard if (c.bottom, c.top) not in have and (c.top, c.bottom) not in have]
+    return _class_constraints(classes, [*kept, *contacts, *_class_not_moot(kept_soft, kept)])
+
+
+def _learned_classes(
+    profiles: list[Profile], groups: list[list[int]], cid: list[str], model: StackingModel
+) -> tuple[list[ClassNoStackOn], list[ClassPreferBelow]]:
+    """The learned model's constraints and preferences between classes (``derive_learned``)."""
+    of = {g[0]: k for k, g in enumerate(groups)}
+    hard: list[ClassNoStackOn] = []
+    soft: list[ClassPreferBelow] = []
+    for g in group_decisions(profiles, model, HARD_P, groups):
+        lo, up = profiles[g.lower[0]], profiles[g.upper[0]]
+        clo, cup = cid[of[g.lower[0]]], cid[of[g.upper[0]]]
+        if g.hard:
+            text = f"{lo.label} on {up.label}: P(person puts the {up.label} above) {g.p:.2f}; {g.reason}"
+            hard.append(ClassNoStackOn(bottom=cup, top=clo, reason=text, source=SOURCE, rule="learned_order"))
+        if g.against:
+            text = f"P(person puts the {lo.label} below) {g.p:.2f}; {g.reason}"
+            soft.append(
+                ClassPreferBelow(
+                    lower=clo, upper=cup, weight=g.against, reason=text, source=SOURCE, rule="learned_below"
+                )
+            )
+        if g.unsure:
+            text = (
+                f"rather not stacked: P(person puts the {lo.label} below the {up.label}) only {g.p:.2f}, "
+                f"people may reject either order"
+            )
+            soft.append(
+                ClassPreferBelow(
+                    lower=cup, upper=clo, weight=g.unsure, reason=text, source=SOURCE, rule=UNSURE
+                )
+            )
+    return hard, soft
+
+
+def _class_not_moot(soft: list[ClassPreferBelow], hard: list[ClassNoStackOn]) -> list[ClassPreferBelow]:
+    """``not_moot`` between classes."""
+    forbidden = {(c.bottom, c.top) for c in hard}
+    out = []
+    for c in soft:
+        if (c.upper, c.lower) in forbidden:
+            continue
+        if (c.lower, c.upper) in forbidden and c.rule != UNSURE:
+            why = (
+                f"rather not stacked: items of class '{c.upper}' may not rest on those of '{c.lower}', "
+                "people may reject the reverse"
+            )
+            c = c.model_copy(update={"rule": UNSURE, "reason": f"{why}; {c.reason}"})
+        out.append(c)
+    return out
+
+
+def _class_constraints(
+    classes: tuple[ItemClass, ...], between: list[ClassNoStackOn | ClassNoContact | ClassPreferBelow]
+) -> Constraints:
+    """The classes that ``between`` names, and ``between``."""
+    used = {e for c in between for e in class_ends(c)}
+    return Constraints(classes=tuple(c for c in classes if c.id in used), class_constraints=tuple(between))

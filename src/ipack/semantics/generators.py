@@ -6,17 +6,23 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
-from ipack.semantics.combine import MODES, derive_constraints
+from ipack.semantics.combine import MODES, derive_classes, derive_constraints
 from ipack.semantics.learned import StackingModel
 from ipack.semantics.matching import Match, Matcher, default_matcher
 from ipack.semantics.profile import Profile, profile
 
 log = logging.getLogger("ipack.semantics")
+
+#: Scenes up to this many items get constraints between item pairs (about 0.7 per ordered
+#: pair: 63,000 at 300 items); larger ones constraints between classes of items (one per
+#: pair of distinct products: ``Constraints.class_constraints``), which every consumer reads
+#: as the item pairs they stand for.
+PAIRS_MAX_ITEMS = 300
 
 
 @dataclass
@@ -56,6 +62,8 @@ class KnowledgeGenerator:
     ``prefer_below`` pairs. ``mode`` combines the written rules and the learned stacking
     model: ``both`` (default), ``rules`` or ``learned`` (see ``ipack.semantics.combine``);
     ``model`` replaces the bundled stacking model (the benchmark passes one fitted per fold).
+    ``classes``: constraints between classes of items (``combine.derive_classes``) instead of
+    item pairs; None (default): beyond ``PAIRS_MAX_ITEMS`` items.
     """
 
     name = "knowledge"
@@ -67,8 +75,10 @@ class KnowledgeGenerator:
         preferences: bool = True,
         mode: str = "both",
         model: StackingModel | None = None,
+        classes: bool | None = None,
     ):
         self.matcher = matcher or default_matcher()
+        self.classes = classes  # None: class constraints beyond PAIRS_MAX_ITEMS items
         self.hardware = hardware
         self.preferences = preferences
         if mode not in MODES:
@@ -78,16 +88,32 @@ class KnowledgeGenerator:
         self.name = "knowledge" if mode == "both" else f"knowledge:{mode}"
 
     def profiles(self, items: tuple[Item, ...]) -> list[Profile]:
-        return [profile(it, self.matcher) for it in items]
+        """One profile per item; items of one name and mass are matched once."""
+        done: dict[tuple[str, float | None], Profile] = {}
+        out = []
+        for it in items:
+            key = (it.name or it.id, it.mass)
+            if key not in done:
+                done[key] = profile(it, self.matcher)
+                out.append(done[key])
+            else:
+                out.append(replace(done[key], item=it))
+        return out
 
     def generate(self, scene: Scene) -> Derivation:
         profs = self.profiles(scene.items)
         hardware = self.hardware if self.hardware is not None else scene.settings.padding > 0
-        stacks, contacts, soft = derive_constraints(profs, self.mode, hardware, self.preferences, self.model)
-        d = Derivation(
-            Constraints(no_stack_on=tuple(stacks), no_contact=tuple(contacts), prefer_below=tuple(soft)),
-            source=self.name,
-        )
+        by_class = self.classes if self.classes is not None else len(profs) > PAIRS_MAX_ITEMS
+        if by_class:
+            cons = derive_classes(profs, self.mode, hardware, self.preferences, self.model)
+        else:
+            stacks, contacts, soft = derive_constraints(
+                profs, self.mode, hardware, self.preferences, self.model
+            )
+            cons = Constraints(
+                no_stack_on=tuple(stacks), no_contact=tuple(contacts), prefer_below=tuple(soft)
+            )
+        d = Derivation(cons, source=self.name)
         for p in profs:
             d.matches[p.item.id] = p.match
             if p.match.class_id is None:

@@ -169,11 +169,15 @@ class GroupDecision:
 
 
 def group_decisions(
-    profiles: list[Profile], model: StackingModel, hard_p: float = HARD_P
+    profiles: list[Profile],
+    model: StackingModel,
+    hard_p: float = HARD_P,
+    groups: list[list[int]] | None = None,
 ) -> list[GroupDecision]:
-    """The model once per pair of ``feature_groups`` (the cost grows with the number of distinct
-    items, not of item pairs); pairs within one group (copies of an item) get nothing."""
-    groups = feature_groups(profiles)
+    """The model once per pair of ``feature_groups`` (or of ``groups``, a partition at least as
+    fine; the cost grows with the number of distinct items, not of item pairs); pairs within
+    one group (copies of an item) get nothing."""
+    groups = feature_groups(profiles) if groups is None else groups
     reps = [profiles[g[0]] for g in groups]
     scores = [model.score(p) for p in reps]
     out = []

@@ -110,6 +110,21 @@ PREFER_MARGIN = 0.5
 LARGE_RATIO = 1.5
 
 
+def prefer_answer(lo: Profile, up: Profile) -> tuple[str, int, str] | None:
+    """(reason, weight, rule) where ``lo`` is rather below ``up`` (``derive_preferences``)."""
+    d = base_quality(lo) - base_quality(up)
+    if d >= PREFER_MARGIN:
+        why = f"{lo.label} makes a sturdier, more level base than {up.label}"
+        return why, max(1, round(2 * d)), "sturdy_below"
+    if d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
+        return (
+            f"the larger {lo.label} is a wider base; {up.label} would not overhang it",
+            1,
+            "large_below",
+        )
+    return None
+
+
 def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
     """Soft 'sturdy, level, large items first' preferences: where one item makes a clearly
     better base than another (base_quality higher by at least PREFER_MARGIN), prefer it below
@@ -118,22 +133,9 @@ def derive_preferences(profiles: list[Profile]) -> list[PreferBelow]:
     Computed once per pair of distinct profiles (``ProfileGroups``), then given to every pair
     of their items."""
 
-    def prefer(lo: Profile, up: Profile) -> tuple[str, int, str] | None:
-        d = base_quality(lo) - base_quality(up)
-        if d >= PREFER_MARGIN:
-            why = f"{lo.label} makes a sturdier, more level base than {up.label}"
-            return why, max(1, round(2 * d)), "sturdy_below"
-        if d >= 0 and lo.footprint >= LARGE_RATIO * up.footprint:
-            return (
-                f"the larger {lo.label} is a wider base; {up.label} would not overhang it",
-                1,
-                "large_below",
-            )
-        return None
-
     groups = ProfileGroups(profiles)
     out: list[PreferBelow] = []
-    for i, j, (why, weight, rule) in groups.ordered_pairs(prefer):
+    for i, j, (why, weight, rule) in groups.ordered_pairs(prefer_answer):
         out.append(
             PreferBelow(
                 lower=profiles[i].item.id,
@@ -193,11 +195,8 @@ HARDWARE_STACK_RULES: tuple[StackRule, ...] = (round_on_round, large_on_small)
 CONTACT_RULES: tuple[ContactRule, ...] = (condensation, chemical_near_food, raw_meat_near_ready)
 
 
-def derive(
-    profiles: list[Profile], hardware: bool = False, gap: float = DEFAULT_CONTACT_GAP
-) -> tuple[list[NoStackOn], list[NoContact]]:
-    """Apply every rule to every pair (once per pair of distinct profiles); the first rule
-    that fires gives the reason."""
+def stack_answer(hardware: bool = False) -> Callable[[Profile, Profile], tuple[str, str] | None]:
+    """(bottom, top) -> (reason, rule) of the first stacking rule that fires, or None."""
     stack_rules = STACK_RULES + (HARDWARE_STACK_RULES if hardware else ())
 
     def stack(b: Profile, t: Profile) -> tuple[str, str] | None:
@@ -206,20 +205,30 @@ def derive(
                 return why, rule.__name__
         return None
 
-    def contact(a: Profile, b: Profile) -> tuple[str, str] | None:
-        for rule in CONTACT_RULES:
-            if why := rule(a, b) or rule(b, a):
-                return why, rule.__name__
-        return None
+    return stack
 
+
+def contact_answer(a: Profile, b: Profile) -> tuple[str, str] | None:
+    """(reason, rule) of the first contact rule that fires either way round, or None."""
+    for rule in CONTACT_RULES:
+        if why := rule(a, b) or rule(b, a):
+            return why, rule.__name__
+    return None
+
+
+def derive(
+    profiles: list[Profile], hardware: bool = False, gap: float = DEFAULT_CONTACT_GAP
+) -> tuple[list[NoStackOn], list[NoContact]]:
+    """Apply every rule to every pair (once per pair of distinct profiles); the first rule
+    that fires gives the reason."""
     groups = ProfileGroups(profiles)
     ids = [p.item.id for p in profiles]
     stacks = [
         NoStackOn(bottom=ids[b], top=ids[t], reason=why, source=SOURCE, rule=rule)
-        for b, t, (why, rule) in groups.ordered_pairs(stack)
+        for b, t, (why, rule) in groups.ordered_pairs(stack_answer(hardware))
     ]
     contacts = [
         NoContact(a=ids[a], b=ids[b], gap=gap, reason=why, source=SOURCE, rule=rule)
-        for a, b, (why, rule) in groups.ordered_pairs(contact, after=True)
+        for a, b, (why, rule) in groups.ordered_pairs(contact_answer, after=True)
     ]
     return stacks, contacts

@@ -19,13 +19,11 @@ MIN_SOLVE_S = 0.05
 #: Least time (s) the heuristic gets, however little of the limit is left: a tiny limit still
 #: returns a layout for a small scene (the answer then comes this much after the limit).
 MIN_HEURISTIC_S = 0.5
-#: Items per scene ipack plans. Every stage counts against the time limit and the heuristic
-#: and validator index items in space (measured with knowledge constraints on the loaded
-#: 2-core machine, 30 s limit: 300 items plan in 31 s, of which constraint derivation 7.4 s,
-#: heuristic 5 s, validation 0.6 s). What does not scale is the knowledge constraints: they
-#: are pairwise, about 0.7 per ordered pair of items (63,000 at 300 items, 900,000 at 1,000),
-#: and deriving them cannot stop early: 139 s at 1,000 items, beyond any usual limit.
-MAX_ITEMS = 300
+#: Items per scene ipack plans. Every stage counts against the time limit: the knowledge
+#: constraints are stated between classes of items beyond 300 items (one per pair of distinct
+#: products, not per item pair), the heuristic and the validator index items in space and
+#: read classes by membership. Measured (``ipack bench robustness``): see the README.
+MAX_ITEMS = 10_000
 #: Items beyond which plan() skips the exact backend and returns the heuristic layout: CP-SAT
 #: held a 2 s and a 5 s limit at 50 items (2.13 s, 5.15 s) but took 3.9 s for 2 s at 80 items
 #: and 6.5 s for 5 s at 100, and found no packing for these scenes in any of those runs.
@@ -45,16 +43,10 @@ def check_size(scene: Scene) -> None:
     n = len(scene.items)
     if n > MAX_ITEMS:
         raise SceneError(
-            f"scene '{short(scene.name)}' has {n:,} items; ipack supports at most {MAX_ITEMS} items per "
-            f"scene: the knowledge constraints are pairwise (about {_pairs(n):,} for {n:,} items) and "
-            "deriving them cannot stop at the time limit (about 6 s at 300 items, 80 s at 1,000 on a "
-            "2-core machine); split the order over several boxes"
+            f"scene '{short(scene.name)}' has {n:,} items; ipack supports at most {MAX_ITEMS:,} items per "
+            f"scene: the heuristic packs {MAX_ITEMS:,} within a few seconds, more would not keep a "
+            "time limit; split the order over several boxes"
         )
-
-
-def _pairs(n: int) -> int:
-    """Rough knowledge-constraint count for ``n`` items (0.7 per ordered pair, measured)."""
-    return int(round(0.7 * n * (n - 1), -3))
 
 
 def _r(v: float) -> float:
@@ -195,10 +187,13 @@ def plan(
     name = solver or scene.settings.solver
     limit = time_limit if time_limit is not None else scene.settings.time_limit
     backend = get_backend(name)
-    prob = build_problem(scene)
+    large = name != "greedy" and len(scene.items) > EXACT_MAX_ITEMS
+    # the exact backends read item pairs: class constraints become the pairs they stand for
+    # (small scenes only); the heuristic and the validator read classes as they are
+    solved = scene if name == "greedy" or large else scene.with_constraints(scene.constraints.expanded())
+    prob = build_problem(solved)
     th = time.perf_counter()
     given_hint = hint is not None
-    large = name != "greedy" and prob.n > EXACT_MAX_ITEMS
     stopped = ""
     if hint is None and (backend.capabilities.hints or large):
         now = time.perf_counter()
@@ -234,7 +229,7 @@ def plan(
             else "no packing found within the time limit"
         )
         if res.status is Status.INFEASIBLE and explain:
-            conflict, why = explain_infeasible(scene, prob, max(1.0, limit), name)
+            conflict, why = explain_infeasible(solved, prob, max(1.0, limit), name)
             msg = f"{msg}; {why}"
         out = Plan(
             scene_name=scene.name,

@@ -12,10 +12,19 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from ipack.model import Status
+from ipack.model.constraints import class_index
 from ipack.solve.base import Capabilities, Layout, Solution, SolverBackend, SolveResult
-from ipack.solve.problem import PERMILLE, GridBox, Problem
+from ipack.solve.problem import PERMILLE, GridBox, Problem, to_grid_up
 from ipack.solve.registry import register
 from ipack.solve.spatial import FloorIndex, Placed
+
+#: ``_Packer.fit``: the item fits; a constraint keeps it off for good; no flat tops carry it
+#: (yet); it overlaps a wall or a placed box (for good, and so does any larger item).
+FITS, BLOCKED, UNSUPPORTED, OVERLAPS = 0, 1, 2, 3
+#: After every point in (z, y, x) order (``bisect`` sentinel).
+_LAST = (1 << 62, 1 << 62, 1 << 62)
+#: No class constraints: no gaps, nothing forbidden.
+_NONE: tuple[dict[int, int], set[int], set[int]] = ({}, set(), set())
 
 
 class DeadlineExceeded(Exception):
@@ -57,22 +66,80 @@ class _Packer:
         for bottom, top in prob.no_stack:
             self.not_on[top].add(bottom)
             self.not_under[bottom].add(top)
+        self._classes(prob)
+        #: items of one kind fit the same points: same grid shape, same class atom and no
+        #: constraint with a single item (those get a kind of their own)
+        kinds: dict[tuple[object, ...], int] = {}
+        self.kind = [
+            kinds.setdefault(
+                (it.orients, it.down, it.flat, it.inset, self.atom[i])
+                + ((i,) if self.not_on[i] or self.not_under[i] or self.gaps[i] else ()),
+                len(kinds),
+            )
+            for i, it in enumerate(prob.items)
+        ]
+        #: per point (z, y, x): the kinds that a placed box or a constraint keeps off it for good
+        self.blocked: dict[tuple[int, int, int], set[int]] = {}
+        #: per point (z, y, x): placed dims that overlapped a wall or a placed box there
+        self.overlaps: dict[tuple[int, int, int], list[tuple[int, int, int]]] = {}
+        #: per height: the points (y, x) where an item found no flat tops to carry it
+        self.unsupported: dict[int, set[tuple[int, int]]] = {}
+        #: per kind: the point where its last item went, and when (items placed before it)
+        self.cursor: dict[int, tuple[tuple[int, int, int], int]] = {}
+        #: (when, point): points added, or that a new top may carry an item at, in time order
+        self.fresh: list[tuple[int, tuple[int, int, int]]] = []
+        self.live: set[tuple[int, int, int]] = set()  # the points in the pack's list
+        self.max_dx = max((d[0] for it in prob.items for _, d in it.orients), default=1)
+        self.max_dy = max((d[1] for it in prob.items for _, d in it.orients), default=1)
         #: farthest side-by-side distance at which two items can still conflict
-        self.reach = max([2 * self.pad, *self.gmax.values()])
+        self.reach = max([2 * self.pad, *self.gmax.values(), *self.atom_gmax])
+        #: per item: how far right of / behind a point a placed box may conflict with it
+        self.wx = [max(d[0] for _, d in it.orients) + self.reach for it in prob.items]
+        self.wy = [max(d[1] for _, d in it.orients) + self.reach for it in prob.items]
         dims = [d for it in prob.items for _, d in it.orients] or [(1, 1, 1)]
         self.least = tuple(min(d[a] for d in dims) for a in range(3))
         sides = sorted(max(d[0], d[1]) for d in dims)
         self.cell = max(1, sides[len(sides) // 2] + self.reach)
 
+    def _classes(self, prob: Problem) -> None:
+        """The scene's class constraints by atom (``ipack.model.constraints.ClassIndex``):
+        per atom, the atoms it may not rest on, those that may not rest on it, and the
+        no_contact gaps (grid units) to other atoms."""
+        ci = class_index(prob.scene.constraints, [it.id for it in prob.items])
+        self.atom = ci.atom
+        n = ci.n_atoms
+        self.atom_on: list[set[int]] = [set() for _ in range(n)]  # atom may not rest on these
+        self.atom_under: list[set[int]] = [set() for _ in range(n)]  # these may not rest on atom
+        for bottom, top in ci.stack:
+            self.atom_on[top].add(bottom)
+            self.atom_under[bottom].add(top)
+        self.atom_gaps: list[dict[int, int]] = [{} for _ in range(n)]
+        for (a, b), c in ci.contact.items():
+            self.atom_gaps[a][b] = to_grid_up(c.gap, prob.grid)
+        self.atom_gmax = [max(g.values(), default=0) for g in self.atom_gaps]
+        for i, a in enumerate(ci.atom):
+            if a >= 0 and self.atom_gmax[a] > self.gmax.get(i, 0):
+                self.gmax[i] = self.atom_gmax[a]
+
     def ok(self, i: int, x: int, y: int, z: int, d: tuple[int, int, int], placed: Sequence[Placed]) -> bool:
         """Whether item ``i`` fits at (x, y, z) with placed dims ``d``, given the placed boxes
         ``placed`` (all those near it suffice)."""
+        return self.fit(i, x, y, z, d, placed) == FITS
+
+    def fit(self, i: int, x: int, y: int, z: int, d: tuple[int, int, int], placed: Sequence[Placed]) -> int:
+        """``FITS``, ``BLOCKED`` (by a constraint with a placed box: for good, as placed boxes
+        stay), ``OVERLAPS`` (the walls or a placed box, padding included: for good, and for any
+        item at least as large) or ``UNSUPPORTED`` (more boxes at its bottom may carry it later)."""
         dx, dy, dz = d
         p, p2 = self.pad, 2 * self.pad
         if x < p or y < p or z < 0 or x + dx > self.L - p or y + dy > self.W - p or z + dz > self.H:
-            return False
+            return OVERLAPS
         on_top: list[tuple[int, int, int, tuple[int, int, int]]] = []
         gaps, under, over = self.gaps[i], self.not_on[i], self.not_under[i]
+        atom, ai = self.atom, self.atom[i]
+        agaps, aunder, aover = (
+            (self.atom_gaps[ai], self.atom_on[ai], self.atom_under[ai]) if ai >= 0 else _NONE
+        )
         x1, y1, z1 = x + dx, y + dy, z + dz
         for k, xk, yk, zk, dxk, dyk, dzk, flat in placed:
             sx, sy, sz = xk - x1, yk - y1, zk - z1  # signed gaps along each axis
@@ -82,21 +149,24 @@ class _Packer:
                 sy = y - yk - dyk
             if z - zk - dzk > sz:
                 sz = z - zk - dzk
-            if gaps and k in gaps:
-                g = gaps[k]
+            g = gaps[k] if gaps and k in gaps else -1
+            if agaps and atom[k] in agaps and agaps[atom[k]] > g:
+                g = agaps[atom[k]]
+            if g >= 0:
                 side, zgap = (g if g > p2 else p2), g
             else:
                 side, zgap = p2, 0
             if sx < side and sy < side and sz < zgap:
-                return False
+                return OVERLAPS if sx < p2 and sy < p2 and sz < 0 else BLOCKED
             if sx < 0 and sy < 0:  # footprints overlap: one is above the other
-                if k in under and z >= zk + dzk:
-                    return False
-                if k in over and zk >= z1:
-                    return False
-                if flat and z == zk + dzk and k not in under:
+                not_on = k in under or (aunder and atom[k] in aunder)
+                if not_on and z >= zk + dzk:
+                    return BLOCKED
+                if (k in over or (aover and atom[k] in aover)) and zk >= z1:
+                    return BLOCKED
+                if flat and z == zk + dzk and not not_on:
                     on_top.append((k, xk, yk, (dxk, dyk, dzk)))
-        return z == 0 or not self.prob.support or self.stands(i, x, y, d, on_top)
+        return FITS if z == 0 or not self.prob.support or self.stands(i, x, y, d, on_top) else UNSUPPORTED
 
     def dead(self, x: int, y: int, z: int, near: Sequence[Placed]) -> bool:
         """Whether even the least dims overlap a placed box or leave the container at (x, y, z)."""
@@ -151,50 +221,120 @@ class _Packer:
             and 2 * y + d[1] + mg <= 2 * max(b[3] for b in bounds)
         )
 
+    def _try(
+        self, i: int, pt: tuple[int, int, int], index: FloorIndex
+    ) -> tuple[tuple[tuple[int, int, int], int, tuple[int, int, int]] | None, list[Placed] | None]:
+        """Item ``i`` at point ``pt`` (z, y, x) in its first fitting orientation, or None (then
+        the point is recorded: blocked for good for the item's kind, overlapping for its dims,
+        or unsupported for now); and the placed boxes near the point (None: the point lies
+        in a placed box, nothing can use it)."""
+        z, y, x = pt
+        for _, xk, yk, zk, dxk, dyk, dzk, _f in index.at(x, y):
+            if xk <= x < xk + dxk and yk <= y < yk + dyk and zk <= z < zk + dzk:
+                return None, None
+        orients = self.prob.items[i].orients
+        over = self.overlaps.get(pt)
+        if over and all(
+            any(d[0] >= o[0] and d[1] >= o[1] and d[2] >= o[2] for o in over) for _, d in orients
+        ):
+            return None, []  # every orientation is at least as large as one that overlapped here
+        r = self.reach
+        near = index.near(x - r, y - r, x + self.wx[i], y + self.wy[i])
+        for_good = True
+        for k, d in orients:
+            why = self.fit(i, x, y, z, d, near)
+            if why == FITS:
+                return ((x, y, z), k, d), near
+            if why == OVERLAPS:
+                self.overlaps.setdefault(pt, []).append(d)
+            for_good = for_good and why != UNSUPPORTED
+        if for_good:
+            self.blocked.setdefault(pt, set()).add(self.kind[i])
+        else:
+            self.unsupported.setdefault(z, set()).add((y, x))
+        return None, near
+
     def _first_fit(
-        self, i: int, pts: list[tuple[int, int, int]], index: FloorIndex
+        self, i: int, pts: list[tuple[int, int, int]], index: FloorIndex, now: int
     ) -> tuple[tuple[int, int, int], int, tuple[int, int, int]] | None:
         """The lowest point (z, y, x order) and first orientation where item ``i`` fits; points
-        no item can use are removed from ``pts`` on the way."""
-        orients = self.prob.items[i].orients
-        wx = max(d[0] for _, d in orients) + self.reach
-        wy = max(d[1] for _, d in orients) + self.reach
-        r = self.reach
-        drop: list[int] = []
+        no item can use are removed from ``pts`` on the way. An item of a kind placed before
+        starts at the point where the last one went (``cursor``): every point below it failed
+        for the kind then, and fails still, unless it is new since (``fresh``) or a box placed
+        since may carry an item there (``_reopen``); those are tried first."""
+        kind, blocked = self.kind[i], self.blocked
         best = None
-        for n, (z, y, x) in enumerate(pts):
-            near = index.near(x - r, y - r, x + wx, y + wy)
-            for k, d in orients:
-                if self.ok(i, x, y, z, d, near):
-                    best = ((x, y, z), k, d)
+        start = 0
+        cur = self.cursor.get(kind)
+        if cur is not None:
+            c_pt, seen = cur
+            j = bisect.bisect_right(self.fresh, (seen, _LAST))
+            for pt in sorted({p for _, p in self.fresh[j:] if p < c_pt and p in self.live}):
+                if kind not in blocked.get(pt, ()):
+                    best, _ = self._try(i, pt, index)
+                    if best:
+                        break
+            start = bisect.bisect_left(pts, c_pt)
+        if best is None:
+            drop: list[int] = []
+            for n in range(start, len(pts)):
+                pt = pts[n]
+                if kind in blocked.get(pt, ()):
+                    continue  # an item of this kind was blocked here for good
+                best, near = self._try(i, pt, index)
+                if best:
                     break
-            if best:
-                break
-            if self.dead(x, y, z, near):
-                drop.append(n)
-        for n in reversed(drop):
-            del pts[n]
+                if near is None or (near and self.dead(pt[2], pt[1], pt[0], near)):
+                    drop.append(n)
+            for n in reversed(drop):
+                self.live.discard(pts[n])
+                del pts[n]
+        if best is not None:
+            (x, y, z), _, _ = best
+            self.cursor[kind] = ((z, y, x), now)
         return best
+
+    def _reopen(self, x: int, y: int, d: tuple[int, int, int], top: int, now: int) -> None:
+        """A flat top placed at height ``top`` over (x, y) + ``d``: the points at that height
+        where an item resting on it would stand, unsupported before, are fresh again."""
+        at = self.unsupported.get(top)
+        if not at:
+            return
+        x0, y0 = x - self.max_dx, y - self.max_dy
+        x1, y1 = x + d[0], y + d[1]
+        hit = [(py, px) for py, px in at if x0 < px < x1 and y0 < py < y1]
+        for py, px in hit:
+            at.discard((py, px))
+            if (top, py, px) in self.live:
+                self.fresh.append((now, (top, py, px)))
 
     def pack(self, order: Sequence[int], deadline: float | None = None) -> Layout | None:
         """A layout of the items in ``order``, or None when one does not fit; raises
         DeadlineExceeded once ``deadline`` (``time.perf_counter``) has passed."""
         index = FloorIndex(self.cell)
+        self.blocked, self.unsupported, self.cursor, self.overlaps = {}, {}, {}, {}
         pts: list[tuple[int, int, int]] = [(0, self.pad, self.pad)]  # (z, y, x), sorted
         have = set(pts)
+        self.live = set(pts)
+        self.fresh = [(0, pts[0])]
         layout: Layout = {}
         p2 = 2 * self.pad
         for n_done, i in enumerate(order):
             if deadline is not None and n_done % 16 == 0 and time.perf_counter() > deadline:
                 raise DeadlineExceeded(f"{n_done} of {len(order)} items placed")
-            best = self._first_fit(i, pts, index)
+            best = self._first_fit(i, pts, index, n_done)
             if best is None:
                 return None
             (x, y, z), k, d = best
-            index.add((i, x, y, z, *d, self.prob.items[i].flat_of(k)))
+            flat = self.prob.items[i].flat_of(k)
+            index.add((i, x, y, z, *d, flat))
             layout[i] = (k, (float(x), float(y), float(z)))
-            pts.remove((z, y, x))
+            del pts[bisect.bisect_left(pts, (z, y, x))]
             have.discard((z, y, x))
+            self.live.discard((z, y, x))
+            now = n_done + 1
+            if flat:
+                self._reopen(x, y, d, z + d[2], now)
             g = max(p2, self.gmax.get(i, 0))  # room for items that must keep a gap from i
             cands = [(x + d[0] + p2, y, z), (x, y + d[1] + p2, z), (x, y, z + d[2])]
             if g > p2:
@@ -209,8 +349,23 @@ class _Packer:
             for ex, ey, ez in new:
                 if (ez, ey, ex) not in have:
                     have.add((ez, ey, ex))
+                    self.live.add((ez, ey, ex))
+                    self.fresh.append((now, (ez, ey, ex)))
                     bisect.insort(pts, (ez, ey, ex))
         return layout
+
+
+def _class_bottoms(prob: Problem) -> list[int]:
+    """Per item, how many items the class constraints keep off it (as their item pairs would)."""
+    ci = class_index(prob.scene.constraints, [it.id for it in prob.items])
+    size = [0] * ci.n_atoms
+    for a in ci.atom:
+        if a >= 0:
+            size[a] += 1
+    per = [0] * ci.n_atoms
+    for b, t in ci.stack:
+        per[b] += size[t] - (t == b)
+    return [per[a] if a >= 0 else 0 for a in ci.atom]
 
 
 def _orders(prob: Problem) -> list[list[int]]:
@@ -218,6 +373,9 @@ def _orders(prob: Problem) -> list[list[int]]:
     bottoms = {b: 0 for b in range(prob.n)}
     for b, _ in prob.no_stack:
         bottoms[b] += 1
+    if prob.scene.constraints.class_constraints:
+        for b, extra in enumerate(_class_bottoms(prob)):
+            bottoms[b] += extra
     rng = range(prob.n)
 
     def footprint(i: int) -> int:

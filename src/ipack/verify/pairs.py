@@ -7,9 +7,11 @@ Geometry is that of the validator (``ipack.verify.validator``): items are axis-a
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
+
+from ipack.model.constraints import Constraints, class_index
 
 #: Candidate pairs per chunk of the sweep (bounds the memory of a crowded scene).
 CHUNK_PAIRS = 2_000_000
@@ -100,3 +102,77 @@ def support_patches(
     np.maximum.at(span[:, 2], items, p1[:, 0])
     np.maximum.at(span[:, 3], items, p1[:, 1])
     return count, area, span
+
+
+class ClassRules:
+    """The class constraints (``Constraints.class_constraints``) checked on the near pairs of
+    the sweep: by atom (``class_index``), so the work grows with the placed pairs that are
+    close, not with the item pairs the constraints stand for. ``check`` each chunk of
+    candidate pairs, then ``report``."""
+
+    def __init__(self, constraints: Constraints, ids: list[str], pad: float, stol: float, tol: float):
+        ci = class_index(constraints, ids)
+        n = ci.n_atoms
+        self.atom = np.array(ci.atom, dtype=int)
+        self.active = bool(ci.stack or ci.contact)
+        self.pad, self.stol, self.tol = pad, stol, tol
+        #: (bottom atom, top atom) -> index into ``stack_of`` + 1 (0: allowed)
+        self.stack = np.zeros((n + 1, n + 1), dtype=int)  # row / column n: in no class
+        self.stack_of = list(ci.stack.values())
+        for k, (b, t) in enumerate(ci.stack):
+            self.stack[b, t] = k + 1
+        self.gap = np.full((n + 1, n + 1), np.nan)
+        self.contact_of = list(dict.fromkeys(ci.contact.values()))
+        self.contact = np.zeros((n + 1, n + 1), dtype=int)
+        pos = {c: k for k, c in enumerate(self.contact_of)}
+        for (a, b), c in ci.contact.items():
+            self.gap[a, b] = c.gap
+            self.contact[a, b] = pos[c] + 1
+        self.reach = max([c.gap for c in self.contact_of], default=0.0)
+        self.found_stack: list[tuple[np.ndarray, np.ndarray]] = []
+        self.found_contact: list[tuple[np.ndarray, np.ndarray]] = []
+
+    def check(self, lo: np.ndarray, hi: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
+        """Record the pairs among candidates ``a``-``b`` that break a class constraint."""
+        if not self.active or not len(a):
+            return
+        n = self.stack.shape[0] - 1
+        pa, pb = self.atom[a], self.atom[b]
+        pa, pb = np.where(pa < 0, n, pa), np.where(pb < 0, n, pb)
+        sx, sy, sz = separations(lo, hi, a, b).T
+        tol = self.tol
+        g = self.gap[pa, pb]
+        has = ~np.isnan(g)
+        if has.any():
+            gg = np.where(has, g, 0.0)
+            side = np.maximum(gg, 2 * self.pad)
+            bad = has & ~((sx >= side - tol) | (sy >= side - tol) | (sz >= gg - tol))
+            self.found_contact.append((a[bad], b[bad]))
+        over = (sx < -tol) & (sy < -tol)
+        for bottom, top, pbot, ptop in ((a, b, pa, pb), (b, a, pb, pa)):
+            bad = over & (self.stack[pbot, ptop] > 0) & (lo[top, 2] >= hi[bottom, 2] - self.stol)
+            self.found_stack.append((bottom[bad], top[bad]))
+
+    def report(self, ids: list[str], add: Callable[[str, tuple[str, ...], str], None]) -> None:
+        """Add one violation per broken item pair, naming the class constraint's pair."""
+        n = self.stack.shape[0] - 1
+
+        def atom(i: int) -> int:
+            return int(self.atom[i]) if self.atom[i] >= 0 else n
+
+        for bottom, top in _unique(self.found_stack):
+            c = self.stack_of[self.stack[atom(bottom), atom(top)] - 1]
+            add(
+                "no_stack_on", (ids[bottom], ids[top]), f"violated {c.pair(ids[bottom], ids[top]).describe()}"
+            )
+        for x, y in _unique(self.found_contact):
+            cc = self.contact_of[self.contact[atom(x), atom(y)] - 1]
+            add("no_contact", (ids[x], ids[y]), f"violated {cc.pair(ids[x], ids[y]).describe()}")
+
+
+def _unique(chunks: list[tuple[np.ndarray, np.ndarray]]) -> list[tuple[int, int]]:
+    if not chunks:
+        return []
+    a = np.concatenate([c[0] for c in chunks])
+    b = np.concatenate([c[1] for c in chunks])
+    return list(dict.fromkeys(sorted_pairs(a, b)))

@@ -19,10 +19,10 @@ from enum import StrEnum
 import numpy as np
 
 from ipack.errors import PlanInvalidError
-from ipack.model import Container, Item, Placement, Plan, Scene
+from ipack.model import Constraints, Container, Item, Placement, Plan, Scene
 from ipack.typed import GEOM_TOL
 from ipack.verify.items import check_items
-from ipack.verify.pairs import near_pairs, separations, sorted_pairs, support_of, support_patches
+from ipack.verify.pairs import ClassRules, near_pairs, separations, sorted_pairs, support_of, support_patches
 
 
 class ViolationKind(StrEnum):
@@ -104,6 +104,10 @@ def _check_constraints_kept(scene: Scene, plan: Plan, rep: Report) -> None:
     for c in scene.constraints.all():
         if c not in kept:
             rep.add("constraint_dropped", (), f"scene constraint missing from plan: {c.describe()}")
+    classes = plan.constraints.members()
+    for cls in scene.constraints.classes:
+        if classes.get(cls.id) != cls.items:
+            rep.add("constraint_dropped", (), f"scene class '{cls.id}' missing from plan or changed")
 
 
 def _container(scene: Scene, plan: Plan, rep: Report, tol: float) -> Container | None:
@@ -161,7 +165,9 @@ def _check_pairs(
     supports: list[tuple[np.ndarray, np.ndarray]] = []
     flat = np.array([it.flat_top(p.orientation) for it, p in zip(items, pls)], dtype=bool)
     order = np.array([p.order for p in pls])
-    for a, b in near_pairs(lo, hi, 2 * max(pad, 0.0) + tol):
+    classes = ClassRules(_all_constraints(scene, plan), ids, pad, stol, tol)
+    for a, b in near_pairs(lo, hi, max(2 * max(pad, 0.0), classes.reach) + tol):
+        classes.check(lo, hi, a, b)
         sx, sy, sz = separations(lo, hi, a, b).T
         bad = ~((sx >= 2 * pad - tol) | (sy >= 2 * pad - tol) | (sz >= -tol))
         overlaps.append((a[bad], b[bad]))
@@ -180,6 +186,7 @@ def _check_pairs(
             f"2 x padding = {2 * pad} m side by side)",
         )
     _check_constraint_rules(scene, plan, ids, lo, hi, rep, tol)
+    classes.report(ids, rep.add)
     if s.support:
         centre = np.array([p.center[:2] for p in pls], dtype=float)
         inset = np.array([it.top_inset(p.orientation) for it, p in zip(items, pls)], dtype=float)
@@ -194,11 +201,20 @@ def _cat(chunks: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.nd
     return np.concatenate([c[0] for c in chunks]), np.concatenate([c[1] for c in chunks])
 
 
+def _all_constraints(scene: Scene, plan: Plan) -> Constraints:
+    """The scene's constraints and the plan's; the scene's alone where the plan redefines a
+    class (reported as a dropped constraint)."""
+    try:
+        return scene.constraints.merged(plan.constraints)
+    except ValueError:
+        return scene.constraints
+
+
 def _check_constraint_rules(
     scene: Scene, plan: Plan, ids: list[str], lo: np.ndarray, hi: np.ndarray, rep: Report, tol: float
 ) -> None:
     """``no_contact`` and ``no_stack_on`` of scene and plan, each constraint once."""
-    constraints = scene.constraints.merged(plan.constraints)
+    constraints = _all_constraints(scene, plan)
     pad, stol = scene.settings.padding, scene.settings.grid + tol
     idx = {i: n for n, i in enumerate(ids)}
     nc = [c for c in constraints.no_contact if c.a in idx and c.b in idx]
