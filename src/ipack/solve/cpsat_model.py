@@ -241,7 +241,7 @@ class CpSatModel:
                 m.Add(fl == 1)
             if prob.centre_rule or any(prob.items[j].round_top for j, _ in patches):
                 self._centre(i, fl, patches)
-        self._load_path()
+        self._load_path(stack_idx, contact)
 
     def _rolls(self, i: int) -> Any:
         """True, False or a literal: whether i rolls as placed (round, or a lying cylinder)."""
@@ -254,12 +254,13 @@ class CpSatModel:
         self.m.Add(r == sum(b for (_, b), f in zip(bools, rolls) if f))
         return r
 
-    def _touches(self) -> dict[int, list[tuple[int, Any]]]:
+    def _touches(self, stack_idx: dict, contact: dict) -> dict[int, list[tuple[int, Any]]]:
         """Per item j that may stand on tops with a flat top: (i, t) for every other item i,
         where t holds whenever i rests on j's top as the validator sees it (i's bottom at j's
         top or one grid step above it, footprints overlapping: rounding may leave that step)
         and j is flat as placed. The load-path rule binds on t, not on the support literals,
-        which a solver could leave false for a top it need not count."""
+        which a solver could leave false for a top it need not count. Pairs the constraints
+        keep apart (i not above j, or a vertical gap of two grid steps) need none."""
         m, x, y, z, d = self.m, self.x, self.y, self.z, self.d
         out: dict[int, list[tuple[int, Any]]] = {}
         for j, it in enumerate(self.prob.items):
@@ -273,6 +274,9 @@ class CpSatModel:
                 not_flat.append(nf)
             for i in range(self.prob.n):
                 if i == j:
+                    continue
+                gaps = [g for _, g in contact.get((min(i, j), max(i, j)), [])]
+                if not self.assume and ((j, i) in stack_idx or max(gaps, default=0) >= 2):
                     continue
                 pair = self.rel[(min(i, j), max(i, j))]
                 below = pair[4] if i < j else pair[5]  # i below j
@@ -298,14 +302,14 @@ class CpSatModel:
                 out.setdefault(j, []).append((i, t))
         return out
 
-    def _load_path(self) -> None:
+    def _load_path(self, stack_idx: dict, contact: dict) -> None:
         """The load-path rule (``ipack.verify.load_path``): where j stands on tops, the patch of
         every item resting on j lies inside the rectangle ``[lo, hi]`` spanned by j's supported
         patches (nothing rests on an overhang), and a rolling j lies wholly inside it. ``lo``
         is bounded below by some supporter's (inset) top edge, ``hi`` above; neither is clipped
         to j's footprint, so the rounded-up extents compared with them keep the real rule."""
         m, d, dd = self.m, self.d, self.dd
-        carried = self._touches()
+        carried = self._touches(stack_idx, contact)
         for j in range(self.prob.n):
             rolls = self._rolls(j)
             if not self.patches[j] or (j not in carried and rolls is False):
