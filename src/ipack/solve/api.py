@@ -6,7 +6,7 @@ import time
 from collections.abc import Sequence
 
 from ipack.errors import SceneError, short
-from ipack.model import Constraint, Objective, Placement, Plan, Scene, Status, Timings
+from ipack.model import Constraint, Item, Objective, Placement, Plan, Scene, Shape, Status, Timings
 from ipack.model.orientation import placed_dims, quat_wxyz
 from ipack.solve.base import Solution, SolverBackend, SolveResult
 from ipack.solve.greedy import greedy_search
@@ -19,6 +19,10 @@ MIN_SOLVE_S = 0.05
 #: Least time (s) the heuristic gets, however little of the limit is left: a tiny limit still
 #: returns a layout for a small scene (the answer then comes this much after the limit).
 MIN_HEURISTIC_S = 0.5
+#: Seconds per item that turning a layout into a plan takes after the heuristic (placements,
+#: poses: 0.3-0.5 s for 10,000 items on the loaded 2-core machine); a large scene's heuristic
+#: stops that much before the limit.
+PLAN_S_PER_ITEM = 5e-5
 #: Items per scene ipack plans. Every stage counts against the time limit: the knowledge
 #: constraints are stated between classes of items beyond 300 items (one per pair of distinct
 #: products, not per item pair), the heuristic and the validator index items in space and
@@ -57,24 +61,37 @@ def ordered_placements(
     scene: Scene, container_id: str, rows: Sequence[tuple[str, tuple[float, ...], tuple[float, ...], int]]
 ) -> tuple[Placement, ...]:
     """Placements from ``(item_id, min corner, placed dims, orientation)`` rows, in placement
-    order (ascending z, then y, then x), with centre, pose, shape and cylinder axis."""
+    order (ascending z, then y, then x), with centre, pose, shape and cylinder axis (worked
+    out once per orientation of each distinct item: copies share them)."""
     ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
     items = {it.id: it for it in scene.items}
-    return tuple(
-        Placement(
-            item_id=iid,
-            container_id=container_id,
-            position=pos,
-            dims=dims,
-            orientation=k,
-            center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
-            quat_wxyz=quat_wxyz(k),
-            order=step,
-            shape=items[iid].resolved_shape,
-            cylinder_axis=items[iid].placed_axis(k),
+    quats = {k: quat_wxyz(k) for k in {r[3] for r in rows}}
+    pose: dict[tuple[Item, int], tuple[Shape, int | None]] = {}
+
+    def shape_axis(it: Item, k: int) -> tuple[Shape, int | None]:
+        key = (it.model_copy(update={"id": "_"}), k)
+        if key not in pose:
+            pose[key] = (it.resolved_shape, it.placed_axis(k))
+        return pose[key]
+
+    out = []
+    for step, (iid, pos, dims, k) in enumerate(ordered):
+        shape, axis = shape_axis(items[iid], k)
+        out.append(
+            Placement(
+                item_id=iid,
+                container_id=container_id,
+                position=pos,
+                dims=dims,
+                orientation=k,
+                center=tuple(_r(pos[a] + dims[a] / 2) for a in range(3)),
+                quat_wxyz=quats[k],
+                order=step,
+                shape=shape,
+                cylinder_axis=axis,
+            )
         )
-        for step, (iid, pos, dims, k) in enumerate(ordered)
-    )
+    return tuple(out)
 
 
 def solution_to_plan(scene: Scene, prob: Problem, res: SolveResult, solver: str) -> Plan:
@@ -197,7 +214,8 @@ def plan(
     stopped = ""
     if hint is None and (backend.capabilities.hints or large):
         now = time.perf_counter()
-        deadline = None if scene.settings.deterministic else max(t0 + limit, now + MIN_HEURISTIC_S)
+        end = t0 + limit - (PLAN_S_PER_ITEM * prob.n if large else 0.0)  # leave time to write the plan
+        deadline = None if scene.settings.deterministic else max(end, now + MIN_HEURISTIC_S)
         found = greedy_search(prob, deadline)
         hint, stopped = found.solution, found.stopped
     heuristic_s = time.perf_counter() - th

@@ -21,6 +21,8 @@ from ipack.solve.spatial import FloorIndex, Placed
 #: ``_Packer.fit``: the item fits; a constraint keeps it off for good; no flat tops carry it
 #: (yet); it overlaps a wall or a placed box (for good, and so does any larger item).
 FITS, BLOCKED, UNSUPPORTED, OVERLAPS = 0, 1, 2, 3
+#: Overlapping dims remembered per point (the smallest first come; more cost more checks).
+MAX_OVERLAPS = 6
 #: After every point in (z, y, x) order (``bisect`` sentinel).
 _LAST = (1 << 62, 1 << 62, 1 << 62)
 #: No class constraints: no gaps, nothing forbidden.
@@ -89,6 +91,7 @@ class _Packer:
         #: (when, point): points added, or that a new top may carry an item at, in time order
         self.fresh: list[tuple[int, tuple[int, int, int]]] = []
         self.live: set[tuple[int, int, int]] = set()  # the points in the pack's list
+        self.at: dict[tuple[int, int], list[tuple[int, int, int]]] = {}  # points by floor cell
         self.max_dx = max((d[0] for it in prob.items for _, d in it.orients), default=1)
         self.max_dy = max((d[1] for it in prob.items for _, d in it.orients), default=1)
         #: farthest side-by-side distance at which two items can still conflict
@@ -174,11 +177,16 @@ class _Packer:
         p, p2 = self.pad, 2 * self.pad
         if x + dx > self.L - p or y + dy > self.W - p or z + dz > self.H:
             return True
+        x1, y1, z1 = x + dx, y + dy, z + dz
         for _, xk, yk, zk, dxk, dyk, dzk, _ in near:
+            # max(a, b) < t is a < t and b < t: the signed gaps along each axis
             if (
-                max(xk - x - dx, x - xk - dxk) < p2
-                and max(yk - y - dy, y - yk - dyk) < p2
-                and max(zk - z - dz, z - zk - dzk) < 0
+                xk - x1 < p2
+                and x - xk - dxk < p2
+                and yk - y1 < p2
+                and y - yk - dyk < p2
+                and zk < z1
+                and z < zk + dzk
             ):
                 return True
         return False
@@ -234,9 +242,7 @@ class _Packer:
                 return None, None
         orients = self.prob.items[i].orients
         over = self.overlaps.get(pt)
-        if over and all(
-            any(d[0] >= o[0] and d[1] >= o[1] and d[2] >= o[2] for o in over) for _, d in orients
-        ):
+        if over and _dominated(orients, over):
             return None, []  # every orientation is at least as large as one that overlapped here
         r = self.reach
         near = index.near(x - r, y - r, x + self.wx[i], y + self.wy[i])
@@ -246,7 +252,9 @@ class _Packer:
             if why == FITS:
                 return ((x, y, z), k, d), near
             if why == OVERLAPS:
-                self.overlaps.setdefault(pt, []).append(d)
+                seen = self.overlaps.setdefault(pt, [])
+                if len(seen) < MAX_OVERLAPS and not _dominated(((k, d),), seen):
+                    seen.append(d)
             for_good = for_good and why != UNSUPPORTED
         if for_good:
             self.blocked.setdefault(pt, set()).add(self.kind[i])
@@ -308,6 +316,28 @@ class _Packer:
             if (top, py, px) in self.live:
                 self.fresh.append((now, (top, py, px)))
 
+    def _cover(self, x: int, y: int, z: int, d: tuple[int, int, int], pts: list[tuple[int, ...]]) -> None:
+        """Drop the points that the box just placed at (x, y, z) with dims ``d`` holds: no item
+        can use them (``at``: points by floor cell, those dropped earlier included)."""
+        c = self.cell
+        x1, y1, z1 = x + d[0], y + d[1], z + d[2]
+        for cx in range(x // c, (x1 - 1) // c + 1):
+            for cy in range(y // c, (y1 - 1) // c + 1):
+                cell = self.at.get((cx, cy))
+                if not cell:
+                    continue
+                keep = []
+                for pt in cell:
+                    if pt not in self.live:
+                        continue
+                    pz, py, px = pt
+                    if x <= px < x1 and y <= py < y1 and z <= pz < z1:
+                        self.live.discard(pt)
+                        del pts[bisect.bisect_left(pts, pt)]
+                    else:
+                        keep.append(pt)
+                self.at[(cx, cy)] = keep
+
     def pack(self, order: Sequence[int], deadline: float | None = None) -> Layout | None:
         """A layout of the items in ``order``, or None when one does not fit; raises
         DeadlineExceeded once ``deadline`` (``time.perf_counter``) has passed."""
@@ -317,6 +347,7 @@ class _Packer:
         have = set(pts)
         self.live = set(pts)
         self.fresh = [(0, pts[0])]
+        self.at = {(self.pad // self.cell, self.pad // self.cell): [pts[0]]}
         layout: Layout = {}
         p2 = 2 * self.pad
         for n_done, i in enumerate(order):
@@ -332,6 +363,7 @@ class _Packer:
             del pts[bisect.bisect_left(pts, (z, y, x))]
             have.discard((z, y, x))
             self.live.discard((z, y, x))
+            self._cover(x, y, z, d, pts)
             now = n_done + 1
             if flat:
                 self._reopen(x, y, d, z + d[2], now)
@@ -351,8 +383,21 @@ class _Packer:
                     have.add((ez, ey, ex))
                     self.live.add((ez, ey, ex))
                     self.fresh.append((now, (ez, ey, ex)))
+                    self.at.setdefault((ex // self.cell, ey // self.cell), []).append((ez, ey, ex))
                     bisect.insort(pts, (ez, ey, ex))
         return layout
+
+
+def _dominated(orients: Sequence[tuple[int, tuple[int, int, int]]], over: list[tuple[int, int, int]]) -> bool:
+    """Whether every placed dims of ``orients`` is at least as large, along each axis, as
+    some dims in ``over``."""
+    for _, d in orients:
+        for o in over:
+            if d[0] >= o[0] and d[1] >= o[1] and d[2] >= o[2]:
+                break
+        else:
+            return False
+    return True
 
 
 def _class_bottoms(prob: Problem) -> list[int]:
