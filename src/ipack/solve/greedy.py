@@ -316,7 +316,9 @@ class _Packer:
             if (top, py, px) in self.live:
                 self.fresh.append((now, (top, py, px)))
 
-    def _cover(self, x: int, y: int, z: int, d: tuple[int, int, int], pts: list[tuple[int, ...]]) -> None:
+    def _cover(
+        self, x: int, y: int, z: int, d: tuple[int, int, int], pts: list[tuple[int, int, int]]
+    ) -> None:
         """Drop the points that the box just placed at (x, y, z) with dims ``d`` holds: no item
         can use them (``at``: points by floor cell, those dropped earlier included)."""
         c = self.cell
