@@ -52,5 +52,5 @@ def annotate(
         if names is not None and k < len(names) and names[k]:
             draw.text((x0 + 2, max(0, y0 - 18)), names[k], fill=col, font=font)
     buf = io.BytesIO()
-    im.save(buf, format="PNG")
+    im.save(buf, format="PNG", compress_level=1)  # 4x faster than the default, ~20 % larger
     return buf.getvalue()

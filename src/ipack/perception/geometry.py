@@ -99,7 +99,7 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
         raise ValueError("too few points to measure")
     height = top_height(points_w[:, 2], top_window)
     L, W, yaw, centre = footprint(points_w[:, :2])
-    ball = resting_ball_fit(points_w) or sphere_fit(points_w)
+    ball = None if max(L, W) > 0.32 else resting_ball_fit(points_w) or sphere_fit(points_w)
     if ball is not None and not crown_seen(points_w, *ball):
         ball = None
     if ball is not None and abs(ball[2] - ball[3]) < 0.25 * ball[3] and max(L, W) < 2.6 * ball[3]:
@@ -109,7 +109,7 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     if disc is not None and L < 1.25 * W and 2 * disc[2] < 1.3 * L:
         d = max(2 * disc[2], L)  # an upright round item: the arc seen gives the radius
         return Measured(dims=(d, d, height), centre=(disc[0], disc[1]), yaw=0.0, points=len(points_w))
-    arc = arc_fit(points_w[:, :2])
+    arc = arc_fit(points_w[:, :2]) if L <= 0.34 else None
     if arc is not None and 0.9 * L <= 2 * arc[2] <= 1.5 * L:
         d = 2 * arc[2]  # a round item seen in part: the visible arc gives the whole circle
         return Measured(dims=(d, d, height), centre=(arc[0], arc[1]), yaw=0.0, points=len(points_w))
@@ -126,15 +126,20 @@ def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
 
     if len(p) < 50 or np.ptp(p[:, 2]) < 0.016:
         return None
-    q = p if len(p) <= 800 else p[np.random.default_rng(0).choice(len(p), 800, replace=False)]
+    q = p if len(p) <= 600 else p[np.random.default_rng(0).choice(len(p), 600, replace=False)]
     xy0 = np.median(q[:, :2], axis=0)
     r0 = max(float(np.quantile(q[:, 2], 0.95)) / 2, 0.02)
 
     def res(x: np.ndarray) -> np.ndarray:
         return np.linalg.norm(q - np.array([x[0], x[1], x[2]]), axis=1) - x[2]
 
+    def jac(x: np.ndarray) -> np.ndarray:
+        v = q - np.array([x[0], x[1], x[2]])
+        u = v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
+        return np.c_[-u[:, 0], -u[:, 1], -u[:, 2] - 1.0]
+
     try:
-        sol = least_squares(res, [xy0[0], xy0[1], r0], loss="soft_l1", f_scale=0.003, max_nfev=50)
+        sol = least_squares(res, [xy0[0], xy0[1], r0], jac, loss="soft_l1", f_scale=0.003, max_nfev=50)
     except ValueError:
         return None
     cx, cy, r = (float(v) for v in sol.x)
@@ -222,18 +227,22 @@ def _circle(p: np.ndarray) -> tuple[np.ndarray, float] | None:
     return (sol[:2], float(np.sqrt(r2))) if r2 > 0 else None
 
 
-def _longest_run(flags: np.ndarray) -> np.ndarray:
-    """Indices of the longest cyclic run of True in ``flags``."""
-    if flags.all():
-        return np.arange(len(flags))
-    start = int(np.argmin(flags))  # a False: runs do not wrap past it
-    f = np.roll(flags, -start)
-    best, cur = (0, 0), 0
-    for i, v in enumerate(f):
-        cur = cur + 1 if v else 0
-        if cur > best[1] - best[0]:
-            best = (i - cur + 1, i + 1)
-    return (np.arange(best[0], best[1]) + start) % len(flags)
+def _longest_runs(flags: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(length, end index) of the longest cyclic run of True in each row of ``flags`` (R, P)."""
+    R, P = flags.shape
+    f = np.concatenate([flags, flags], axis=1)
+    idx = np.arange(2 * P)
+    last_false = np.maximum.accumulate(np.where(f, -1, idx), axis=1)
+    run = np.minimum(idx - last_false, P)
+    end = run.argmax(axis=1)
+    return run[np.arange(R), end], end % P
+
+
+def _arc(p: np.ndarray, c: np.ndarray, r: float) -> np.ndarray:
+    """Indices of the longest stretch of the outline ``p`` within the arc tolerance of a circle."""
+    ok = np.abs(np.linalg.norm(p - c, axis=1) - r) < max(0.002, 0.04 * r)
+    n, end = _longest_runs(ok[None])
+    return (int(end[0]) - np.arange(int(n[0]))[::-1]) % len(p)
 
 
 def arc_fit(xy: np.ndarray, min_arc_deg: float = 120.0) -> tuple[float, float, float] | None:
@@ -241,37 +250,39 @@ def arc_fit(xy: np.ndarray, min_arc_deg: float = 120.0) -> tuple[float, float, f
     on it, a can whose top dropped out): a contiguous stretch of the footprint's outline over at
     least ``min_arc_deg`` degrees lies on a circle (within max(2 mm, 4 % of r)) and the rest of
     the outline lies inside it (97 % within max(4 mm, 10 % of r)). Straight sides (a box)
-    never follow a circle that far."""
+    never follow a circle that far. Candidate circles: 150 random outline triples at once."""
     xy = main_blob(xy)
     if len(xy) < 30:
         return None
     p = _outline(xy)
     if p is None or len(p) < 20:
         return None
-    rng = np.random.default_rng(0)
-    best: tuple[float, np.ndarray, float] | None = None
-    for tri in rng.integers(0, len(p), (150, 3)):
-        fit = _circle(p[tri])
-        if fit is None or not 0.01 <= fit[1] <= 0.15:
-            continue
-        c, r = fit
-        run = _longest_run(np.abs(np.linalg.norm(p - c, axis=1) - r) < max(0.002, 0.04 * r))
-        if best is None or len(run) > best[0]:
-            best = (len(run), c, r)
-    if best is None:
+    tri = p[np.random.default_rng(0).integers(0, len(p), (150, 3))]
+    a, b, c3 = tri[:, 0], tri[:, 1], tri[:, 2]  # circumcircles in closed form
+    d = 2 * (a[:, 0] * (b[:, 1] - c3[:, 1]) + b[:, 0] * (c3[:, 1] - a[:, 1]) + c3[:, 0] * (a[:, 1] - b[:, 1]))
+    ok = np.abs(d) > 1e-12
+    a, b, c3, d = a[ok], b[ok], c3[ok], d[ok]
+    sa, sb, sc = (a**2).sum(1), (b**2).sum(1), (c3**2).sum(1)
+    ux = (sa * (b[:, 1] - c3[:, 1]) + sb * (c3[:, 1] - a[:, 1]) + sc * (a[:, 1] - b[:, 1])) / d
+    uy = (sa * (c3[:, 0] - b[:, 0]) + sb * (a[:, 0] - c3[:, 0]) + sc * (b[:, 0] - a[:, 0])) / d
+    cen = np.stack([ux, uy], 1)
+    rad = np.linalg.norm(a - cen, axis=1)
+    keep = (rad >= 0.01) & (rad <= 0.15)
+    if not keep.any():
         return None
-    n_run, c, r = best
+    cen, rad = cen[keep], rad[keep]
+    dist = np.linalg.norm(p[None] - cen[:, None], axis=2)
+    runs, _ = _longest_runs(np.abs(dist - rad[:, None]) < np.maximum(0.002, 0.04 * rad)[:, None])
+    k = int(runs.argmax())
+    n_run, c, r = int(runs[k]), cen[k], float(rad[k])
     for _ in range(2):  # refine on the arc (kept only if the arc does not shrink)
-        run = _longest_run(np.abs(np.linalg.norm(p - c, axis=1) - r) < max(0.002, 0.04 * r))
+        run = _arc(p, c, r)
         fit = _circle(p[run]) if len(run) >= 10 else None
-        if fit is None:
+        if fit is None or len(_arc(p, *fit)) < n_run:
             break
-        run2 = _longest_run(np.abs(np.linalg.norm(p - fit[0], axis=1) - fit[1]) < max(0.002, 0.04 * fit[1]))
-        if len(run2) < n_run:
-            break
-        n_run, (c, r) = len(run2), fit
+        n_run, (c, r) = len(_arc(p, *fit)), fit
     res = np.linalg.norm(p - c, axis=1) - r
-    run = _longest_run(np.abs(res) < max(0.002, 0.04 * r))
+    run = _arc(p, c, r)
     ang = np.unwrap(np.arctan2(*(p[run] - c).T[::-1]))
     if not 0.01 <= r <= 0.15 or len(run) < 10 or np.degrees(np.ptp(ang)) < min_arc_deg:
         return None

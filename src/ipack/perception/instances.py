@@ -75,7 +75,8 @@ def segment_frame(
                 f"a structure at pixels {_box(sl)} stands mostly outside the table: not an item, left out"
             )
             continue
-        if len(ws.extent) and _on_edge_line(pts_k, ws.extent):
+        table_edges = ws.extent if ws.border is None else ws.extent[~ws.border]
+        if len(table_edges) and _on_edge_line(pts_k, ws.extent, table_edges):
             ws.warnings.append(
                 f"a structure at pixels {_box(sl)} rises along the table's edge (its foot is the edge "
                 "line, the table hides the rest): not an item, left out"
@@ -104,9 +105,10 @@ def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, r
     n = int(lab.max())
     if n == 0:
         return lab
-    near = ndimage.distance_transform_edt(lab == 0) <= reach
+    dist = ndimage.distance_transform_edt(lab == 0)
+    near = dist <= reach
     markers = np.where(lab > 0, lab, np.where(measured, n + 1, 0))
-    grown = sk.segmentation.watershed(colour, markers, mask=near | measured)
+    grown = sk.segmentation.watershed(colour, markers, mask=(dist <= reach + 3) & (near | measured))
     out = np.where((lab == 0) & ~measured & near & (grown <= n), grown, lab)
     return out
 
@@ -169,12 +171,15 @@ def _rises_from_below(mask: np.ndarray, depth: np.ndarray, below: np.ndarray) ->
     return int((np.abs(d[ring] - near[ring]) < 0.03).sum()) >= 10
 
 
-def _on_edge_line(uv: np.ndarray, extent: np.ndarray, band: float = 0.015) -> bool:
+def _on_edge_line(uv: np.ndarray, extent: np.ndarray, edges: np.ndarray, band: float = 0.015) -> bool:
     """Nearly all of the region's points have their foot within ``band`` of the extent's
-    boundary: a surface rising just behind the table's edge (a robot pedestal, a cabinet),
-    whose foot the table hides; an item on the table has a top whose feet lie inside."""
-    inside = -(uv @ extent[:, :2].T + extent[:, 2]).max(axis=1)  # distance inside the hull
-    return float((inside < band).mean()) > 0.85
+    boundary along one of the table's own ``edges`` (not where the image ends): a surface
+    rising just behind the table's edge (a robot pedestal, a cabinet), whose foot the table
+    hides; an item on the table has a top whose feet lie inside."""
+    d = uv @ extent[:, :2].T + extent[:, 2]
+    inside = -d.max(axis=1)  # distance inside the hull
+    to_edge = -(uv @ edges[:, :2].T + edges[:, 2]).max(axis=1)
+    return float(((inside < band) & (to_edge < band)).mean()) > 0.85
 
 
 def _fragment(m: np.ndarray, measured: int, min_pixels: int) -> bool:

@@ -124,8 +124,9 @@ def _detect(
 def _measured_items(
     dets: list[Detection], depth_m: np.ndarray, camera: Camera, ws: Workspace, containers: list[Container]
 ) -> tuple[list[Detection], list[Measured], list[int | None], list[str]]:
-    """Measure the detections; drop those too small to measure or larger than any container
-    (each with a warning). Returns the kept detections, measurements, supports, warnings."""
+    """Measure the detections; drop those too small to measure, hanging above the table, thin
+    upright faces or larger than any container (each with a warning). Returns the kept
+    detections, measurements, supports, warnings."""
     measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera)
     keep, warnings = [], []
     for k, (d, m) in enumerate(zip(dets, measured)):
@@ -133,6 +134,12 @@ def _measured_items(
             warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
         elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws)):
             warnings.append(f"a region at pixels {d.box} {why}: not an item, left out")
+        elif m.dims[1] < 0.03 and m.dims[2] > max(0.06, 3 * m.dims[1]):
+            dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
+            warnings.append(
+                f"a region at pixels {d.box} ({dims} mm) is a thin upright face (under 3 cm deep, over "
+                "three times as tall: a side of something, it could not stand): not an item, left out"
+            )
         elif not _fits_some(m.dims, containers):
             dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
             warnings.append(

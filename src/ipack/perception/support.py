@@ -41,6 +41,7 @@ class Workspace:
     warnings: list[str] = field(default_factory=list)
     depth: np.ndarray | None = None  # the cleaned depth (flying and specular pixels dropped)
     noise: float = 0.0  # m: robust std of the depth noise on the table
+    border: np.ndarray | None = None  # bool per extent edge: it is the image border, not the table's
 
 
 def _ransac(pts: np.ndarray, tol: np.ndarray, rng: np.random.Generator, iterations: int) -> np.ndarray:
@@ -132,9 +133,8 @@ def _extent(pts: np.ndarray, plane: Plane, h: np.ndarray, valid: np.ndarray) -> 
     lab, n = ndimage.label(ndimage.binary_opening(small, iterations=2))
     if n == 0:
         return np.zeros((0, 3)), inl
-    counts = np.bincount(lab[small], minlength=n + 1)
-    counts[0] = 0
-    keep = lab == int(np.argmax(counts))
+    hv = np.where(den > 0.1, hs, np.nan)[::2, ::2]
+    keep = np.isin(lab, _patches(lab, n, small, hv, ps[::2, ::2] @ _basis(plane.n)))
     big = np.repeat(np.repeat(keep, 2, axis=0), 2, axis=1)
     main = big[: inl.shape[0], : inl.shape[1]] & inl
     core = ndimage.binary_erosion(keep, iterations=2)  # no strips up walls
@@ -147,6 +147,63 @@ def _extent(pts: np.ndarray, plane: Plane, h: np.ndarray, valid: np.ndarray) -> 
     except (QhullError, ValueError):
         return np.zeros((0, 3)), main
     return eq, main
+
+
+def _patches(lab: np.ndarray, n: int, small: np.ndarray, hs: np.ndarray, uv: np.ndarray) -> list[int]:
+    """The table's patches (labels of ``lab``): the largest, and every patch of at least 0.5 %
+    of its size whose nearest pixels to the patches already in are joined by an image line
+    that crosses nothing below the plane (``hs``: smoothed height, NaN where unmeasured),
+    within 0.5 m in plane coordinates ``uv``: items or a robot in front split the visible
+    table into pieces; a coplanar second table beyond the edge is reached only across the
+    floor."""
+    from scipy import ndimage
+
+    counts = np.bincount(lab[small], minlength=n + 1)
+    counts[0] = 0
+    main = int(np.argmax(counts))
+    cands = [k for k in range(1, n + 1) if k != main and counts[k] >= max(20, 0.005 * counts[main])]
+    kept = {main}
+    for _ in range(3):
+        grew = False
+        _, idx = ndimage.distance_transform_edt(~np.isin(lab, sorted(kept)), return_indices=True)
+        for k in [c for c in cands if c not in kept]:
+            ys, xs = np.nonzero(lab == k)
+            d2 = (idx[0][ys, xs] - ys) ** 2 + (idx[1][ys, xs] - xs) ** 2
+            j = int(np.argmin(d2))
+            y0, x0, y1, x1 = ys[j], xs[j], idx[0][ys[j], xs[j]], idx[1][ys[j], xs[j]]
+            t = np.linspace(0, 1, max(int(np.sqrt(d2[j])), 2))
+            line = hs[np.round(y0 + t * (y1 - y0)).astype(int), np.round(x0 + t * (x1 - x0)).astype(int)]
+            seen = line[np.isfinite(line)]
+            gap = float(np.linalg.norm(uv[y0, x0] - uv[y1, x1]))
+            if gap < 0.5 and len(seen) >= 0.5 * len(line) and not (seen < -0.03).any():
+                kept.add(k)
+                grew = True
+        if not grew:
+            break
+    return sorted(kept)
+
+
+def border_edges(
+    eq: np.ndarray, uv: np.ndarray, plane: Plane, camera: Camera, beyond: float = 0.03
+) -> np.ndarray:
+    """Which edges of the extent (hull equations ``eq``) are where the image ends, not where the
+    table does: the point ``beyond`` metres outside the middle of the edge (the middle of the
+    table's pixels ``uv`` within 1 cm of it) falls outside the image."""
+    B = _basis(plane.n)
+    out = np.zeros(len(eq), bool)
+    for k, (a, b, c) in enumerate(eq):
+        near = uv[np.abs(uv[:, 0] * a + uv[:, 1] * b + c) < 0.01]
+        if len(near) < 5:
+            continue
+        mid = near.mean(axis=0)
+        mid = mid - (mid @ (a, b) + c) * np.array([a, b]) + beyond * np.array([a, b])
+        p = B @ mid - plane.d * plane.n
+        if p[2] <= 1e-3:
+            out[k] = True
+            continue
+        x, y = camera.project(p[None])[0]
+        out[k] = not (0 <= x < camera.width and 0 <= y < camera.height)
+    return out
 
 
 def _foot_unseen(pts: np.ndarray, plane: Plane, camera: Camera) -> np.ndarray:
@@ -242,18 +299,31 @@ def find_workspace(
     T = _measuring_frame(camera, plane, main, pts)
     w = valid.astype(float)
     hs = ndimage.uniform_filter(np.nan_to_num(h) * w, 5) / np.maximum(ndimage.uniform_filter(w, 5), 1e-9)
-    table = np.abs(hs[main]) if main.any() else np.zeros(1)
-    thr = max(min_height, 3.0 * 1.4826 * float(np.median(table)))
-    raw = 1.4826 * float(np.median(np.abs(np.nan_to_num(h[main])))) if main.any() else 0.0
+    # the table's noise, per unit z^2 (a stereo camera's grows with the square of the depth)
+    z2 = np.where(valid, np.nan_to_num(pts[..., 2]), 1.0) ** 2
+    k_s = 1.4826 * float(np.median(np.abs(hs[main]) / z2[main])) if main.any() else 0.0
+    k_r = 1.4826 * float(np.median(np.abs(np.nan_to_num(h[main])) / z2[main])) if main.any() else 0.0
+    raw = k_r * float(np.median(z2[main])) if main.any() else 0.0
+    thr = np.maximum(min_height, 3.0 * k_s * z2)  # 3 sigma of the smoothed height at that depth
     hm = ndimage.median_filter(np.nan_to_num(h, nan=0.0), 5)  # edge-preserving: no bleed onto the table
-    above = valid & (hs > thr) & (hm > max(0.5 * thr, 0.5 * raw)) & (np.nan_to_num(h, nan=-1.0) > 0.5 * thr)
+    above = (
+        valid & (hs > thr) & (hm > 0.5 * np.maximum(thr, k_r * z2)) & (np.nan_to_num(h, nan=-1.0) > 0.5 * thr)
+    )
     above = ndimage.binary_opening(above, iterations=1)
     inside = np.zeros_like(above)
     inside[above] = inside_extent(pts[above] @ _basis(plane.n), eq) | _foot_unseen(pts[above], plane, camera)
     fg = above & inside & (np.nan_to_num(h) <= max_height)
     warnings = _left_out(above & ~fg, pts, T, inside, min_pixels)
+    border = border_edges(eq, pts[main] @ _basis(plane.n), plane, camera)
     return Workspace(
-        plane=plane, extent=eq, T_world_camera=T, foreground=fg, height=h, warnings=warnings, noise=raw
+        plane=plane,
+        extent=eq,
+        T_world_camera=T,
+        foreground=fg,
+        height=h,
+        warnings=warnings,
+        noise=raw,
+        border=border,
     )
 
 
