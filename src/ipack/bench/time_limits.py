@@ -1,6 +1,7 @@
 """Time-limit rows of ``ipack bench robustness``: plan growing scenes with a time limit and
-check that the answer comes within 1.2x the limit plus validation, or is a clear refusal
-beyond the supported size (``ipack.solve.api.MAX_ITEMS``)."""
+check that the answer comes within 1.2x the limit plus validation (a validated plan, or a
+message that says why there is none), or is a clear refusal beyond the supported size
+(``ipack.solve.api.MAX_ITEMS``)."""
 
 from __future__ import annotations
 
@@ -45,9 +46,12 @@ def time_limits(sizes: list[int], limit: float) -> list[Row]:
             rows.append(row)
             continue
         wall, tm = time.perf_counter() - t0, p.timings
-        row.add(wall <= 1.2 * limit + tm.validate_s + 0.05, f"{wall:.2f} s for a {limit:g} s limit")
+        answered = p.validated if p.status.has_solution else bool(p.message)
+        in_time = wall <= 1.2 * limit + tm.validate_s + 0.05
+        row.add(in_time and answered, f"{wall:.2f} s for a {limit:g} s limit ({p.status.value})")
+        what = f"found by {p.found_by}" if p.status.has_solution else f"no plan: {p.message[-120:]}"
         row.notes.append(
-            f"{wall:.2f} s ({p.status.value}, found by {p.found_by or '-'}): constraints "
+            f"{wall:.2f} s ({p.status.value}, {what}): constraints "
             f"{p.derivation.seconds if p.derivation else 0:.2f} s, heuristic {tm.heuristic_s:.2f} s, "
             f"solve {tm.solve_s:.2f} s, validation {tm.validate_s:.2f} s"
         )
@@ -56,8 +60,10 @@ def time_limits(sizes: list[int], limit: float) -> list[Row]:
 
 
 def time_limit_sizes() -> tuple[int, ...]:
-    """The sizes of the time-limit rows: 10, 100, the supported size, 1,000 and 10,000 items
-    (beyond ``MAX_ITEMS`` the row checks the refusal)."""
+    """The sizes of the time-limit rows: 10, 100, 300 (the largest with constraints between
+    item pairs), 1,000, 10,000 and the supported size (beyond ``MAX_ITEMS`` a row checks the
+    refusal)."""
+    from ipack.semantics.generators import PAIRS_MAX_ITEMS
     from ipack.solve.api import MAX_ITEMS
 
-    return tuple(sorted({10, 100, MAX_ITEMS, 1_000, 10_000}))
+    return tuple(sorted({10, 100, PAIRS_MAX_ITEMS, 1_000, 10_000, MAX_ITEMS}))
