@@ -66,10 +66,11 @@ def ordered_placements(
     ordered = sorted(rows, key=lambda r: (r[1][2], r[1][1], r[1][0]))
     items = {it.id: it for it in scene.items}
     quats = {k: quat_wxyz(k) for k in {r[3] for r in rows}}
-    pose: dict[tuple[Item, int], tuple[Shape, int | None]] = {}
+    pose: dict[tuple[object, ...], tuple[Shape, int | None]] = {}
 
     def shape_axis(it: Item, k: int) -> tuple[Shape, int | None]:
-        key = (it.model_copy(update={"id": "_"}), k)
+        # what Item.resolved_shape and placed_axis read (the knowledge base matches name or id)
+        key = (it.shape, it.name or it.id, it.dims, it.cylinder_axis, k)
         if key not in pose:
             pose[key] = (it.resolved_shape, it.placed_axis(k))
         return pose[key]
