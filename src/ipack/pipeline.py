@@ -19,7 +19,7 @@ from dataclasses import replace
 from ipack.errors import SceneError, short
 from ipack.model import ConstraintDerivation, Plan, Scene
 from ipack.semantics import ConstraintGenerator, NoConstraints, apply_generator, get_generator
-from ipack.semantics.generators import PAIRS_MAX_ITEMS, KnowledgeGenerator
+from ipack.semantics.generators import PAIRWISE_MAX_ITEMS, KnowledgeGenerator
 from ipack.solve.minbox import BoxShape, MinBoxResult, Protocol
 from ipack.typed import Vec3
 
@@ -41,6 +41,7 @@ def generator(spec: GeneratorSpec = "knowledge", *, cache: bool = True) -> Const
         gen = spec
     if not cache:
         _disable_cache(gen)
+    _pairs_in_votes(gen)
     return gen
 
 
@@ -68,16 +69,27 @@ def _collector_paused() -> Iterator[None]:
 
 
 def _check_scales(gen: ConstraintGenerator, scene: Scene) -> None:
-    """Beyond ``PAIRS_MAX_ITEMS`` items only generators that state constraints between classes
-    of items run (``knowledge``, ``none``): the others (LLMs, votes, chains) state one per item
-    pair, and a vote or chain would not carry class constraints through."""
+    """Beyond ``PAIRWISE_MAX_ITEMS`` items only generators that state constraints between
+    classes of items run (``knowledge``, ``none``): the others (LLMs, votes, chains) state one
+    per item pair."""
     n = len(scene.items)
-    if n > PAIRS_MAX_ITEMS and not isinstance(gen, KnowledgeGenerator | NoConstraints):
+    if n > PAIRWISE_MAX_ITEMS and not isinstance(gen, KnowledgeGenerator | NoConstraints):
         raise SceneError(
             f"constraint generator '{short(gen.name)}' states constraints per item pair, which does not "
-            f"scale to {n:,} items (at most {PAIRS_MAX_ITEMS}); use 'knowledge' (constraints between "
+            f"scale to {n:,} items (at most {PAIRWISE_MAX_ITEMS}); use 'knowledge' (constraints between "
             "classes of items) or 'none'"
         )
+
+
+def _pairs_in_votes(gen: object) -> None:
+    """A vote counts item pairs: its knowledge members state pairs at any size (a class
+    constraint would not be counted, so it would be lost)."""
+    for member in getattr(gen, "members", ()):
+        if isinstance(member, KnowledgeGenerator) and member.classes is None:
+            member.classes = False
+        _pairs_in_votes(member)
+    for member in getattr(gen, "chain", ()):
+        _pairs_in_votes(member)
 
 
 def derive(
@@ -162,10 +174,10 @@ def minbox(
     family that holds every item (``ipack.solve.minbox.minbox`` documents the search)."""
     from ipack.solve.minbox import minbox as search
 
-    if len(scene.items) > PAIRS_MAX_ITEMS:
+    if len(scene.items) > PAIRWISE_MAX_ITEMS:
         raise SceneError(
             f"scene '{short(scene.name)}' has {len(scene.items):,} items; the box search supports at most "
-            f"{PAIRS_MAX_ITEMS} (it solves the scene many times over): split the order or use 'ipack plan'"
+            f"{PAIRWISE_MAX_ITEMS} (it solves the scene many times over): split the order or use 'ipack plan'"
         )
     run, record = derive(scene, constraints, cache=cache)
     # the search's backends read item pairs: class constraints become the pairs they stand for

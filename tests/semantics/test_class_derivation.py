@@ -7,7 +7,7 @@ import pytest
 
 from ipack.bench.instances import random_scenes
 from ipack.semantics.combine import derive_classes, derive_constraints
-from ipack.semantics.generators import PAIRS_MAX_ITEMS, KnowledgeGenerator
+from ipack.semantics.generators import PAIRS_MAX_ITEMS, PAIRWISE_MAX_ITEMS, KnowledgeGenerator
 
 
 def _stacks(cs):
@@ -61,10 +61,23 @@ def test_pairwise_generators_are_refused_beyond_the_pair_size():
     from ipack.errors import SceneError
     from ipack.pipeline import derive, minbox
 
-    sc = scale_scene(PAIRS_MAX_ITEMS + 1)
+    sc = scale_scene(PAIRWISE_MAX_ITEMS + 1)
     with pytest.raises(SceneError, match="states constraints per item pair"):
         derive(sc, "knowledge,none")
     with pytest.raises(SceneError, match="box search supports at most"):
         minbox(sc)
     run, rec = derive(sc, "knowledge")
     assert run.constraints.class_constraints and rec.generated.classes == run.constraints.classes
+
+
+def test_a_vote_counts_pairs_at_any_size():
+    from ipack.pipeline import generator
+
+    sc = random_scenes(PAIRS_MAX_ITEMS + 10, 1, seed=3)[0]
+    vote = generator("vote-union:knowledge,none")
+    d = vote.generate(sc)
+    alone = KnowledgeGenerator(classes=False).generate(sc)
+    assert not d.constraints.class_constraints
+    assert {(c.bottom, c.top) for c in d.constraints.no_stack_on} == {
+        (c.bottom, c.top) for c in alone.constraints.no_stack_on
+    }

@@ -60,10 +60,8 @@ def time_limits(sizes: list[int], limit: float) -> list[Row]:
 
 
 def time_limit_sizes() -> tuple[int, ...]:
-    """The sizes of the time-limit rows: 10, 100, 300 (the largest with constraints between
-    item pairs), 1,000, 10,000 and the supported size (beyond ``MAX_ITEMS`` a row checks the
-    refusal)."""
-    from ipack.semantics.generators import PAIRS_MAX_ITEMS
+    """The sizes of the time-limit rows: 10, 100, 300, 1,000, 10,000 and the supported size
+    (beyond ``MAX_ITEMS`` a row checks the refusal)."""
     from ipack.solve.api import MAX_ITEMS
 
-    return tuple(sorted({10, 100, PAIRS_MAX_ITEMS, 1_000, 10_000, MAX_ITEMS}))
+    return tuple(sorted({10, 100, 300, 1_000, 10_000, MAX_ITEMS}))

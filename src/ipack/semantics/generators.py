@@ -18,11 +18,15 @@ from ipack.semantics.profile import Profile, profile
 
 log = logging.getLogger("ipack.semantics")
 
-#: Scenes up to this many items get constraints between item pairs (about 0.7 per ordered
-#: pair: 63,000 at 300 items); larger ones constraints between classes of items (one per
-#: pair of distinct products: ``Constraints.class_constraints``), which every consumer reads
-#: as the item pairs they stand for.
-PAIRS_MAX_ITEMS = 300
+#: Scenes up to this many items get knowledge constraints between item pairs (the size the
+#: exact backends, which read pairs, solve: ``ipack.solve.api.EXACT_MAX_ITEMS``); larger ones
+#: constraints between classes of items (one per pair of distinct products:
+#: ``Constraints.class_constraints``), which every consumer reads as the item pairs they stand
+#: for. Pairs grow with the square of the items (about 0.7 per ordered pair: 63,000 at 300
+#: items, 2 s to derive), classes with the products (2,527 for 10,000 grocery items, 0.3 s).
+PAIRS_MAX_ITEMS = 50
+#: Largest scene for generators that state item pairs only (LLMs, votes, chains of them).
+PAIRWISE_MAX_ITEMS = 300
 
 
 @dataclass
