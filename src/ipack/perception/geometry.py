@@ -99,7 +99,8 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
         raise ValueError("too few points to measure")
     height = top_height(points_w[:, 2], top_window)
     L, W, yaw, centre = footprint(points_w[:, :2])
-    ball = None if max(L, W) > 0.32 else resting_ball_fit(points_w) or sphere_fit(points_w)
+    roundish = max(L, W) <= 0.32 and L < 1.8 * W  # a ball's visible cap projects to a round patch
+    ball = (resting_ball_fit(points_w) or sphere_fit(points_w)) if roundish else None
     if ball is not None and not crown_seen(points_w, *ball):
         ball = None
     if ball is not None and abs(ball[2] - ball[3]) < 0.25 * ball[3] and max(L, W) < 2.6 * ball[3]:
@@ -324,12 +325,31 @@ def _over(xy: np.ndarray, m: Measured, margin: float = 0.01) -> float:
     return float(inside.mean()) if len(xy) else 0.0
 
 
+def _not_larger(top: Measured, support: Measured) -> bool:
+    """The item on top is not larger than its support (by footprint area, or by length where
+    the support is seen in part: a tin's crescent under a can)."""
+    return (
+        top.dims[0] * top.dims[1] < 1.2 * support.dims[0] * support.dims[1]
+        or top.dims[0] <= support.dims[0] + 0.01
+    )
+
+
+def _top_beside(p: np.ndarray, m: Measured) -> float:
+    """The top of the points ``p`` outside the footprint of ``m`` (a support's top beside what
+    stands on it: the base of the item on it, in the support's mask, lifts the top there)."""
+    c, s = np.cos(m.yaw), np.sin(m.yaw)
+    loc = (p[:, :2] - np.array(m.centre)) @ np.array([[c, -s], [s, c]])
+    out = (np.abs(loc[:, 0]) > m.dims[0] / 2 + 0.005) | (np.abs(loc[:, 1]) > m.dims[1] / 2 + 0.005)
+    return top_height(p[out, 2] if out.sum() >= 30 else p[:, 2])
+
+
 def measure_instances(
     depth_m: np.ndarray, masks: list[np.ndarray], camera: Camera, T_world_camera: np.ndarray
 ) -> tuple[list[Measured | None], list[int | None]]:
     """Measure every mask; an item whose footprint lies over a lower item's footprint (and whose
-    lowest points are not below that item's top) rests on it: its height is counted from that
-    top. Returns the measurements and, per item, the index of the item it rests on."""
+    lowest points are not below that item's top, measured beside the item) rests on it: its
+    height is counted from that top. Returns the measurements and, per item, the index of the
+    item it rests on."""
     cloud = camera.backproject(depth_m)
     R, t = T_world_camera[:3, :3], T_world_camera[:3, 3]
     edge = occluding_edges(depth_m)
@@ -341,27 +361,34 @@ def measure_instances(
         if ma is None:
             continue
         low = float(np.quantile(pts[a][:, 2], 0.05))
-        below = [
-            b
-            for b, mb in enumerate(out)
-            if b != a and mb is not None and tops[b] < tops[a] - 0.01 and low > tops[b] - 0.03
-        ]
+        top_of = {b: _top_beside(pts[b], ma) for b, mb in enumerate(out) if b != a and mb is not None}
+        below = [b for b, tb in top_of.items() if tb < tops[a] - 0.01 and low > tb - 0.03]
         below = [b for b in below if _over(pts[a][:, :2], out[b]) > 0.75]  # type: ignore[arg-type]
-        below = [b for b in below if ma.dims[0] * ma.dims[1] < 1.2 * out[b].dims[0] * out[b].dims[1]]  # type: ignore[union-attr]
+        below = [b for b in below if _not_larger(ma, out[b])]  # type: ignore[arg-type]
         if below:
-            b = max(below, key=lambda k: tops[k])
-            own = pts[a][pts[a][:, 2] > tops[b] + 0.01]  # not the support's top around its base
+            b = max(below, key=lambda k: top_of[k])
+            tb = top_of[b]
+            own = pts[a][pts[a][:, 2] > tb + 0.01]  # not the support's top around its base
             mine = measure(own) if len(own) >= 10 else ma
             out[a] = Measured(
-                dims=(mine.dims[0], mine.dims[1], ma.dims[2] - tops[b]),
+                dims=(mine.dims[0], mine.dims[1], ma.dims[2] - tb),
                 centre=mine.centre,
                 yaw=mine.yaw,
                 points=ma.points,
             )
             on[a] = b
+            if tb < tops[b] - 0.005 and (mb := out[b]) is not None:  # its top was lifted by a's base
+                out[b] = Measured(
+                    dims=(mb.dims[0], mb.dims[1], tb), centre=mb.centre, yaw=mb.yaw, points=mb.points
+                )
+                tops[b] = tb
     for a, sup in enumerate(on):  # a support extends at least under what rests on it
         if sup is not None and (mb := out[sup]) is not None:
-            L, W, yaw, centre = footprint(np.concatenate([pts[sup][:, :2], pts[a][:, :2]]))
+            both = np.concatenate([pts[sup][:, :2], pts[a][:, :2]])
+            L, W, yaw, centre = footprint(both)
             if L > mb.dims[0] + 0.005 or W > mb.dims[1] + 0.005:  # (a disc fit already covers it)
+                arc = arc_fit(both) if L <= 0.34 else None  # a tin seen in part around the can on it
+                if arc is not None and 0.9 * L <= 2 * arc[2] <= 1.5 * L:
+                    L, W, yaw, centre = 2 * arc[2], 2 * arc[2], 0.0, (arc[0], arc[1])
                 out[sup] = Measured(dims=(L, W, mb.dims[2]), centre=centre, yaw=yaw, points=mb.points)
     return out, on

@@ -191,6 +191,8 @@ def border_edges(
     table's pixels ``uv`` within 1 cm of it) falls outside the image."""
     B = _basis(plane.n)
     out = np.zeros(len(eq), bool)
+    if len(uv) > 5000:
+        uv = uv[np.random.default_rng(0).choice(len(uv), 5000, replace=False)]
     for k, (a, b, c) in enumerate(eq):
         near = uv[np.abs(uv[:, 0] * a + uv[:, 1] * b + c) < 0.01]
         if len(near) < 5:
@@ -305,10 +307,9 @@ def find_workspace(
     k_r = 1.4826 * float(np.median(np.abs(np.nan_to_num(h[main])) / z2[main])) if main.any() else 0.0
     raw = k_r * float(np.median(z2[main])) if main.any() else 0.0
     thr = np.maximum(min_height, 3.0 * k_s * z2)  # 3 sigma of the smoothed height at that depth
-    hm = ndimage.median_filter(np.nan_to_num(h, nan=0.0), 5)  # edge-preserving: no bleed onto the table
-    above = (
-        valid & (hs > thr) & (hm > 0.5 * np.maximum(thr, k_r * z2)) & (np.nan_to_num(h, nan=-1.0) > 0.5 * thr)
-    )
+    above = valid & (hs > thr) & (np.nan_to_num(h, nan=-1.0) > 0.5 * thr)
+    hm = _median5(np.nan_to_num(h, nan=0.0), above)  # edge-preserving: no bleed onto the table
+    above &= hm > 0.5 * np.maximum(thr, k_r * z2)
     above = ndimage.binary_opening(above, iterations=1)
     inside = np.zeros_like(above)
     inside[above] = inside_extent(pts[above] @ _basis(plane.n), eq) | _foot_unseen(pts[above], plane, camera)
@@ -325,6 +326,19 @@ def find_workspace(
         noise=raw,
         border=border,
     )
+
+
+def _median5(a: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """The 5x5 median of ``a`` at the pixels ``where`` (0 elsewhere; edges padded by reflection):
+    only where it is needed, which a full-frame median filter is not."""
+    ys, xs = np.nonzero(where)
+    out = np.zeros(a.shape)
+    if not len(ys):
+        return out
+    pad = np.pad(a, 2, mode="symmetric")
+    win = np.stack([pad[ys + 2 + dy, xs + 2 + dx] for dy in range(-2, 3) for dx in range(-2, 3)], axis=1)
+    out[ys, xs] = np.median(win, axis=1)
+    return out
 
 
 def _left_out(
