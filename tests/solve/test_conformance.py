@@ -296,3 +296,63 @@ def test_greedy_keeps_gaps_for_no_contact_items():
     p = solve(sc, solver="greedy")
     assert p.status.has_solution
     _ok(sc, p)
+
+
+def _overhang_scene(pinned: bool = True) -> Scene:
+    """A board rests 62.5 % on a block (its own support is fine); a heavy weight may go only
+    over the board's overhang (not above the block, not under the board)."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1), upright=True, mass=0.5)
+    board = Item(id="board", dims=(0.16, 0.1, 0.02), upright=True, mass=0.1)
+    weight = Item(id="weight", dims=(0.05, 0.1, 0.04), upright=True, mass=1.0)
+    cons = [NoStackOn(bottom="board", top="block"), NoStackOn(bottom="weight", top="board")]
+    if pinned:
+        cons.append(NoStackOn(bottom="block", top="weight"))
+    return Scene(
+        items=[block, board, weight],
+        containers=[Container(id="box", dims=(0.16, 0.1, 0.3))],
+        constraints=Constraints(no_stack_on=tuple(cons)),
+    )
+
+
+@pytest.mark.parametrize("solver", ALL)
+def test_nothing_rests_on_an_overhang(solver):
+    """The load-path rule: the board stands on its own, but a weight on its overhang tips it,
+    so only the part of the board's top over the block carries."""
+    if solver != "greedy":
+        assert solve(_overhang_scene(), solver=solver).status is Status.INFEASIBLE
+    free = _overhang_scene(pinned=False)
+    p = solve(free, solver=solver)
+    assert p.status.has_solution
+    _ok(free, p)
+    block, weight = p.placement("block"), p.placement("weight")
+    assert block.position[0] - 1e-9 <= weight.position[0]
+    assert weight.position[0] + weight.dims[0] <= block.position[0] + block.dims[0] + 1e-9
+
+
+@pytest.mark.parametrize("solver", ALL)
+@pytest.mark.parametrize(
+    "roller",
+    [
+        Item(id="melon", dims=(0.12, 0.1, 0.1), shape=Shape.SPHERE, upright=True),
+        Item(id="tin", dims=(0.12, 0.1, 0.1), shape=Shape.CYLINDER, cylinder_axis=0, upright=True),
+    ],
+    ids=["sphere", "lying-cylinder"],
+)
+def test_what_rolls_rests_wholly_on_the_top(solver, roller):
+    """A round item or a lying can 12 cm long on a 10 cm top rests 83 % on it, centre inside,
+    but rolls off the edge: it has to lie wholly on tops. An irregular item of the same size
+    may overhang."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1), upright=True)
+    sc = _two(roller, block, (0.12, 0.1, 0.3))
+    assert roller.rolls(0)
+    if solver != "greedy":
+        assert solve(sc, solver=solver).status is Status.INFEASIBLE
+    loaf = roller.model_copy(update={"shape": Shape.IRREGULAR, "cylinder_axis": None})
+    sc2 = _two(loaf, block, (0.12, 0.1, 0.3))
+    p = solve(sc2, solver=solver)
+    assert p.status.has_solution and p.placement(loaf.id).position[2] == pytest.approx(0.1)
+    _ok(sc2, p)
+    wide = _two(roller, block.model_copy(update={"dims": (0.12, 0.1, 0.1)}), (0.12, 0.1, 0.3))
+    q = solve(wide, solver=solver)
+    assert q.status.has_solution and q.placement(roller.id).position[2] == pytest.approx(0.1)
+    _ok(wide, q)

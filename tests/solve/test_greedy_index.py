@@ -22,6 +22,7 @@ def _reference(packer: _Packer, order: list[int]):
     placed: list = []
     eps = {(packer.pad, packer.pad, 0)}
     layout = {}
+    packer.span = {}  # the supporting tops' spans of this layout's items (the load-path rule)
     for i in order:
         best = None
         for pt in sorted(eps, key=lambda e: (e[2], e[1], e[0])):
@@ -35,6 +36,8 @@ def _reference(packer: _Packer, order: list[int]):
             return None
         (x, y, z), k, d = best
         placed.append((i, x, y, z, *d, prob.items[i].flat_of(k)))
+        if z > 0 and packer._span is not None:
+            packer.span[i] = packer._span
         layout[i] = (k, (float(x), float(y), float(z)))
         eps.discard((x, y, z))
         g = max(p2, packer.gmax.get(i, 0))

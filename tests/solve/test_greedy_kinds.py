@@ -40,7 +40,9 @@ def test_stacked_products_with_class_constraints_pack_as_plain_first_fit():
 
     sc = scale_scene(100, 4)
     L, W, H = sc.containers[0].dims
-    sc = sc.with_containers([Container(id="tall", dims=(L * 0.7, W * 0.7, 3 * H))])
+    # 0.75 of the sides: at 0.7 the heuristic finds no layout once round items and lying
+    # cans rest only wholly on tops (issue 15's load-path rule)
+    sc = sc.with_containers([Container(id="tall", dims=(L * 0.75, W * 0.75, 3 * H))])
     run, _ = apply_generator(sc, KnowledgeGenerator(classes=True))
     prob = build_problem(run)
     packer = _Packer(prob, prob.boxes[0])

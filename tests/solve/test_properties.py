@@ -9,6 +9,7 @@ from ipack.model import Constraints, Shape
 from ipack.solve import get_backend
 from ipack.solve import plan as solve
 from tests.conftest import ALL, EXACT, independent_check
+from tests.verify import bruteforce
 
 # 0.1 mm resolution: exercises the conservative rounding onto the 1 mm grid
 mm = st.integers(min_value=200, max_value=1600).map(lambda v: v / 10000)
@@ -60,6 +61,7 @@ def test_backends_validate_and_agree(sc):
     for name, p in plans.items():
         assert p.validated, name
         assert independent_check(sc, p) == [], name
+        assert bruteforce.validate(sc, p).summary() == "valid", name  # the load path too
     finished = {s: plans[s] for s in EXACT if plans[s].status in (Status.OPTIMAL, Status.INFEASIBLE)}
     if len(finished) == 2:
         a, b = finished["cpsat"], finished["scip"]
@@ -77,3 +79,45 @@ def test_backends_validate_and_agree(sc):
     if plans.get("greedy") and plans["greedy"].status.has_solution:
         for s in EXACT:
             assert plans[s].status is not Status.INFEASIBLE
+
+
+@st.composite
+def stacks(draw):
+    """Flat boxes, cans and round items in a narrow, tall box: they must stack, overhang and
+    bridge, so loads on overhangs and rollers on tops come up."""
+    n = draw(st.integers(3, 5))
+    side = st.integers(400, 1200).map(lambda v: v / 10000)
+    items = []
+    for i in range(n):
+        shape = draw(st.sampled_from([Shape.BOX, Shape.BOX, Shape.CYLINDER, Shape.SPHERE]))
+        dims = (draw(side), draw(side), draw(st.integers(200, 600).map(lambda v: v / 10000)))
+        items.append(Item(id=f"s{i}", dims=dims, shape=shape, upright=draw(st.booleans()), mass=0.2))
+    width = max(min(it.dims[:2]) for it in items) + 0.005
+    length = round(max(max(it.dims) for it in items) * draw(st.sampled_from([1.0, 1.3])) + 0.005, 3)
+    box = Container(id="col", dims=(length, round(width, 3), 0.4))
+    return Scene(items=items, containers=[box]).with_settings(
+        min_support=draw(st.sampled_from([0.5, 0.6])), time_limit=20
+    )
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(stacks())
+def test_stacks_keep_the_load_path(sc):
+    """Every backend's plan of a stack passes the all-pairs reference, which checks the
+    load-path rule on its own (nothing on an overhang, rollers wholly on tops); an exact
+    backend that proves a stack infeasible is not contradicted by the heuristic."""
+    plans = _plans(sc)
+    for name, p in plans.items():
+        event(f"{name}: {p.status.value}")
+        assert p.validated, name
+        assert bruteforce.validate(sc, p).summary() == "valid", name
+        if p.status.has_solution:
+            event(f"{name}: {_levels(p)} levels")
+    if plans["greedy"].status.has_solution:
+        for s in EXACT:
+            assert plans[s].status is not Status.INFEASIBLE, s
+
+
+def _levels(p) -> int:
+    """Distinct heights of bottoms in a plan (3 or more: something rests on a carried item)."""
+    return len({round(q.position[2], 4) for q in p.placements})

@@ -156,6 +156,8 @@ def validate(scene: Scene, plan: Plan, tol: float = GEOM_TOL) -> Report:
             why = _unsupported(scene, by_id, i, placed, stol, tol)
             if why:
                 rep.add("support", (i,), why)
+        for items, why in _load_path(scene, by_id, placed, stol, tol):
+            rep.add("support", items, why)
 
     masses = [scene.item(i).mass for i in placed]
     if box.max_mass is not None:
@@ -228,6 +230,81 @@ def _unsupported(
     ):
         return f"{where} tips: the centre of its footprint lies outside the tops that carry it"
     return ""
+
+
+def _carriers(
+    scene: Scene, by_id: dict[str, Placement], i: str, placed: list[str], stol: float, tol: float
+) -> list[str]:
+    """The items whose flat tops carry ``i`` (off the floor): top at its bottom, a patch."""
+    p = by_id[i]
+    if p.position[2] <= stol:
+        return []
+    out = []
+    for j in placed:
+        q = by_id[j]
+        if j == i or abs(p.position[2] - q.top) > stol or not scene.item(j).flat_top(q.orientation):
+            continue
+        lo_a, lo_b = p.position, q.position
+        if all(min(lo_a[a] + p.dims[a], lo_b[a] + q.dims[a]) - max(lo_a[a], lo_b[a]) > tol for a in (0, 1)):
+            out.append(j)
+    return out
+
+
+def _load_path(
+    scene: Scene, by_id: dict[str, Placement], placed: list[str], stol: float, tol: float
+) -> list[tuple[tuple[str, ...], str]]:
+    """The load-path rule: where an item stands on tops, whatever rests on it rests over the
+    rectangle its own supported patches span (a round top's inscribed rectangle), not over its
+    overhang; an item that rolls (round, a lying cylinder) lies wholly over that rectangle."""
+    span: dict[str, tuple[float, float, float, float]] = {}
+    under: dict[str, list[str]] = {}
+    for i in placed:
+        p = by_id[i]
+        under[i] = _carriers(scene, by_id, i, placed, stol, tol)
+        if not under[i]:
+            continue
+        x0, y0 = p.position[0], p.position[1]
+        x1, y1 = x0 + p.dims[0], y0 + p.dims[1]
+        rects = []
+        for j in under[i]:
+            q = by_id[j]
+            cx, cy = scene.item(j).top_inset(q.orientation)
+            rects.append(
+                (
+                    max(x0, q.position[0] + cx),
+                    max(y0, q.position[1] + cy),
+                    min(x1, q.position[0] + q.dims[0] - cx),
+                    min(y1, q.position[1] + q.dims[1] - cy),
+                )
+            )
+        x0s, y0s, x1s, y1s = zip(*rects)
+        span[i] = (min(x0s), min(y0s), max(x1s), max(y1s))
+
+    def inside(rect: tuple[float, float, float, float], of: tuple[float, float, float, float]) -> bool:
+        low = of[0] - tol <= rect[0] and of[1] - tol <= rect[1]
+        return low and rect[2] <= of[2] + tol and rect[3] <= of[3] + tol
+
+    out: list[tuple[tuple[str, ...], str]] = []
+    for i in placed:
+        p = by_id[i]
+        foot = (p.position[0], p.position[1], p.position[0] + p.dims[0], p.position[1] + p.dims[1])
+        for j in under[i]:
+            if j not in span:
+                continue
+            q = by_id[j]
+            patch = (
+                max(foot[0], q.position[0]),
+                max(foot[1], q.position[1]),
+                min(foot[2], q.position[0] + q.dims[0]),
+                min(foot[3], q.position[1] + q.dims[1]),
+            )
+            if not inside(patch, span[j]):
+                out.append(
+                    ((i, j), f"item '{i}' rests on the overhang of '{j}', beyond the tops that carry '{j}'")
+                )
+        if i in span and scene.item(i).rolls(p.orientation) and not inside(foot, span[i]):
+            out.append(((i,), f"item '{i}' rolls and reaches beyond the tops that carry it"))
+    return out
 
 
 def _shape_record(scene: Scene, p: Placement) -> str:

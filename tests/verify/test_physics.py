@@ -82,3 +82,23 @@ def test_cli_validate_physics_exit_codes(tmp_path):
     ok = run_cli("validate", str(tmp_path / "scene.json"), str(tmp_path / "ok.json"), "--physics")
     assert ok.returncode == 1 and "physics" in ok.stdout  # valid geometry? no: 50 % support -> invalid
     assert "all 2 items stand" in ok.stdout
+
+
+def test_a_load_on_an_overhang_tips_what_stands_alone():
+    """The load-path rule in physics: a board 62.5 % on a block stands; a weight over the
+    block keeps it standing; the same weight on its overhang tips both (the validator's
+    'rests on the overhang'). hope-0-8's butter and orange fell this way."""
+    from ipack.verify import validate
+
+    block = Item(id="block", dims=(0.1, 0.1, 0.1), mass=0.5)
+    board = Item(id="board", dims=(0.16, 0.1, 0.02), mass=0.1)
+    weight = Item(id="weight", dims=(0.04, 0.1, 0.04), mass=0.5)
+    sc = _scene(block, board, weight)
+    base = [("block", (0, 0, 0), 0), ("board", (0, 0, 0.1), 0)]
+    assert settle(sc, make_plan(sc, base, box=BOX)).ok
+    over = make_plan(sc, [*base, ("weight", (0.05, 0, 0.12), 0)], box=BOX)
+    assert validate(sc, over).ok and settle(sc, over).ok
+    off = make_plan(sc, [*base, ("weight", (0.12, 0, 0.12), 0)], box=BOX)
+    assert not validate(sc, off).ok
+    rep = settle(sc, off)
+    assert {m.item_id for m in rep.movers} >= {"board", "weight"}, rep.summary()

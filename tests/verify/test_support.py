@@ -157,3 +157,75 @@ def test_every_backend_holds_centres_inside_a_round_rim(solver: str):
             assert validate(sc, p).ok
         elif solver != "greedy":
             assert p.status.value == "infeasible"
+
+
+def _both(sc, rows) -> list[str]:
+    """The support messages of the validator, checked against the all-pairs reference."""
+    from tests.verify import bruteforce
+
+    msgs = _support(sc, rows)
+    ref = bruteforce.validate(sc, make_plan(sc, rows, box=BOX)).violations
+    assert sorted(msgs) == sorted(v.message for v in ref if v.kind == "support")
+    return msgs
+
+
+def test_nothing_rests_on_an_overhang():
+    """The butter of the 50-scene stability bench (hope-0-8): it rests 63 % on a box, centre
+    inside, and stands alone; an orange on its overhanging part tips the pair. A board 62.5 %
+    on a block carries what lies over the block, not what reaches past it."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1))
+    board = Item(id="board", dims=(0.16, 0.1, 0.02))
+    weight = Item(id="weight", dims=(0.04, 0.1, 0.04))
+    sc = _scene(block, board, weight)
+    base = [("block", (0, 0, 0), 0), ("board", (0, 0, 0.1), 0)]
+    assert _both(sc, base) == []
+    assert _both(sc, [*base, ("weight", (0.05, 0, 0.12), 0)]) == []  # over the block
+    for x in (0.08, 0.12):  # reaching past the block's edge, or wholly over the overhang
+        msgs = _both(sc, [*base, ("weight", (x, 0, 0.12), 0)])
+        assert msgs == ["item 'weight' rests on the overhang of 'board', beyond the tops that carry 'board'"]
+    # the board on the floor, fully on a block, or bridging two blocks carries anywhere
+    assert _both(sc, [("board", (0, 0, 0), 0), ("weight", (0.12, 0, 0.02), 0)]) == []
+    wide = Item(id="block", dims=(0.16, 0.1, 0.1))
+    assert _both(_scene(wide, board, weight), [*base, ("weight", (0.12, 0, 0.12), 0)]) == []
+    other = Item(id="other", dims=(0.04, 0.1, 0.1))
+    bridged = [*base, ("other", (0.12, 0, 0), 0), ("weight", (0.12, 0, 0.12), 0)]
+    assert _both(_scene(block, other, board, weight), bridged) == []
+
+
+def test_the_load_path_counts_a_top_one_grid_step_below():
+    """A top within the grid below an item's bottom carries it (the validator's tolerance), so
+    the load-path rule applies to it too."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1))
+    board = Item(id="board", dims=(0.16, 0.1, 0.02))
+    weight = Item(id="weight", dims=(0.04, 0.1, 0.04))
+    sc = _scene(block, board, weight)
+    rows = [("block", (0, 0, 0), 0), ("board", (0, 0, 0.1), 0), ("weight", (0.12, 0, 0.1205), 0)]
+    assert any("overhang" in m for m in _both(sc, rows))
+
+
+@pytest.mark.parametrize(
+    "roller",
+    [
+        Item(id="r", dims=(0.06, 0.06, 0.06), shape=Shape.SPHERE),
+        Item(id="r", dims=(0.06, 0.06, 0.06), shape=Shape.CYLINDER, cylinder_axis=0),
+    ],
+    ids=["sphere", "lying-cylinder"],
+)
+def test_what_rolls_rests_wholly_on_tops(roller):
+    """The peach beside a lying can on a can's top (boxed-0-47) and greedy's lying can on a
+    can's top (hope-0-28) rolled off: a round item or a lying cylinder off the floor lies
+    wholly over its supporters' tops (a round top: its inscribed rectangle)."""
+    block = Item(id="block", dims=(0.1, 0.1, 0.1))
+    sc = _scene(block, roller)
+    assert roller.rolls(0)
+    assert _both(sc, [("block", (0, 0, 0), 0), ("r", (0.02, 0.02, 0.1), 0)]) == []
+    msgs = _both(sc, [("block", (0, 0, 0), 0), ("r", (0.05, 0.02, 0.1), 0)])  # 83 %, centre inside
+    assert msgs == ["item 'r' rolls and reaches beyond the tops that carry it"]
+    assert _both(sc, [("r", (0.15, 0, 0), 0)]) == []  # on the floor it may roll against walls
+    upright = Item(id="r", dims=(0.06, 0.06, 0.06), shape=Shape.CYLINDER, cylinder_axis=2)
+    assert _both(_scene(block, upright), [("block", (0, 0, 0), 0), ("r", (0.05, 0.02, 0.1), 0)]) == []
+    # on a can's round top: inside the inscribed rectangle (14.6 mm in from each side) only
+    can = Item(id="block", dims=(0.1, 0.1, 0.1), shape=Shape.CYLINDER, cylinder_axis=2)
+    sc2 = _scene(can, roller)
+    assert _both(sc2, [("block", (0, 0, 0), 0), ("r", (0.02, 0.02, 0.1), 0)]) == []
+    assert any("rolls" in m for m in _both(sc2, [("block", (0, 0, 0), 0), ("r", (0.01, 0.02, 0.1), 0)]))

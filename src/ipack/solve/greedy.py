@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from ipack.model import Status
 from ipack.model.constraints import class_index
 from ipack.solve.base import Capabilities, Layout, Solution, SolverBackend, SolveResult
+from ipack.solve.load_path import Span, rests_off_overhang, roller_held, span_of
 from ipack.solve.problem import PERMILLE, GridBox, Problem, to_grid_up
 from ipack.solve.registry import register
 from ipack.solve.spatial import FloorIndex, Placed
@@ -53,6 +54,11 @@ class _Packer:
                 old = ins.get(d, (0, 0))
                 ins[d] = (max(old[0], c[0]), max(old[1], c[1]))
             self.inset.append(ins)
+        #: per item, the placed dims in which it rolls (round, a lying cylinder)
+        self.rolls = [{d for (_, d), r in zip(it.orients, it.roll) if r} for it in prob.items]
+        #: span of the tops carrying each placed item off the floor (the load-path rule)
+        self.span: dict[int, Span] = {}
+        self._span: Span | None = None  # the span of the last candidate that stands
         self.gap: dict[tuple[int, int], int] = {}
         self.gmax: dict[int, int] = {}
         for a, b, g in prob.no_contact:
@@ -74,7 +80,7 @@ class _Packer:
         kinds: dict[tuple[object, ...], int] = {}
         self.kind = [
             kinds.setdefault(
-                (it.orients, it.down, it.flat, it.inset, self.atom[i])
+                (it.orients, it.down, it.flat, it.inset, it.roll, self.atom[i])
                 + ((i,) if self.not_on[i] or self.not_under[i] or self.gaps[i] else ()),
                 len(kinds),
             )
@@ -138,6 +144,7 @@ class _Packer:
         if x < p or y < p or z < 0 or x + dx > self.L - p or y + dy > self.W - p or z + dz > self.H:
             return OVERLAPS
         on_top: list[tuple[int, int, int, tuple[int, int, int]]] = []
+        touch: list[tuple[int, int, tuple[int, int, int], Span]] = []  # tops at (or 1 below) z
         gaps, under, over = self.gaps[i], self.not_on[i], self.not_under[i]
         atom, ai = self.atom, self.atom[i]
         agaps, aunder, aover = (
@@ -169,7 +176,11 @@ class _Packer:
                     return BLOCKED
                 if flat and z == zk + dzk and not not_on:
                     on_top.append((k, xk, yk, (dxk, dyk, dzk)))
-        return FITS if z == 0 or not self.prob.support or self.stands(i, x, y, d, on_top) else UNSUPPORTED
+                if flat and z - 1 <= zk + dzk <= z and k in self.span:
+                    touch.append((xk, yk, (dxk, dyk, dzk), self.span[k]))
+        if z == 0 or not self.prob.support or self.stands(i, x, y, d, on_top, touch):
+            return FITS
+        return UNSUPPORTED
 
     def dead(self, x: int, y: int, z: int, near: Sequence[Placed]) -> bool:
         """Whether even the least dims overlap a placed box or leave the container at (x, y, z)."""
@@ -198,10 +209,13 @@ class _Packer:
         y: int,
         d: tuple[int, int, int],
         on_top: Sequence[tuple[int, int, int, tuple[int, int, int]]],
+        touch: Sequence[tuple[int, int, tuple[int, int, int], Span]] = (),
     ) -> bool:
         """Whether the flat tops ``on_top`` (item, x, y, rounded-up dims) at i's bottom carry
         it: their patches under i's footprint (rounded-down dims) cover min_support of the
-        rounded-up footprint, and the real centre lies inside the rectangle they span."""
+        rounded-up footprint, and the real centre lies inside the rectangle they span; and the
+        load-path rule (``ipack.solve.load_path``) for the tops i touches (``touch``: x, y,
+        rounded-up dims and span of each top off the floor at or one step below i's bottom)."""
         lo = self.down[i][d]
         area = 0
         bounds = []
@@ -217,17 +231,23 @@ class _Packer:
                 round_top = round_top or cx > 0 or cy > 0
         if not bounds or PERMILLE * area < self.prob.support_permille * d[0] * d[1]:
             return False
-        if not (self.prob.centre_rule or round_top):
-            return True
         mg = 2 * self.prob.margin
-        return (
+        if (self.prob.centre_rule or round_top) and not (
             2 * lo[0] >= d[0] + mg
             and 2 * lo[1] >= d[1] + mg
             and 2 * min(b[0] for b in bounds) + mg <= 2 * x + lo[0]
             and 2 * min(b[1] for b in bounds) + mg <= 2 * y + lo[1]
             and 2 * x + d[0] + mg <= 2 * max(b[2] for b in bounds)
             and 2 * y + d[1] + mg <= 2 * max(b[3] for b in bounds)
-        )
+        ):
+            return False
+        span = span_of(bounds)
+        if d in self.rolls[i] and not roller_held(x, y, d, span):
+            return False
+        if not all(rests_off_overhang(x, y, d, xk, yk, dk, sk) for xk, yk, dk, sk in touch):
+            return False
+        self._span = span
+        return True
 
     def _try(
         self, i: int, pt: tuple[int, int, int], index: FloorIndex
@@ -351,6 +371,7 @@ class _Packer:
         self.fresh = [(0, pts[0])]
         self.at = {(self.pad // self.cell, self.pad // self.cell): [pts[0]]}
         layout: Layout = {}
+        self.span = {}
         p2 = 2 * self.pad
         for n_done, i in enumerate(order):
             if deadline is not None and n_done % 16 == 0 and time.perf_counter() > deadline:
@@ -362,6 +383,8 @@ class _Packer:
             flat = self.prob.items[i].flat_of(k)
             index.add((i, x, y, z, *d, flat))
             layout[i] = (k, (float(x), float(y), float(z)))
+            if z > 0 and self.prob.support and self._span is not None:
+                self.span[i] = self._span
             del pts[bisect.bisect_left(pts, (z, y, x))]
             have.discard((z, y, x))
             self.live.discard((z, y, x))

@@ -22,6 +22,7 @@ from ipack.errors import PlanInvalidError
 from ipack.model import Constraints, Container, Item, Placement, Plan, Scene
 from ipack.typed import GEOM_TOL
 from ipack.verify.items import check_items
+from ipack.verify.load_path import load_path_violations
 from ipack.verify.pairs import ClassRules, near_pairs, separations, sorted_pairs, support_of, support_patches
 
 
@@ -190,7 +191,8 @@ def _check_pairs(
     if s.support:
         centre = np.array([p.center[:2] for p in pls], dtype=float)
         inset = np.array([it.top_inset(p.orientation) for it, p in zip(items, pls)], dtype=float)
-        geo = (lo, hi, dims[:, 0] * dims[:, 1], centre, inset)
+        rolls = np.array([it.rolls(p.orientation) for it, p in zip(items, pls)], dtype=bool)
+        geo = (lo, hi, dims[:, 0] * dims[:, 1], centre, inset, rolls)
         _check_support(scene, ids, geo, _cat(supports), rep, tol)
     return [(ids[ia], ids[ib]) for ia, ib in sorted_pairs(*_cat(wrong_order))]
 
@@ -240,7 +242,7 @@ def _check_constraint_rules(
 def _check_support(
     scene: Scene,
     ids: list[str],
-    geo: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    geo: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     pairs: tuple[np.ndarray, np.ndarray],
     rep: Report,
     tol: float,
@@ -248,10 +250,11 @@ def _check_support(
     """Every item off the floor stands on flat tops at its bottom whose patches under its
     footprint cover ``min_support`` of it and span a rectangle holding its centre
     (``support_margin`` inside; a round top holds it only over its inscribed rectangle).
-    ``geo``: per item, lower and upper corners, footprint area, footprint centre, top inset."""
+    ``geo``: per item, lower and upper corners, footprint area, footprint centre, top inset,
+    whether it rolls. Then the load-path rule (``ipack.verify.load_path``)."""
     s = scene.settings
     stol = s.grid + tol
-    lo, hi, foot, centre, inset = geo
+    lo, hi, foot, centre, inset, rolls = geo
     count, area, span = support_patches(lo, hi, *pairs, inset=inset)
     mg = s.support_margin - tol
     for n in np.flatnonzero(lo[:, 2] > stol).tolist():
@@ -268,6 +271,9 @@ def _check_support(
         else:
             continue
         rep.add("support", (ids[n],), why)
+    carried = (lo[:, 2] > stol) & (count > 0)
+    for items, why in load_path_violations(ids, lo, hi, pairs, span, carried, rolls, tol):
+        rep.add("support", items, why)
 
 
 def _check_mass(box: Container, items: list[Item], rep: Report) -> None:
