@@ -80,3 +80,15 @@ def test_a_plan_that_redefines_a_class_is_invalid_not_an_error():
     changed = cons.model_copy(update={"classes": (*cons.classes[:k], cut, *cons.classes[k + 1 :])})
     rep = validate(by_class, p.model_copy(update={"constraints": changed}))
     assert any(v.kind == "constraint_dropped" and "class" in v.message for v in rep.violations)
+
+
+def test_a_plan_with_class_constraints_round_trips_and_stays_valid(tmp_path):
+    from ipack.model import load_plan, save_json
+
+    by_class, _ = _scenes(80)
+    p = plan(by_class, "greedy")
+    save_json(p, tmp_path / "plan.json")
+    back = load_plan(tmp_path / "plan.json")
+    assert back.constraints == p.constraints and back.constraints.class_constraints
+    assert all(c.reason and c.source == "knowledge" and c.rule for c in back.constraints.class_constraints)
+    assert validate(by_class, back).ok
