@@ -174,7 +174,7 @@ def test_every_check_says_what_decided_it():
     """Cheap bounds and the heuristic settle most boxes of an easy search; the solver runs
     only on the rest, and every check names what decided it."""
     res = minbox(cubes(8, 0.1, (1, 1, 1)), shape="cube", protocol="paper")
-    known = {"largest-item", "volume", "area", "pairwise", "greedy", "local-search", "cpsat"}
+    known = {"largest-item", "volume", "area", "pairwise", "greedy", "local-search", "compaction", "cpsat"}
     assert res.calls and all(c.decided_by in known for c in res.calls)
     by = {c.decided_by for c in res.calls}
     assert "volume" in by and "greedy" in by

@@ -30,6 +30,14 @@ def deterministic_safety_net(seconds: float) -> float:
     return max(600.0, 200.0 * seconds)
 
 
+#: CP-SAT parameters for a model without an objective (a box check: does a packing exist?).
+#: Measured on the 108 CP-SAT checks of 10 ``bench solvers`` scenes (ipack and vanilla, paper
+#: protocol): an easy check spent most of its time in presolve's repeated passes and the LP
+#: relaxation; one presolve pass and no LP cut the median check from 0.32 s to 0.16 s and the
+#: checks' total by about a third, the hard infeasibility proofs included.
+FEASIBILITY_PARAMS = {"linearization_level": 0, "max_presolve_iterations": 1}
+
+
 @register
 class CpSatBackend(SolverBackend):
     """Exact CP-SAT model: orientation literals, six relative-position literals per pair."""
@@ -39,6 +47,8 @@ class CpSatBackend(SolverBackend):
     capabilities = Capabilities(soft_preferences=True, min_volume=True, explain_conflicts=True)
     requires = "ortools"
     extra = "cpsat"
+    #: the lighter ``FEASIBILITY_PARAMS`` for every solve, an objective's too (a short polish)
+    light = False
 
     def _status_map(self, cp: Any) -> dict[int, Status]:
         return {
@@ -57,6 +67,9 @@ class CpSatBackend(SolverBackend):
             solver.parameters.max_deterministic_time = max(0.01, seconds)
             solver.parameters.max_time_in_seconds = deterministic_safety_net(seconds)
         solver.parameters.random_seed = prob.scene.settings.seed
+        if self.light or prob.scene.settings.objective == "none":
+            for k, v in FEASIBILITY_PARAMS.items():
+                setattr(solver.parameters, k, v)
         return solver
 
     def _solve(self, cp: Any, prob: Problem, solver: Any, model: Any) -> int:

@@ -41,6 +41,7 @@ from ipack.solve.minbox.search import (
     MAX_SIDE,
     PAPER_DENSITY_STOP,
     PAPER_POLISH_S,
+    PAPER_POLISH_WORK,
     against_candidates,
     minbox,
 )
@@ -52,6 +53,7 @@ __all__ = [
     "PAPER_DENSITY_STOP",
     "PAPER_MARGIN",
     "PAPER_POLISH_S",
+    "PAPER_POLISH_WORK",
     "PAPER_START",
     "RACE_ROUNDS",
     "VOLUME_CAP",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 from ipack.errors import ItemFitError, PlanInvalidError
 from ipack.model import Container, Plan, Scene, Status
@@ -11,9 +11,10 @@ from ipack.solve.api import plan as plan_scene
 from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
 from ipack.solve.bounds import heuristic_packing, infeasible_reason
+from ipack.solve.compact import compact
 from ipack.solve.cpsat import CpSatBackend
 from ipack.solve.portfolio import race
-from ipack.solve.problem import Problem, build_problem
+from ipack.solve.problem import GridBox, Problem, build_problem
 from ipack.solve.registry import get_backend
 from ipack.typed import Vec3
 from ipack.verify import check as check_plan
@@ -75,13 +76,28 @@ LOCAL_SEARCH_TRIES = 24
 RACE_ROUNDS = 64
 
 
+def _heuristics(
+    prob: Problem, box: GridBox, hint: Solution | None, seed: int
+) -> Iterator[tuple[Solution, str]]:
+    """Candidate packings, cheapest first: the last layout slid towards the walls
+    (``compaction``), the greedy packing, then its randomised restarts."""
+    if hint is not None:
+        sol = compact(prob, box, hint)
+        if sol is not None:
+            yield sol, "compaction"
+    sol, how = heuristic_packing(prob, box, LOCAL_SEARCH_TRIES, seed)
+    if sol is not None:
+        yield sol, how
+
+
 def settle_box(
     scene: Scene, dims: Vec3, name: str, time_limit: float, hint: Solution | None = None
 ) -> tuple[Status, Plan | None, bool, str]:
     """Does every item fit a box of ``dims``? Cheap proofs first (``ipack.solve.bounds``), then
-    the heuristic packings, then one feasibility solve of backend ``name`` seeded with ``hint``.
-    Returns (status, validated plan or None, whether the solver ran, what decided). The time
-    the cheap steps take counts against ``time_limit`` (unless solves are deterministic)."""
+    the heuristic packings (the last layout compacted, greedy, restarts), then one feasibility
+    solve of backend ``name`` seeded with ``hint``. Returns (status, validated plan or None,
+    whether the solver ran, what decided). The time the cheap steps take counts against
+    ``time_limit`` (unless solves are deterministic)."""
     t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
@@ -92,8 +108,7 @@ def settle_box(
     why = infeasible_reason(prob, box)
     if why is not None:
         return Status.INFEASIBLE, None, False, why
-    sol, how = heuristic_packing(prob, box, LOCAL_SEARCH_TRIES, scene.settings.seed)
-    if sol is not None:
+    for sol, how in _heuristics(prob, box, hint, scene.settings.seed):
         try:
             return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
         except PlanInvalidError:

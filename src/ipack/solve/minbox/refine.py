@@ -7,6 +7,7 @@ import time
 from collections.abc import Callable
 
 from ipack.model import Plan, Scene, Status
+from ipack.solve.base import Solution
 from ipack.solve.minbox.checks import _as_hint, _grid_problem, _plan_box, _validated_plan
 from ipack.solve.minbox.family import _Budget, _fits_alone, _side_floor, _volume
 from ipack.solve.minbox.result import MinBoxCall, MinBoxResult, _note
@@ -156,15 +157,46 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth
     _note(res, f"box changed to honour the soft stacking preferences ({change})")
 
 
-def _polish(scene: Scene, res: MinBoxResult, name: str, budget: _Budget, cap: float | None = None) -> None:
+def _polish_work(scene: Scene, res: MinBoxResult, hint: Solution, work: float) -> None:
+    """The final re-plan as one CP-SAT solve of ``work`` deterministic seconds (one worker,
+    one presolve pass, no LP: ``CpSatBackend.light``) seeded with the search's plan; its best
+    packing, validated, replaces that plan."""
+    from ipack.solve.cpsat import CpSatBackend
+
+    assert res.dims is not None
+    det = scene.with_settings(deterministic=True, threads=1)
+    prob = _grid_problem(det, res.dims)
+    if prob is None:
+        return
+    backend = CpSatBackend()
+    backend.light = True
+    out = backend.solve(prob, work, hint)
+    if out.solution is not None:
+        res.plan = _validated_plan(scene, res.dims, prob, out.status, out.solution)
+
+
+def _polish(
+    scene: Scene,
+    res: MinBoxResult,
+    name: str,
+    budget: _Budget,
+    cap: float | None = None,
+    work: float | None = None,
+) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
-    layout found; the search's feasibility plan stays if this finds nothing better. With a
-    ``cap`` (seconds; None: a full call's limit) only a proven optimum replaces it, so the
-    outcome does not depend on how far a capped solve got under the machine's load."""
+    layout found; the search's feasibility plan stays if this finds nothing better. With
+    ``work`` (CP-SAT: deterministic seconds) the solve is stopped by its work, not the clock,
+    and its best plan replaces the feasibility plan, proven optimal or not: the same on any
+    machine under any load. With a ``cap`` (seconds, other backends) only a proven optimum
+    replaces it, so the outcome does not depend on how far a capped solve got. Neither: a full
+    call's limit, and any better plan replaces it."""
     assert res.dims is not None and res.plan is not None
     if scene.settings.objective == "none" or budget.spent:
         return
     hint = _as_hint(scene, res.plan)
+    if work is not None and name == "cpsat":
+        _polish_work(scene, res, hint, work)
+        return
     limit = budget.limit() if cap is None else min(cap, budget.limit())
     p = _plan_box(scene, res.dims, name, limit, hint, feasibility=False)
     if cap is not None and p.status is not Status.OPTIMAL:

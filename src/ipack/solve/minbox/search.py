@@ -29,6 +29,11 @@ PAPER_DENSITY_STOP = 0.01
 #: seconds the paper protocol's final re-plan with the scene's objective may take (its checks
 #: only ask whether the items fit); only a proven optimum replaces the feasibility plan
 PAPER_POLISH_S = 1.0
+#: with CP-SAT, the paper protocol's final re-plan is stopped by work instead: this many
+#: deterministic seconds (about 0.1 to 0.4 s on the shared 2-core machine), and its best plan
+#: is kept, proven optimal or not (the same plan on any machine). The 1 s cap above ran to its
+#: end on about half the bench scenes, whose plan was then discarded.
+PAPER_POLISH_WORK = 0.05
 #: Largest side (metres) the search tries.
 MAX_SIDE = 64.0
 
@@ -136,7 +141,10 @@ class _Search:
             else:
                 _shrink_sides(scene, res, name, clock, self.tol, self.max_calls, self.check, self.fast)
         if self.check is None and res.plan is not None and res.dims is not None:
-            _polish(scene, res, name, clock, None if self.fast else PAPER_POLISH_S)
+            if self.fast:
+                _polish(scene, res, name, clock)
+            else:
+                _polish(scene, res, name, clock, PAPER_POLISH_S, PAPER_POLISH_WORK)
             if volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
                 before = res.dims
                 _honour_preferences(scene, res, clock, prefer_growth, free)
