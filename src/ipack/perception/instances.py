@@ -60,6 +60,7 @@ def segment_frame(
         merged = absorb_fragments(merged, fg[sl], min_pixels)
         if rgb is not None:  # pieces of one item that its dropout holes kept apart meet again
             merged = merge(grow_into_holes(merged, depth[sl] > 0, c.colour), c, min_pixels)
+            merged = join_same_solid(merged, np.nan_to_num(ws.height[sl]), c.lab, depth[sl] > 0)
         lab[sl] = merged
     out = []
     below = np.nan_to_num(ws.height, nan=0.0) < -0.06
@@ -111,6 +112,59 @@ def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, r
     grown = sk.segmentation.watershed(colour, markers, mask=(dist <= reach + 3) & (near | measured))
     out = np.where((lab == 0) & ~measured & near & (grown <= n), grown, lab)
     return out
+
+
+def join_same_solid(
+    lab: np.ndarray, height: np.ndarray, colour: np.ndarray, measured: np.ndarray, solidity: float = 0.8
+) -> np.ndarray:
+    """Join neighbouring segments that are pieces of one solid: the same colour, tops at the
+    same height (within max(1 cm, 15 %)), no height step along their common boundary (median
+    within 1.5 cm across it; a gap of two pixels counts as a boundary) and a compact union
+    (``solidity`` of its convex hull): a dark or shiny item that dropout cut in two, a lying
+    can split along its length."""
+    from scipy import ndimage
+
+    from ipack.perception.segment import COLOUR_CLOSE, _colour_distance, _solidity
+
+    n = int(lab.max())
+    if n < 2:
+        return lab
+    idx = np.arange(1, n + 1)
+    h = np.where(measured, height, np.nan)
+    top = np.array(
+        [np.nanquantile(h[lab == k], 0.9) if np.isfinite(h[lab == k]).any() else np.nan for k in idx]
+    )
+    col = np.stack([np.asarray(ndimage.mean(colour[..., q], lab, idx)) for q in range(3)], 1)
+    steps: dict[tuple[int, int], list[float]] = {}
+    g = np.where(lab > 0, lab, ndimage.maximum_filter(lab, 5))  # across a gap of a few pixels
+    hg = np.where(lab > 0, h, ndimage.maximum_filter(np.nan_to_num(h, nan=-1.0), 5))
+    hg = np.where(hg < -0.5, np.nan, hg)
+    for a, b, ha, hb in ((g[:, :-1], g[:, 1:], hg[:, :-1], hg[:, 1:]), (g[:-1], g[1:], hg[:-1], hg[1:])):
+        sel = (a != b) & (a > 0) & (b > 0) & np.isfinite(ha) & np.isfinite(hb)
+        for x, y, d in zip(a[sel].tolist(), b[sel].tolist(), np.abs(ha[sel] - hb[sel]).tolist()):
+            steps.setdefault((min(x, y), max(x, y)), []).append(d)
+    parent = list(range(n + 1))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    for (a, b), d in sorted(steps.items(), key=lambda kv: -len(kv[1])):
+        ta, tb = top[a - 1], top[b - 1]
+        if len(d) < 5 or not np.isfinite(ta + tb) or abs(ta - tb) > max(0.01, 0.15 * max(ta, tb)):
+            continue
+        if float(np.median(d)) > 0.015 or _colour_distance(col[a - 1], col[b - 1])[0] > COLOUR_CLOSE:
+            continue
+        ra, rb = root(a), root(b)
+        if ra == rb:
+            continue
+        members = [k for k in idx if root(k) in (ra, rb)]
+        if _solidity(np.isin(lab, members)) >= solidity:
+            parent[rb] = ra
+    roots = np.array([root(k) for k in range(n + 1)])
+    _, out = np.unique(roots[lab], return_inverse=True)
+    return out.reshape(lab.shape)
 
 
 def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray) -> np.ndarray:
