@@ -85,12 +85,12 @@ def constraints_cmd(
     console.print(f"[bold]{d.constraints.n_hard} constraints[/] from '{generator}':")
     for c in d.constraints.all():
         console.print(f"  - {c.describe()} (rule {c.rule})", highlight=False, markup=False)
-    if d.constraints.prefer_below:
+    if d.constraints.n_soft:
         console.print(
-            f"[bold]{len(d.constraints.prefer_below)} soft preferences[/] (never "
+            f"[bold]{d.constraints.n_soft} soft preferences[/] (never "
             "enforced; decide the order where the box leaves a choice):"
         )
-        for s in d.constraints.prefer_below:
+        for s in [*d.constraints.prefer_below, *d.constraints.class_soft()]:
             console.print(f"  - {s.describe()} (weight {s.weight})", highlight=False, markup=False)
 
 
