@@ -61,8 +61,9 @@ def min_area_rect(xy: np.ndarray) -> tuple[float, float, float, tuple[float, flo
 
 
 def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
-    """The points of the largest connected patch of the footprint (4 mm cells, 8-connected):
-    drops stray points a few centimetres away (noise, mixed pixels)."""
+    """The points of the large connected patches of the footprint (4 mm cells, 8-connected; a
+    patch of at least a quarter of the largest): drops stray points a few centimetres away
+    (noise, mixed pixels), keeps the pieces of a ring (a support's top around what is on it)."""
     from scipy import ndimage
 
     ij = np.floor((xy - xy.min(axis=0)) / cell).astype(int)
@@ -72,7 +73,9 @@ def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
     if n <= 1:
         return xy
     counts = np.bincount(lab[ij[:, 0], ij[:, 1]], minlength=n + 1)
-    return xy[lab[ij[:, 0], ij[:, 1]] == int(np.argmax(counts))]
+    counts[0] = 0
+    big = counts >= 0.25 * counts.max()  # the pieces of a support's top ring around what is on it
+    return xy[big[lab[ij[:, 0], ij[:, 1]]]]
 
 
 def top_height(z: np.ndarray, top_window: float = 0.015, share: float = 0.08) -> float:
@@ -121,7 +124,8 @@ def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
     """(cx, cy, r, r) of a ball resting on the table (centre r above z = 0) through the points
     (robust least squares; a visible cap alone pins the radius poorly, the table contact does
     not), when they lie on it: median residual within max(3 mm, 6 % of r), 90th percentile
-    within max(6 mm, 15 % of r), the points rise over at least 0.8 r and the crown is seen
+    within max(6 mm, 15 % of r), the points rise over at least 0.8 r (their middle 80 % over
+    0.4 r: a cap, not a flat top seen from above) and the crown is seen
     (the points near the axis reach 2 r: a can's flat top or a tin under a can do not). Else None."""
     from scipy.optimize import least_squares
 
@@ -145,7 +149,8 @@ def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
         return None
     cx, cy, r = (float(v) for v in sol.x)
     e = np.abs(res(sol.x))
-    if not 0.02 <= r <= 0.15 or np.ptp(q[:, 2]) < 0.8 * r:
+    spread = float(np.quantile(q[:, 2], 0.9) - np.quantile(q[:, 2], 0.1))
+    if not 0.02 <= r <= 0.15 or np.ptp(q[:, 2]) < 0.8 * r or spread < 0.4 * r:  # a cap, not a flat top
         return None
     if np.median(e) > max(0.003, 0.06 * r) or np.quantile(e, 0.9) > max(0.006, 0.15 * r):
         return None
@@ -173,6 +178,8 @@ def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
     r = float(np.sqrt(r2))
     res = np.abs(np.linalg.norm(p - c, axis=1) - r)
     if not 0.02 <= r <= 0.15 or np.median(res) > max(0.003, 0.06 * r) or np.quantile(res, 0.9) > 0.15 * r:
+        return None
+    if float(np.quantile(p[:, 2], 0.9) - np.quantile(p[:, 2], 0.1)) < 0.4 * r:  # a flat top, not a cap
         return None
     return float(c[0]), float(c[1]), float(c[2]), r
 
