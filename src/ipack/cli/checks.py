@@ -11,15 +11,24 @@ from ipack.model import Scene
 DEFAULT_EXPORT_MASS = 0.2
 
 
+#: unit warnings printed per scene; the rest are counted (10,000 copies of a product would
+#: otherwise print 10,000 lines)
+MAX_PRINTED = 20
+
+
 def warn_units(scene: Scene, quiet: bool = False) -> list[str]:
-    """Print (on stderr, unless quiet) and return every unit warning of ``scene``: lengths
-    outside 1 mm - 5 m, dims or masses far from the knowledge base's class."""
+    """Print (on stderr, unless quiet; the first ``MAX_PRINTED``, then how many more) and
+    return every unit warning of ``scene``: lengths outside 1 mm - 5 m, dims or masses far from
+    the knowledge base's class."""
     from ipack.metrics.units import unit_warnings
 
     found = unit_warnings(scene)
     if not quiet:
-        for w in found:
+        for w in found[:MAX_PRINTED]:
             err_console.print(f"[yellow]warning[/]: {w}", highlight=False, soft_wrap=True)
+        if len(found) > MAX_PRINTED:
+            more = len(found) - MAX_PRINTED
+            err_console.print(f"[yellow]warning[/]: ... and {more:,} more unit warnings", highlight=False)
     return found
 
 
