@@ -49,7 +49,8 @@ def test_sensor_noise_properties(frames):
 def test_detector_on_two_noisy_tilted_cluttered_frames(frames):
     rows = [evaluate_realistic(fr, "realistic", seed=fr.meta["seed"]) for fr in frames]  # as the bench
     row = _row("45 deg", rows)
-    assert row.recall >= 0.9
-    assert row.phantoms_per_10_frames <= 10  # at most one per frame on these two
-    assert row.median_dims_error_m <= 0.0125  # 10.3 mm on these two (7.4 mm over dev frames 7000-7009)
+    assert row.recall >= 0.9  # 1.0 on these two
+    assert row.phantoms_per_10_frames <= 5  # at most one in the two frames (none measured)
+    assert row.median_dims_error_m <= 0.010  # the target; 6.6 mm on these two
+    assert row.p90_dims_error_m <= 0.020  # the target; 14.8 mm on these two
     assert 0.7 < row.mean_mask_iou <= 1.0

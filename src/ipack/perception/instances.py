@@ -139,9 +139,9 @@ def join_same_solid(
     g = np.where(lab > 0, lab, ndimage.maximum_filter(lab, 5))  # across a gap of a few pixels
     hg = np.where(lab > 0, h, ndimage.maximum_filter(np.nan_to_num(h, nan=-1.0), 5))
     hg = np.where(hg < -0.5, np.nan, hg)
-    for a, b, ha, hb in ((g[:, :-1], g[:, 1:], hg[:, :-1], hg[:, 1:]), (g[:-1], g[1:], hg[:-1], hg[1:])):
-        sel = (a != b) & (a > 0) & (b > 0) & np.isfinite(ha) & np.isfinite(hb)
-        for x, y, d in zip(a[sel].tolist(), b[sel].tolist(), np.abs(ha[sel] - hb[sel]).tolist()):
+    for la, lb, ha, hb in ((g[:, :-1], g[:, 1:], hg[:, :-1], hg[:, 1:]), (g[:-1], g[1:], hg[:-1], hg[1:])):
+        sel = (la != lb) & (la > 0) & (lb > 0) & np.isfinite(ha) & np.isfinite(hb)
+        for x, y, d in zip(la[sel].tolist(), lb[sel].tolist(), np.abs(ha[sel] - hb[sel]).tolist()):
             steps.setdefault((min(x, y), max(x, y)), []).append(d)
     parent = list(range(n + 1))
 
@@ -159,7 +159,7 @@ def join_same_solid(
         ra, rb = root(a), root(b)
         if ra == rb:
             continue
-        members = [k for k in idx if root(k) in (ra, rb)]
+        members = [k for k in range(1, n + 1) if root(k) in (ra, rb)]
         if _solidity(np.isin(lab, members)) >= solidity:
             parent[rb] = ra
     roots = np.array([root(k) for k in range(n + 1)])
