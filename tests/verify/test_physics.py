@@ -102,3 +102,31 @@ def test_a_load_on_an_overhang_tips_what_stands_alone():
     assert not validate(sc, off).ok
     rep = settle(sc, off)
     assert {m.item_id for m in rep.movers} >= {"board", "weight"}, rep.summary()
+
+
+def test_meshes_touch_where_the_items_do():
+    """Bullet's convex meshes carry a collision margin outside their vertices: the physics
+    check builds them that much smaller, so a can placed on the floor rests on it (no 1 mm dip
+    at the start) and a can 1 mm from a box is not pushed by it at the first step."""
+    import pybullet as pb
+
+    from ipack.verify.physics import MESH_MARGIN, collision_shape
+
+    can = Item(id="can", dims=(0.066, 0.066, 0.1), shape=Shape.CYLINDER, cylinder_axis=0)
+    block = Item(id="block", dims=(0.1, 0.1, 0.1))
+    sc = _scene(can, block)
+    plan = make_plan(sc, [("can", (0.0, 0.0, 0.0), 0), ("block", (0.101, 0.0, 0.0), 0)], box=BOX)
+    cid = pb.connect(pb.DIRECT)
+    try:
+        floor = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[1, 1, 0.01], physicsClientId=cid)
+        pb.createMultiBody(0, floor, basePosition=[0, 0, -0.01], physicsClientId=cid)
+        bodies = []
+        for p in plan.placements:
+            col = collision_shape(pb, cid, sc.item(p.item_id), p)
+            bodies.append(pb.createMultiBody(0.3, col, basePosition=p.center, physicsClientId=cid))
+        pb.performCollisionDetection(physicsClientId=cid)
+        depth = [c[8] for c in pb.getContactPoints(bodyA=bodies[0], physicsClientId=cid)]
+    finally:
+        pb.disconnect(physicsClientId=cid)
+    assert depth and min(depth) > -MESH_MARGIN / 10  # touches the floor, not 1 mm into it
+    assert settle(sc, plan).ok

@@ -29,6 +29,11 @@ MASS_BOUNDS = (0.02, 5.0)
 FRICTION = 0.5  # cardboard, plastic and fruit skin on cardboard
 ROLLING_FRICTION = 0.0005  # metres: rolling resistance of fruit skin or a can on cardboard
 WALL = 0.02  # wall thickness, metres
+#: Bullet's collision margin around a convex mesh (metres): the contact surface lies this far
+#: outside the vertices, so meshes are built this much smaller than the item (boxes keep
+#: their margin inside). Without it every can and fruit starts 1 mm into the floor and into a
+#: neighbour 1 mm away (the grid's rounding gap), and the first contacts push it.
+MESH_MARGIN = 0.001
 _SEGMENTS = 24
 
 
@@ -117,12 +122,13 @@ def collision_shape(pb: Any, cid: int, item: Item, p: Placement) -> int:
     """A PyBullet collision shape of ``item`` as placed (container frame, centred)."""
     dims = tuple(float(v) for v in p.dims)
     shape = item.resolved_shape
+    inner = tuple(max(v - 2 * MESH_MARGIN, v / 2) for v in dims)  # the mesh inside its margin
     if shape is Shape.CYLINDER:
         axis = item.placed_axis(p.orientation)
-        verts = cylinder_vertices(dims, 2 if axis is None else axis)  # type: ignore[arg-type]
+        verts = cylinder_vertices(inner, 2 if axis is None else axis)  # type: ignore[arg-type]
         return int(pb.createCollisionShape(pb.GEOM_MESH, vertices=verts, physicsClientId=cid))
     if shape is Shape.SPHERE:
-        verts = ellipsoid_vertices(dims)  # type: ignore[arg-type]
+        verts = ellipsoid_vertices(inner)  # type: ignore[arg-type]
         return int(pb.createCollisionShape(pb.GEOM_MESH, vertices=verts, physicsClientId=cid))
     half = [d / 2 for d in dims]
     return int(pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=cid))
