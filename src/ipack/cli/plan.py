@@ -26,6 +26,7 @@ from ipack.cli.common import (
 )
 from ipack.errors import IpackError
 from ipack.model import Plan, Scene, load_plan, save_json
+from ipack.model.constraints import ClassPreferBelow, PreferBelow
 from ipack.model.io import demo_scene
 
 app = typer.Typer()
@@ -90,7 +91,11 @@ def constraints_cmd(
             f"[bold]{d.constraints.n_soft} soft preferences[/] (never "
             "enforced; decide the order where the box leaves a choice):"
         )
-        for s in [*d.constraints.prefer_below, *d.constraints.class_soft()]:
+        soft: list[PreferBelow | ClassPreferBelow] = [
+            *d.constraints.prefer_below,
+            *d.constraints.class_soft(),
+        ]
+        for s in soft:
             console.print(f"  - {s.describe()} (weight {s.weight})", highlight=False, markup=False)
 
 

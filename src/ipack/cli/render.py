@@ -49,12 +49,21 @@ def print_plan(console: Console, scene: Scene, plan: Plan) -> None:
     console.print(plan_table(scene, plan))
     d = density(scene, plan)
     console.print(
-        f"status [bold]{plan.status.value}[/] by {plan.solver}; container "
+        f"status [bold]{plan.status.value}[/] by {_found_by(plan)}; container "
         f"'{plan.container_id}'; density {d:.3f}; sum z {plan.objective.sum_z:.3f} m; "
         f"{plan.constraints.n_hard} constraints, {plan.constraints.n_soft} soft preferences; "
         f"validated: {plan.validated}; "
         f"{plan.timings.total_s:.2f} s"
     )
+
+
+def _found_by(plan: Plan) -> str:
+    """What found the layout: the solver, or the stage that did where it was not the solver
+    ("greedy (cpsat skipped)")."""
+    if plan.found_by and plan.found_by != plan.solver:
+        why = "skipped" if "skipped" in plan.message else "found none in time"
+        return f"{plan.found_by} ({plan.solver} {why})"
+    return plan.solver
 
 
 def _litres(d: tuple[float, ...]) -> str:
