@@ -81,16 +81,20 @@ def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
 def top_height(z: np.ndarray, top_window: float = 0.015, share: float = 0.08) -> float:
     """The height of an item's top: the highest level (``top_window`` wide) that holds at least
     ``share`` of the points (a top face; the side walls spread over every level, and a few
-    points of something standing on it or mixed pixels above it hold no level), the median of
-    the points there; without such a level, the median of the points within ``top_window``
-    below the 90th percentile (robust to depth noise, which a maximum is not)."""
+    points of something standing on it or mixed pixels above it hold no level), refined to the
+    median of the points within ``top_window`` of it until it settles (the level's mode);
+    without such a level, the median of the points within ``top_window`` below the 90th
+    percentile (robust to depth noise, which a maximum is not)."""
     zs = np.sort(z)
     lo = np.searchsorted(zs, zs - top_window / 2)
     hi = np.searchsorted(zs, zs + top_window / 2, side="right")
     full = np.nonzero(hi - lo >= max(share * len(zs), 10))[0]
     if len(full):
-        k = int(full[-1])
-        return float(np.median(zs[lo[k] : hi[k]]))
+        c = float(np.median(zs[lo[full[-1]] : hi[full[-1]]]))
+        for _ in range(5):  # to the level's mode: with strong noise its upper edge is the dense end
+            a, b = np.searchsorted(zs, c - top_window), np.searchsorted(zs, c + top_window)
+            c = float(np.median(zs[a:b]))
+        return c
     q90 = float(np.quantile(z, 0.9))
     return float(np.median(z[z >= q90 - top_window]))
 
@@ -158,10 +162,15 @@ def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
 
 
 def crown_seen(p: np.ndarray, cx: float, cy: float, cz: float, r: float) -> bool:
-    """The points near the ball's vertical axis reach its top (cz + r): a ball's crown, not a
-    can's flat top nor a tin whose middle a can on it hides."""
-    top = p[np.hypot(p[:, 0] - cx, p[:, 1] - cy) < 0.4 * r, 2]
-    return len(top) >= 0.05 * len(p) and float(np.median(top)) >= cz + r - max(0.005, 0.1 * r)
+    """The points near the ball's vertical axis reach its top (cz + r) and those 0.55-0.8 r from
+    the axis lie lower (by 0.12 r; a sphere's by 0.24 r): a ball's crown, not a can's flat top
+    nor a tin whose middle a can on it hides."""
+    rho = np.hypot(p[:, 0] - cx, p[:, 1] - cy)
+    top = p[rho < 0.4 * r, 2]
+    if len(top) < 0.05 * len(p) or float(np.median(top)) < cz + r - max(0.005, 0.1 * r):
+        return False
+    ring = p[(rho > 0.55 * r) & (rho < 0.8 * r) & (p[:, 2] > cz), 2]  # the cap falls away from the crown
+    return len(ring) < 10 or float(np.median(top) - np.median(ring)) >= 0.12 * r
 
 
 def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
