@@ -187,3 +187,26 @@ def test_external_check_is_recorded_as_such():
 
     res = minbox(cubes(2, 0.1, (1, 1, 1)), shape="cube", protocol="paper", check=lambda s: solve(s))
     assert {c.decided_by for c in res.calls} <= {"check", "largest-item"}
+
+
+def test_paper_polish_is_stopped_by_work_and_keeps_the_items_low(monkeypatch: pytest.MonkeyPatch):
+    """The paper protocol's final re-plan (CP-SAT) is a work budget, not a clock: two searches
+    give the same plan, validated, with no item higher than the feasibility checks left it."""
+    from ipack.solve.minbox import refine
+
+    sc = cubes(5, 0.1, (1, 1, 1), threads=1)
+    seen: list[float] = []
+    real = refine._polish_work
+
+    def spy(scene, res, hint, work):  # type: ignore[no-untyped-def]
+        seen.append(sum(p.position[2] for p in res.plan.placements))
+        real(scene, res, hint, work)
+
+    monkeypatch.setattr(refine, "_polish_work", spy)
+    runs = [minbox(sc, shape="cube", protocol="paper") for _ in range(2)]
+    assert len(seen) == 2
+    plans = [r.plan for r in runs if r.plan is not None and r.plan.validated]
+    assert len(plans) == 2 and runs[0].dims == runs[1].dims
+    key = [sorted((q.item_id, q.position) for q in p.placements) for p in plans]
+    assert key[0] == key[1]
+    assert sum(q.position[2] for q in plans[0].placements) <= seen[0] + 1e-9
