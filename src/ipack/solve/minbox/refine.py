@@ -160,10 +160,11 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth
 def _polish_work(scene: Scene, res: MinBoxResult, hint: Solution, work: float) -> None:
     """The final re-plan as one CP-SAT solve of ``work`` deterministic seconds (one worker,
     one presolve pass, no LP: ``CpSatBackend.light``) seeded with the search's plan; its best
-    packing, validated, replaces that plan."""
+    packing, validated, replaces that plan unless it is worse by the scene's objective (a
+    solve stopped early need not have reached the seed)."""
     from ipack.solve.cpsat import CpSatBackend
 
-    assert res.dims is not None
+    assert res.dims is not None and res.plan is not None
     det = scene.with_settings(deterministic=True, threads=1)
     prob = _grid_problem(det, res.dims)
     if prob is None:
@@ -172,7 +173,14 @@ def _polish_work(scene: Scene, res: MinBoxResult, hint: Solution, work: float) -
     backend.light = True
     out = backend.solve(prob, work, hint)
     if out.solution is not None:
-        res.plan = _validated_plan(scene, res.dims, prob, out.status, out.solution)
+        p = _validated_plan(scene, res.dims, prob, out.status, out.solution)
+        if _plan_objective(scene, p) <= _plan_objective(scene, res.plan):
+            res.plan = p
+
+
+def _plan_objective(scene: Scene, plan: Plan) -> tuple[float, float]:
+    """The scene's objective for a plan: weighted reversed preferences, then the summed heights."""
+    return float(reversed_preferences(scene, plan)), sum(q.position[2] for q in plan.placements)
 
 
 def _polish(
