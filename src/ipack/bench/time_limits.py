@@ -49,7 +49,7 @@ def time_limits(sizes: list[int], limit: float) -> list[Row]:
         answered = p.validated if p.status.has_solution else bool(p.message)
         in_time = wall <= 1.2 * limit + tm.validate_s + 0.05
         row.add(in_time and answered, f"{wall:.2f} s for a {limit:g} s limit ({p.status.value})")
-        what = f"found by {p.found_by}" if p.status.has_solution else f"no plan: {p.message[-120:]}"
+        what = f"found by {p.found_by}" if p.status.has_solution else f"no plan: {_tail(p.message)}"
         row.notes.append(
             f"{wall:.2f} s ({p.status.value}, {what}): constraints "
             f"{p.derivation.seconds if p.derivation else 0:.2f} s, heuristic {tm.heuristic_s:.2f} s, "
@@ -65,3 +65,11 @@ def time_limit_sizes() -> tuple[int, ...]:
     from ipack.solve.api import MAX_ITEMS
 
     return tuple(sorted({10, 100, 300, 1_000, 10_000, MAX_ITEMS}))
+
+
+def _tail(message: str, n: int = 120) -> str:
+    """The last part of ``message`` (its last clause says why), cut at a word, not inside one."""
+    if len(message) <= n:
+        return message
+    cut = message[-n:]
+    return "..." + cut[cut.find(" ") + 1 :] if " " in cut else "..." + cut
