@@ -26,6 +26,8 @@ Modes: ``rules`` (the written rules only, ipack's behaviour before the model), `
 
 from __future__ import annotations
 
+from typing import TypeVar
+
 from ipack.errors import IpackError
 from ipack.model import Constraints, NoContact, NoStackOn, PreferBelow
 from ipack.model.constraints import ClassNoContact, ClassNoStackOn, ClassPreferBelow, ItemClass, class_ends
@@ -46,6 +48,10 @@ MODES = ("both", "rules", "learned")
 UNSURE = "learned_unsure"
 #: stacking rules the model could overrule (``derive_constraints(yielding=...)``; off by default)
 JUDGEMENT_RULES = frozenset({"hard_on_soft", "poor_base"})
+
+#: a preference between two items or between two classes of items (the same logic holds)
+Soft = TypeVar("Soft", PreferBelow, ClassPreferBelow)
+Hard = NoStackOn | ClassNoStackOn
 
 
 def derive_constraints(
@@ -79,7 +85,7 @@ def derive_constraints(
     return kept, contacts, not_moot(soft, kept)
 
 
-def not_moot(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow]:
+def not_moot(soft: list[Soft], hard: list[NoStackOn] | list[ClassNoStackOn]) -> list[Soft]:
     """The learned preferences a hard constraint does not make moot: 'lower rather below
     upper' weighs against lower resting on upper, so it is dropped only where lower may not
     rest on upper anyway. Where upper may not rest on lower it stays, as rule ``learned_unsure``
@@ -91,15 +97,17 @@ def not_moot(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow
         if (c.upper, c.lower) in forbidden:
             continue
         if (c.lower, c.upper) in forbidden and c.rule != UNSURE:  # read as what it does
-            why = (
-                f"rather not stacked: '{c.upper}' may not rest on '{c.lower}', people may reject the reverse"
-            )
+            if isinstance(c, ClassPreferBelow):
+                ends = f"items of class '{c.upper}' may not rest on those of '{c.lower}'"
+            else:
+                ends = f"'{c.upper}' may not rest on '{c.lower}'"
+            why = f"rather not stacked: {ends}, people may reject the reverse"
             c = c.model_copy(update={"rule": UNSURE, "reason": f"{why}; {c.reason}"})
         out.append(c)
     return out
 
 
-def _conflicts(c: NoStackOn, forbidden: set[tuple[str, str]]) -> bool:
+def _conflicts(c: Hard, forbidden: set[tuple[str, str]]) -> bool:
     """The learned ``c`` repeats a rule or would leave its pair no stacking order."""
     return (c.bottom, c.top) in forbidden or (c.top, c.bottom) in forbidden
 
@@ -110,7 +118,7 @@ def dropped_learned(rules: list[NoStackOn], learned: list[NoStackOn]) -> list[No
     return [c for c in learned if (c.top, c.bottom) in forbidden]
 
 
-def agreeing(soft: list[PreferBelow], hard: list[NoStackOn]) -> list[PreferBelow]:
+def agreeing(soft: list[Soft], hard: list[NoStackOn] | list[ClassNoStackOn]) -> list[Soft]:
     """The preferences no hard rule contradicts: 'lower rather below upper' is dropped where
     upper may not rest on lower (e.g. no 'toilet paper rather below eggs' when eggs may not
     go on it)."""
@@ -173,14 +181,12 @@ def derive_classes(
                     )
                 )
     if mode == "rules":
-        forbidden = {(c.bottom, c.top) for c in rule_stacks}
-        soft = [c for c in rule_soft if (c.lower, c.upper) not in forbidden]
-        return _class_constraints(classes, [*rule_stacks, *contacts, *soft])
+        return _class_constraints(classes, [*rule_stacks, *contacts, *agreeing(rule_soft, rule_stacks)])
     m = model or default_model()
     learned_hard, learned_soft = _learned_classes(profiles, groups, cid, m)
     kept_soft = learned_soft if preferences else []
     if mode == "learned":
-        return _class_constraints(classes, [*learned_hard, *_class_not_moot(kept_soft, learned_hard)])
+        return _class_constraints(classes, [*learned_hard, *not_moot(kept_soft, learned_hard)])
     index = {c: k for k, c in enumerate(cid)}
     kept = [
         c
@@ -188,8 +194,8 @@ def derive_classes(
         if c.rule not in yielding or m.p_below(reps[index[c.bottom]], reps[index[c.top]]) < HARD_P
     ]
     have = {(c.bottom, c.top) for c in kept}
-    kept += [c for c in learned_hard if (c.bottom, c.top) not in have and (c.top, c.bottom) not in have]
-    return _class_constraints(classes, [*kept, *contacts, *_class_not_moot(kept_soft, kept)])
+    kept += [c for c in learned_hard if not _conflicts(c, have)]
+    return _class_constraints(classes, [*kept, *contacts, *not_moot(kept_soft, kept)])
 
 
 def _learned_classes(
@@ -223,23 +229,6 @@ def _learned_classes(
                 )
             )
     return hard, soft
-
-
-def _class_not_moot(soft: list[ClassPreferBelow], hard: list[ClassNoStackOn]) -> list[ClassPreferBelow]:
-    """``not_moot`` between classes."""
-    forbidden = {(c.bottom, c.top) for c in hard}
-    out = []
-    for c in soft:
-        if (c.upper, c.lower) in forbidden:
-            continue
-        if (c.lower, c.upper) in forbidden and c.rule != UNSURE:
-            why = (
-                f"rather not stacked: items of class '{c.upper}' may not rest on those of '{c.lower}', "
-                "people may reject the reverse"
-            )
-            c = c.model_copy(update={"rule": UNSURE, "reason": f"{why}; {c.reason}"})
-        out.append(c)
-    return out
 
 
 def _class_constraints(
