@@ -45,8 +45,8 @@ def load_path_violations(
         p1 = np.minimum(hi[i, :2], hi[j, :2])
         bad = ((p0 < span[j, :2] - tol) | (p1 > span[j, 2:] + tol)).any(axis=1)
         for a, b in zip(i[bad].tolist(), j[bad].tolist()):
-            on = f"'{ids[b]}'"
-            why = f"item '{ids[a]}' rests on the overhang of {on}, beyond the tops that carry {on}"
+            base = f"'{ids[b]}'"
+            why = f"item '{ids[a]}' rests on the overhang of {base}, beyond the tops that carry {base}"
             out.append(((ids[a], ids[b]), why))
     wide = carried & rolls & ((lo[:, :2] < span[:, :2] - tol) | (hi[:, :2] > span[:, 2:] + tol)).any(axis=1)
     for a in np.flatnonzero(wide).tolist():
