@@ -171,3 +171,15 @@ def test_load_100_concurrent_plan_requests(capsys):
         )
     assert rep["ok"] == 100 and rep["errors"] == 0 and rep["validated"] == 100
     assert rep["answered_each_once"]
+
+
+def test_minbox_beyond_the_largest_box_is_an_answer_not_a_500(base):
+    """A proportional search along a flat reference box: the boxes that could hold the item are
+    larger than any the search tries. The service answers 200 with no box and the reason."""
+    scene = {
+        "items": [{"id": "cube", "dims": [0.5, 0.5, 0.5], "mass": 1.0}],
+        "containers": [{"id": "flat", "dims": [1.0, 1.0, 0.0001]}],
+    }
+    r = httpx.post(f"{base}/v1/minbox", json={"scene": scene, "shape": "proportional"}, timeout=60)
+    assert r.status_code == 200, r.text
+    assert r.json()["dims"] is None and "no feasible box found up to 64 m" in r.json()["message"]

@@ -210,3 +210,17 @@ def test_paper_polish_is_stopped_by_work_and_keeps_the_items_low(monkeypatch: py
     key = [sorted((q.item_id, q.position) for q in p.placements) for p in plans]
     assert key[0] == key[1]
     assert sum(q.position[2] for q in plans[0].placements) <= seen[0] + 1e-9
+
+
+@pytest.mark.parametrize("ref", [(1.0, 1.0, 1e-4), (1e-3, 1.0, 1.0), (1.0, 1e-6, 1e-6)])
+def test_a_family_that_outgrows_the_largest_side_says_so(ref):
+    """A flat or thin reference box makes the proportional family's boxes huge before they hold
+    a 0.5 m cube: the search stops at MAX_SIDE with a message (it used to build a Container
+    beyond the model's 1000 m bound and crash the service with a 500)."""
+    scene = Scene(
+        items=[Item(id="cube", dims=(0.5, 0.5, 0.5), mass=1.0)], containers=[Container(id="ref", dims=ref)]
+    )
+    r = minbox(scene, shape="proportional", time_limit=1)
+    assert r.dims is None and r.plan is None
+    assert "no feasible box found up to 64 m" in r.message
+    assert all(max(c.dims) <= 64.0 for c in r.calls)

@@ -98,10 +98,7 @@ class _Search:
         """The next ``a`` to try: double until feasible, halve until infeasible, then bisect
         (None: converged to ``tol``, or no feasible box up to ``MAX_SIDE``)."""
         if self.hi is None:
-            if a > MAX_SIDE:
-                self.res.message = f"no feasible box found up to {MAX_SIDE:g} m"
-                return None
-            return a * 2
+            return a * 2  # ``run`` stops once a side would exceed MAX_SIDE
         if self.lo is None:
             return a / 2
         dh, dl = self.fam.dims(self.hi), self.fam.dims(self.lo)
@@ -116,6 +113,13 @@ class _Search:
             if self.clock.spent:
                 return
             d = self.fam.dims(a)
+            if max(d) > MAX_SIDE:
+                side = " x ".join(f"{v:.3g}" for v in d)
+                self.res.message = (
+                    f"no feasible box found up to {MAX_SIDE:g} m per side (the next box of this "
+                    f"shape would be {side} m)"
+                )
+                return
             tc = time.perf_counter()
             status, p, solved, why = self.settle(d)
             dt = time.perf_counter() - tc
