@@ -169,3 +169,28 @@ def test_deterministic_free_search_is_identical_across_executors():
     b = run_trials([scene], ["ipack"], executor="process", workers=1, **kw)
     assert a[0].status == "ok" and a[0].validated and a[0].dims == r1.dims
     assert [(t.density, t.C, t.dims, t.calls) for t in a] == [(t.density, t.C, t.dims, t.calls) for t in b]
+
+
+def test_min_support_and_plan_shapes_reach_the_search(monkeypatch):
+    """``--min-support`` and ``--plan-shapes`` change the scene the box search gets."""
+    import ipack.bench.harness as harness
+    from ipack.model.item import Shape
+
+    seen = []
+
+    def fake_minbox(scene, *args, **kwargs):
+        seen.append(scene)
+        raise IpackError("stop here")
+
+    monkeypatch.setattr(harness, "minbox", fake_minbox)
+    sc = paper_scenes(1, 0)
+    kw = dict(time_limit=1, executor="serial", progress=False)
+    t = run_trials(sc, ["ipack"], min_support=0.45, plan_shapes="box-base", **kw)[0]
+    assert t.status == "error" and "stop here" in t.error
+    assert seen[0].settings.min_support == 0.45
+    assert all(it.shape is Shape.BOX and it.stack_base for it in seen[0].items)
+    run_trials(sc, ["ipack"], **kw)
+    assert seen[1].settings.min_support == sc[0].settings.min_support
+    assert [it.resolved_shape for it in seen[1].items] == [it.resolved_shape for it in sc[0].items]
+    with pytest.raises(IpackError, match="unknown plan shapes 'cubes'"):
+        run_trials(sc, ["ipack"], plan_shapes="cubes", **kw)

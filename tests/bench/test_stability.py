@@ -41,3 +41,28 @@ def test_cli_bench_stability_json():
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["rows"][0]["method"] == "greedy" and out["rows"][0]["plans"] == 1
+
+
+def test_planned_shapes_proxies():
+    from ipack.bench.instances import PLAN_SHAPES, grocery_scenes, planned_shapes
+    from ipack.model.item import Shape
+
+    sc = grocery_scenes(2, 0, False)[0]
+    shapes = [it.resolved_shape for it in sc.items]
+    assert Shape.SPHERE in shapes and planned_shapes(sc, "real") == sc
+    no_roll = planned_shapes(sc, "no-roll")
+    for a, b in zip(sc.items, no_roll.items):
+        assert b.resolved_shape is (Shape.IRREGULAR if a.resolved_shape is Shape.SPHERE else a.resolved_shape)
+        assert b.resolved_stack_base == a.resolved_stack_base
+    box = planned_shapes(sc, "box")
+    assert all(b.resolved_shape is Shape.BOX for b in box.items)
+    assert [b.resolved_stack_base for b in box.items] == [a.resolved_stack_base for a in sc.items]
+    assert all(b.resolved_stack_base for b in planned_shapes(sc, "box-base").items)
+    assert set(PLAN_SHAPES) == {"real", "no-roll", "box", "box-base"}
+
+
+def test_cli_bench_stability_refuses_bad_options():
+    r = run_cli("bench", "stability", "--n", "1", "--plan-shapes", "cubes")
+    assert r.returncode != 0 and "unknown plan shapes 'cubes'" in r.stderr + r.stdout
+    r = run_cli("bench", "stability", "--n", "1", "--min-support", "0")
+    assert r.returncode != 0 and "not in (0, 1]" in r.stderr + r.stdout

@@ -23,6 +23,7 @@ from typing import Any
 from pydantic import BaseModel, Field
 from rich.progress import Progress
 
+from ipack.bench.instances import check_plan_shapes, planned_shapes
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError, MissingDependencyError
 from ipack.metrics import PreferenceTable, consistency, load_preferences
@@ -106,6 +107,10 @@ class TrialSpec:
     budget: float | None = None  # seconds for the whole box search
     #: CP-SAT solves stop on a deterministic work budget (``Settings.deterministic``)
     deterministic: bool = False
+    #: supported share of a footprint (``Settings.min_support``); None: the scene's
+    min_support: float | None = None
+    #: the shapes the planner sees (``ipack.bench.instances.PLAN_SHAPES``; a benchmark proxy)
+    plan_shapes: str = "real"
 
 
 @lru_cache(maxsize=4)
@@ -122,9 +127,11 @@ def density_bound(scene: Scene) -> float:
 
 def run_trial(spec: TrialSpec) -> Trial:
     """Run one trial; failures are recorded, never raised."""
+    extra = {} if spec.min_support is None else {"min_support": spec.min_support}
     scene = Scene.model_validate_json(spec.scene_json).with_settings(
-        time_limit=spec.time_limit, threads=1, deterministic=spec.deterministic
+        time_limit=spec.time_limit, threads=1, deterministic=spec.deterministic, **extra
     )
+    scene = planned_shapes(scene, spec.plan_shapes)
     t0 = time.perf_counter()
     trial = Trial(
         instance=scene.name,
@@ -179,10 +186,14 @@ def run_trials(
     prefer_growth: float = 0.0,
     budget: float | None = None,
     deterministic: bool = False,
+    min_support: float | None = None,
+    plan_shapes: str = "real",
 ) -> list[Trial]:
     """Every method on every scene; results in (scene, method) order whatever the executor.
     With ``deterministic`` every CP-SAT solve stops on a work budget instead of the clock, so
-    the results do not depend on machine load or executor (SCIP and packers keep the clock)."""
+    the results do not depend on machine load or executor (SCIP and packers keep the clock).
+    ``min_support`` overrides every scene's supported share of a footprint; ``plan_shapes``
+    plans with the proxy shapes ``ipack.bench.instances.PLAN_SHAPES`` names."""
     specs = [
         TrialSpec(
             sc.model_dump_json(),
@@ -195,10 +206,13 @@ def run_trials(
             prefer_growth,
             budget,
             deterministic,
+            min_support,
+            plan_shapes,
         )
         for sc in scenes
         for m in methods
     ]
+    check_plan_shapes(plan_shapes)  # a bad mode fails before any work starts
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
     results: list[Trial] = []

@@ -9,7 +9,21 @@ from importlib import resources
 
 import numpy as np
 
+from ipack.errors import IpackError
 from ipack.model import Constraints, Container, Item, NoStackOn, Scene
+from ipack.model.item import Shape
+
+#: ``planned_shapes`` modes: which of the shape rules of support the planner sees. These are
+#: benchmark proxies for rules the solvers have no switch for; plans made with them are still
+#: checked (physics) with the items' real shapes.
+PLAN_SHAPES = {
+    "real": "the items' real shapes (every rule)",
+    "no-roll": "round items planned as irregular (no flat top either): the roller rule off for them",
+    "box": "every item planned as a box (knowledge-base poor bases kept): the roller rule and "
+    "'lying cylinders and round items carry nothing' off",
+    "box-base": "every item planned as a box and a good base: every shape rule of support off "
+    "(per-item support and 'nothing rests on an overhang' remain)",
+}
 
 #: BoxED classes treated as fragile in the grocery set (issue 4 / the paper's protocol).
 BOXED_FRAGILE = (
@@ -135,6 +149,30 @@ def draw_scene(
         containers=(Container(id="start", dims=(0.5, 0.5, 0.5)),),
         constraints=cons,
     )
+
+
+def check_plan_shapes(mode: str) -> None:
+    """Raise a clear error for an unknown ``PLAN_SHAPES`` mode."""
+    if mode not in PLAN_SHAPES:
+        raise IpackError(f"unknown plan shapes '{mode}'; choose {', '.join(PLAN_SHAPES)}")
+
+
+def planned_shapes(scene: Scene, mode: str = "real") -> Scene:
+    """``scene`` with the items' shapes (and stack bases) the planner sees under ``mode``
+    (``PLAN_SHAPES``); constraints are untouched (the knowledge base matches names, not shapes)."""
+    check_plan_shapes(mode)
+    if mode == "real":
+        return scene
+
+    def one(it: Item) -> Item:
+        if mode == "no-roll":
+            return (
+                it.model_copy(update={"shape": Shape.IRREGULAR}) if it.resolved_shape is Shape.SPHERE else it
+            )
+        base = True if mode == "box-base" else it.resolved_stack_base
+        return it.model_copy(update={"shape": Shape.BOX, "stack_base": base})
+
+    return scene.model_copy(update={"items": tuple(one(it) for it in scene.items)})
 
 
 def grocery_scenes(n: int, seed: int = 0, constrained: bool = True) -> list[Scene]:

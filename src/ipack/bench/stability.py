@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ipack.bench.instances import grocery_scenes
+from ipack.bench.instances import check_plan_shapes, grocery_scenes, planned_shapes
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError
 from ipack.model import Scene
@@ -57,8 +57,12 @@ class StabilityRow:
         return self.items_moved / self.items if self.items else None
 
 
-def stability_trial(scene: Scene, method_name: str, protocol: str = "paper") -> StabilityTrial:
-    """Plan ``scene`` with the method's min-box search and settle the plan; never raises."""
+def stability_trial(
+    scene: Scene, method_name: str, protocol: str = "paper", plan_shapes: str = "real"
+) -> StabilityTrial:
+    """Plan ``scene`` with the method's min-box search and settle the plan; never raises.
+    ``plan_shapes`` (``ipack.bench.instances.PLAN_SHAPES``) changes the shapes the planner
+    sees; the plan settles with the real ones."""
     t0 = time.perf_counter()
     out = StabilityTrial(scene.name, method_name, "ok")
     try:
@@ -66,7 +70,7 @@ def stability_trial(scene: Scene, method_name: str, protocol: str = "paper") -> 
         run = method.prepare(scene)
         external = method.backend == "external"
         res = minbox(
-            run,
+            planned_shapes(run, plan_shapes),
             solver=None if external else method.backend,
             protocol=protocol,
             check=method.check if external else None,
@@ -91,18 +95,21 @@ def run_stability(
     protocol: str = "paper",
     min_support: float | None = None,
     deterministic: bool = False,
+    plan_shapes: str = "real",
 ) -> tuple[list[StabilityTrial], list[StabilityRow]]:
     """Every method on ``n`` seeded grocery scenes (no benchmark fragility labels: each method
     brings its own constraints); returns the trials and one row per method. ``min_support``
     overrides the settings' supported share of a footprint; ``deterministic`` bounds each solve
-    by work instead of the clock (same plans on a loaded machine)."""
+    by work instead of the clock (same plans on a loaded machine); ``plan_shapes`` plans with
+    the proxy shapes ``PLAN_SHAPES`` names (settled with the real ones)."""
+    check_plan_shapes(plan_shapes)  # a bad mode fails before any work starts
     extra: dict[str, float | bool] = {"deterministic": deterministic}
     if min_support is not None:
         extra["min_support"] = min_support
     scenes = [
         s.with_settings(time_limit=time_limit, threads=1, **extra) for s in grocery_scenes(n, seed, False)
     ]
-    trials = [stability_trial(sc, m, protocol) for sc in scenes for m in methods]
+    trials = [stability_trial(sc, m, protocol, plan_shapes) for sc in scenes for m in methods]
     return trials, summarise(trials, methods)
 
 

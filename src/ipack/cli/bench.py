@@ -18,6 +18,30 @@ app.add_typer(bench_stages.app)  # semantics, llms, perception, system, service,
 PAPER_METHODS = "ipack,ipack-scip,vanilla,greedy,py3dbp"
 
 
+def _share(v: Optional[float]) -> Optional[float]:
+    """``--min-support`` lies in (0, 1] like ``settings.min_support``."""
+    if v is not None and not 0 < v <= 1:
+        raise typer.BadParameter(f"{v:g} is not in (0, 1]")
+    return v
+
+
+#: ``--plan-shapes``: a benchmark proxy for the shape rules of support (no solver switch)
+PlanShapesOpt = typer.Option(
+    "real",
+    "--plan-shapes",
+    help="Shapes the planner sees (proxy for the shape rules of support): real, no-roll (round "
+    "items as irregular), box (every item a box), box-base (every item a box and a good base).",
+)
+
+#: ``--min-support``: overrides every scene's ``settings.min_support``
+MinSupportOpt = typer.Option(
+    None,
+    "--min-support",
+    callback=_share,
+    help="Supported share of a footprint, 0 < s <= 1 (default: the scenes' settings).",
+)
+
+
 @app.command("solvers")
 def bench_solvers(
     n: int = typer.Option(5, "--n", "--trials", help="Number of seeded random 9-item scenes."),
@@ -67,6 +91,8 @@ def _bench_run(
     prefer_growth: float = 0.0,
     budget: Optional[float] = None,
     deterministic: bool = False,
+    min_support: Optional[float] = None,
+    plan_shapes: str = "real",
 ) -> None:
     from ipack.bench.harness import run_trials, summarize, write_outputs
     from ipack.solve.minbox import parse_search
@@ -76,6 +102,10 @@ def _bench_run(
         title += f", {budget:g} s per search"
     if deterministic:
         title += ", deterministic"
+    if min_support is not None:
+        title += f", min_support {min_support:g}"
+    if plan_shapes != "real":
+        title += f", planned as shapes '{plan_shapes}' (proxy)"
     names = [m.strip() for m in methods.split(",") if m.strip()]
     trials = run_trials(
         scenes,
@@ -89,6 +119,8 @@ def _bench_run(
         prefer_growth=prefer_growth,
         budget=budget,
         deterministic=deterministic,
+        min_support=min_support,
+        plan_shapes=plan_shapes,
     )
     md, files = write_outputs(trials, names, out, title, scaling=scaling)
     if as_json:
@@ -126,6 +158,8 @@ def bench_paper(
     ),
     budget: Optional[float] = BudgetOpt,
     deterministic: bool = DeterministicOpt,
+    min_support: Optional[float] = MinSupportOpt,
+    plan_shapes: str = PlanShapesOpt,
     executor: str = typer.Option(
         "process", help="process (local pool), serial, or ray (ipack[ray]; RAY_ADDRESS picks a cluster)."
     ),
@@ -159,6 +193,8 @@ def bench_paper(
         prefer_growth=prefer_growth,
         budget=budget,
         deterministic=deterministic,
+        min_support=min_support,
+        plan_shapes=plan_shapes,
     )
 
 
@@ -168,9 +204,8 @@ def bench_stability(
     seed: int = typer.Option(0, "--seed"),
     methods: str = typer.Option("ipack,vanilla,greedy,py3dbp", "--methods", help="Comma-separated methods."),
     time_limit: float = typer.Option(5.0, "--time-limit", help="Seconds per solver call."),
-    min_support: Optional[float] = typer.Option(
-        None, "--min-support", min=0.0, max=1.0, help="Supported share of a footprint (default: settings')."
-    ),
+    min_support: Optional[float] = MinSupportOpt,
+    plan_shapes: str = PlanShapesOpt,
     deterministic: bool = DeterministicOpt,
     as_json: bool = JsonOpt,
 ) -> None:
@@ -186,6 +221,7 @@ def bench_stability(
         time_limit=time_limit,
         min_support=min_support,
         deterministic=deterministic,
+        plan_shapes=plan_shapes,
     )
     if as_json:
         emit_json({"rows": [r.__dict__ for r in rows], "trials": [t.__dict__ for t in trials]})
@@ -193,6 +229,8 @@ def bench_stability(
     title = f"{n} grocery scenes, seed {seed}, {time_limit:g} s per call" + (
         f", min_support {min_support:g}" if min_support is not None else ""
     )
+    if plan_shapes != "real":
+        title += f", planned as shapes '{plan_shapes}' (proxy; settled with the real shapes)"
     console.print(stability_table(rows, trials, title), markup=False, highlight=False)
 
 
