@@ -121,3 +121,24 @@ def test_stacks_keep_the_load_path(sc):
 def _levels(p) -> int:
     """Distinct heights of bottoms in a plan (3 or more: something rests on a carried item)."""
     return len({round(q.position[2], 4) for q in p.placements})
+
+
+@pytest.mark.parametrize("solver", EXACT)
+def test_no_contact_gap_may_be_vertical_beside_a_no_stack_footprint(solver):
+    """The example hypothesis caught (CP-SAT 0.030 against SCIP 0.031 m, both 'optimal'): the
+    cube may not carry the bar and must keep 10 mm from it. The bar beside the cube's
+    footprint, 10 mm higher, keeps both rules; SCIP's no-contact disjunction used to leave
+    out "cube below the bar" as well, so it missed that layout and proved a worse optimum."""
+    cube = Item(id="i0", dims=(0.02, 0.0201, 0.0201), mass=0.2)
+    bar = Item(id="i1", dims=(0.0201, 0.0201, 0.0405), mass=0.2)
+    sc = Scene(
+        items=[cube, bar],
+        containers=[Container(id="b0", dims=(0.051, 0.051, 0.051))],
+        constraints=Constraints(
+            no_stack_on=(NoStackOn(bottom="i0", top="i1"),), no_contact=(NoContact(a="i0", b="i1"),)
+        ),
+    ).with_settings(orientation="stable", support=False, time_limit=20)
+    p = solve(sc, solver=solver)
+    assert p.status is Status.OPTIMAL and p.validated
+    assert independent_check(sc, p) == [] and bruteforce.validate(sc, p).summary() == "valid"
+    assert p.objective.sum_z == pytest.approx(0.030, abs=1e-9)

@@ -99,8 +99,11 @@ class _MilpModel:
                 # set F: (bottom i, top j) forbids "i below j"; (bottom j, top i) forbids "j below i"
                 forbid = (False, False, False, False, (i, j) in self.stack, (j, i) in self.stack)
                 self.rel[(i, j)] = self._relations(i, j, p2, 0, forbid)
+                # a no-contact gap is its own disjunction: every relation may keep the gap (the
+                # stacking rule is already stated above; forbidding "i below j" here as well
+                # would also forbid i below j with a gap, beside it and clear of its footprint)
                 for g in self.contact.get((i, j), []):
-                    self._relations(i, j, max(g, p2), g, forbid)
+                    self._relations(i, j, max(g, p2), g, (False,) * 6)
         if prob.support:
             self._support()
 
