@@ -90,8 +90,60 @@ def segment_frame(
             continue
         full = np.zeros(lab.shape, bool)
         full[sl] = m
-        out.append(Detection(mask=full, box=(sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)))
-    return out, ws
+        hk = np.nan_to_num(ws.height[sl][m & fg[sl]])
+        out.append((full, pts_k, hk))
+    return [Detection(mask=m, box=_mask_box(m)) for m in join_side_faces(out)], ws
+
+
+def _mask_box(m: np.ndarray) -> tuple[int, int, int, int]:
+    ys, xs = np.nonzero(m)
+    return (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+
+
+def join_side_faces(
+    regions: list[tuple[np.ndarray, np.ndarray, np.ndarray]], margin: float = 0.01
+) -> list[np.ndarray]:
+    """Give a region that is a face of a neighbour to it: ``regions`` are (mask, plane
+    coordinates (N, 2) and heights (N,) of its points). A smaller region that touches a larger
+    one, whose points lie over the larger one's footprint (90 % within ``margin`` of its
+    minimum-area rectangle) and whose top is the larger one's (within max(2 cm, 15 %)), is a
+    side face or a strip of it (a support's side beside what stands on it, a shaded side of a
+    dark box that a colour edge cut off): an item on it has a higher top, its support a larger
+    footprint, an item beside it a footprint of its own. Returns the masks."""
+    from scipy import ndimage
+
+    from ipack.perception.geometry import min_area_rect
+
+    if len(regions) < 2:
+        return [r[0] for r in regions]
+    rects, tops = [], []
+    for _, uv, h in regions:
+        q = uv if len(uv) <= 1500 else uv[np.random.default_rng(0).choice(len(uv), 1500, replace=False)]
+        rects.append(min_area_rect(q) if len(q) >= 3 else None)
+        tops.append(float(np.quantile(h, 0.9)) if len(h) else 0.0)
+    masks = [r[0].copy() for r in regions]
+    size = [int(m.sum()) for m in masks]
+    alive = [True] * len(masks)
+    for a in sorted(range(len(masks)), key=lambda k: size[k]):
+        grown = ndimage.binary_dilation(masks[a], iterations=3)
+        best, contact = -1, 0
+        for b in range(len(masks)):
+            if b == a or not alive[b] or size[b] <= size[a] or rects[b] is None:
+                continue
+            touch = int((grown & masks[b]).sum())
+            if touch < 5 or abs(tops[a] - tops[b]) > max(0.02, 0.15 * tops[b]):
+                continue
+            L, W, yaw, (cx, cy) = rects[b]
+            c, s = np.cos(yaw), np.sin(yaw)
+            loc = (regions[a][1] - np.array([cx, cy])) @ np.array([[c, -s], [s, c]])
+            over = (np.abs(loc[:, 0]) <= L / 2 + margin) & (np.abs(loc[:, 1]) <= W / 2 + margin)
+            if len(loc) and float(over.mean()) >= 0.9 and touch > contact:
+                best, contact = b, touch
+        if best >= 0:
+            masks[best] |= masks[a]
+            size[best] += size[a]
+            alive[a] = False
+    return [m for m, ok in zip(masks, alive) if ok]
 
 
 def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, reach: int = 12) -> np.ndarray:
@@ -120,8 +172,9 @@ def join_same_solid(
     """Join neighbouring segments that are pieces of one solid: the same colour, tops at the
     same height (within max(1 cm, 15 %)), no height step along their common boundary (median
     within 1.5 cm across it; a gap of two pixels counts as a boundary) and a compact union
-    (``solidity`` of its convex hull): a dark or shiny item that dropout cut in two, a lying
-    can split along its length."""
+    (``solidity`` of its convex hull, holes filled; 0.55 where they meet across the narrower
+    one's whole width): a dark or shiny item that dropout cut in two, a lying can split along
+    its length, an item bent in the middle (a banana)."""
     from scipy import ndimage
 
     from ipack.perception.segment import COLOUR_CLOSE, _colour_distance, _solidity
@@ -160,11 +213,26 @@ def join_same_solid(
         if ra == rb:
             continue
         members = [k for k in range(1, n + 1) if root(k) in (ra, rb)]
-        if _solidity(np.isin(lab, members)) >= solidity:
+        sol = _solidity(np.isin(lab, members), fill=True)
+        if sol >= solidity or (sol >= 0.55 and _joined_across(lab == a, lab == b)):
             parent[rb] = ra
     roots = np.array([root(k) for k in range(n + 1)])
     _, out = np.unique(roots[lab], return_inverse=True)
     return out.reshape(lab.shape)
+
+
+def _joined_across(a: np.ndarray, b: np.ndarray, share: float = 0.6) -> bool:
+    """The two masks meet along at least ``share`` of the narrower one's width (its largest
+    inscribed disc): one piece continues into the other across its whole section (an item bent
+    or seen around a bend), not two items that touch at a point or along a short stretch."""
+    from scipy import ndimage
+
+    ys, xs = np.nonzero(a | b)
+    sl = (slice(max(ys.min() - 3, 0), ys.max() + 4), slice(max(xs.min() - 3, 0), xs.max() + 4))
+    a, b = ndimage.binary_fill_holes(a[sl]), ndimage.binary_fill_holes(b[sl])
+    band = a & ndimage.binary_dilation(b, iterations=2)  # two pixels deep along the contact
+    width = 2 * min(float(ndimage.distance_transform_edt(m).max()) for m in (a, b))
+    return float(band.sum()) / 2 >= share * width > 0
 
 
 def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray) -> np.ndarray:

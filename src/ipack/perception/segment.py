@@ -200,7 +200,9 @@ def _pairs(lab: np.ndarray, c: Cues) -> dict[tuple[int, int], np.ndarray]:
     return stats
 
 
-def _solidity(mask: np.ndarray) -> float:
+def _solidity(mask: np.ndarray, fill: bool = False) -> float:
+    """Share of its convex hull that the mask fills (gaps of a few pixels closed; with
+    ``fill``, holes inside the outline too: dropout specks in a dark or shiny item)."""
     sk = _skimage()
     ys, xs = np.nonzero(mask)
     crop = mask[ys.min() : ys.max() + 1, xs.min() : xs.max() + 1]
@@ -209,6 +211,8 @@ def _solidity(mask: np.ndarray) -> float:
     from scipy import ndimage
 
     crop = ndimage.binary_closing(np.pad(crop, 3), iterations=3)  # gaps between pieces of one item
+    if fill:
+        crop = ndimage.binary_fill_holes(crop)
     hull = sk.morphology.convex_hull_image(crop)
     return float(crop.sum() / max(hull.sum(), 1))
 
