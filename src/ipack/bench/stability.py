@@ -1,6 +1,7 @@
 """``ipack bench stability``: do the plans stand? Every method's min-box plan of seeded ordinary
 9-item grocery scenes is rebuilt in PyBullet with real shapes (``ipack.verify.physics``) and
-left to settle; the table gives the share of plans with a moving item and of items moved."""
+left to settle; the table gives the share of plans with a moving item and of items moved, then
+the same after a horizontal jolt (``JOLT_G``: a car braking), which the static settle lacks."""
 
 from __future__ import annotations
 
@@ -13,9 +14,31 @@ import numpy as np
 from ipack.bench.instances import check_plan_shapes, grocery_scenes, planned_shapes
 from ipack.bench.methods import get_method
 from ipack.errors import IpackError
-from ipack.model import Scene
+from ipack.model import Plan, Scene
 from ipack.solve.minbox import minbox
-from ipack.verify.physics import MOVE_TOL, SETTLE_S, TILT_TOL_DEG, settle
+from ipack.verify.physics import (
+    FRICTION,
+    MOVE_TOL,
+    ROLLING_FRICTION,
+    SETTLE_S,
+    STEP_HZ,
+    TILT_TOL_DEG,
+    _container,
+    _pybullet,
+    _tilt_deg,
+    collision_shape,
+    item_mass,
+    settle,
+)
+
+#: The jolt: after settling, a horizontal acceleration of JOLT_G g for JOLT_S seconds (a car
+#: braking or turning gently), once along each of +x, -x, +y, -y in a fresh world, then
+#: JOLT_REST_S seconds to come to rest; a mover as in the settle (from the planned pose).
+#: Bullet multiplies the two friction coefficients (0.5 x 0.5 = 0.25), so at 0.3 g every item
+#: slides into the box's slack; at 0.2 g flat-bottomed items hold and what rolls or tips shows.
+JOLT_G = 0.2
+JOLT_S = 0.5
+JOLT_REST_S = 1.0
 
 #: ipack with knowledge constraints, ipack with none (vanilla), greedy, py3dbp
 STABILITY_METHODS = "ipack,vanilla,greedy,py3dbp"
@@ -30,6 +53,8 @@ class StabilityTrial:
     status: str  # ok | no-box | error
     items: int = 0
     movers: list[str] = field(default_factory=list)
+    #: items that do not stand a jolt (``JOLT_G``) along some horizontal direction
+    jolt_movers: list[str] = field(default_factory=list)
     density: float | None = None
     seconds: float = 0.0
     error: str = ""
@@ -47,6 +72,8 @@ class StabilityRow:
     no_box: int
     errors: int
     density: float | None = None  # mean density of the plans
+    plans_jolt: int = 0  # plans with an item that does not stand a jolt
+    items_jolt: int = 0
 
     @property
     def share_plans_moving(self) -> float | None:
@@ -81,10 +108,67 @@ def stability_trial(
             rep = settle(run, res.plan)
             out.items, out.density = rep.items, res.density
             out.movers = [m.describe() for m in rep.movers]
+            out.jolt_movers = jolt_movers(run, res.plan)
     except (IpackError, ImportError) as e:
         out.status, out.error = "error", f"{type(e).__name__}: {e}"
     out.seconds = time.perf_counter() - t0
     return out
+
+
+def jolt_movers(scene: Scene, plan: Plan) -> list[str]:
+    """Every item that moves more than ``MOVE_TOL`` or tips more than ``TILT_TOL_DEG`` from its
+    planned pose when the settled plan (``SETTLE_S``) is jolted by ``JOLT_G`` g horizontally
+    for ``JOLT_S`` s, along each horizontal direction in turn, and left ``JOLT_REST_S`` s."""
+    if not plan.status.has_solution or plan.container_id is None:
+        return []
+    pb = _pybullet()
+    worst: dict[str, tuple[float, float, str]] = {}
+    g = 9.81
+    for name, (ax, ay) in {"+x": (1, 0), "-x": (-1, 0), "+y": (0, 1), "-y": (0, -1)}.items():
+        cid = pb.connect(pb.DIRECT)
+        try:
+            pb.setGravity(0, 0, -g, physicsClientId=cid)
+            pb.setPhysicsEngineParameter(
+                fixedTimeStep=1.0 / STEP_HZ, numSolverIterations=50, physicsClientId=cid
+            )
+            _container(pb, cid, tuple(plan.container_dims))  # type: ignore[arg-type]
+            bodies = []
+            for p in plan.placements:
+                it = scene.item(p.item_id)
+                body = pb.createMultiBody(
+                    item_mass(it), collision_shape(pb, cid, it, p), basePosition=p.center, physicsClientId=cid
+                )
+                pb.changeDynamics(
+                    body,
+                    -1,
+                    lateralFriction=FRICTION,
+                    rollingFriction=ROLLING_FRICTION,
+                    spinningFriction=ROLLING_FRICTION,
+                    restitution=0.0,
+                    physicsClientId=cid,
+                )
+                bodies.append((body, it, p))
+            for seconds, gravity in (
+                (SETTLE_S, (0.0, 0.0, -g)),
+                (JOLT_S, (-JOLT_G * g * ax, -JOLT_G * g * ay, -g)),  # the box accelerates along +dir
+                (JOLT_REST_S, (0.0, 0.0, -g)),
+            ):
+                pb.setGravity(*gravity, physicsClientId=cid)
+                for _ in range(int(round(seconds * STEP_HZ))):
+                    pb.stepSimulation(physicsClientId=cid)
+            for body, it, p in bodies:
+                pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
+                moved = float(np.linalg.norm(np.asarray(pos) - np.asarray(p.center)))
+                tilt = _tilt_deg(it, p, quat)
+                fails = moved > MOVE_TOL or tilt > TILT_TOL_DEG
+                if fails and (it.id not in worst or moved > worst[it.id][0]):
+                    worst[it.id] = (moved, tilt, name)
+        finally:
+            pb.disconnect(physicsClientId=cid)
+    return [
+        f"item '{iid}' moved {100 * m:.1f} cm and tipped {t:.0f} deg (jolt {d})"
+        for iid, (m, t, d) in sorted(worst.items())
+    ]
 
 
 def run_stability(
@@ -127,6 +211,8 @@ def summarise(trials: Sequence[StabilityTrial], methods: Sequence[str]) -> list[
                 items=sum(t.items for t in ok),
                 items_moved=sum(len(t.movers) for t in ok),
                 no_box=sum(t.status == "no-box" for t in ts),
+                plans_jolt=sum(bool(t.jolt_movers) for t in ok),
+                items_jolt=sum(len(t.jolt_movers) for t in ok),
                 errors=sum(t.status == "error" for t in ts),
                 density=float(np.mean([t.density for t in ok if t.density is not None]))
                 if any(t.density is not None for t in ok)
@@ -142,14 +228,20 @@ def stability_table(rows: Sequence[StabilityRow], trials: Sequence[StabilityTria
         f"stability ({title}; settle {SETTLE_S:g} s; "
         f"moves > {100 * MOVE_TOL:g} cm or tips > {TILT_TOL_DEG:g} deg)",
         "",
-        "| method | plans | plans with a moving item | items moved | density | no box | errors |",
-        "|---|---|---|---|---|---|---|",
+        "| method | plans | plans with a moving item | items moved | density | no box | errors "
+        f"| plans with a mover after a {JOLT_G:g} g jolt | items moved by it |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         pm = "-" if r.share_plans_moving is None else f"{r.plans_moving} ({r.share_plans_moving:.0%})"
         im = "-" if r.share_items_moved is None else f"{r.items_moved}/{r.items} ({r.share_items_moved:.1%})"
         dens = "-" if r.density is None else f"{r.density:.3f}"
-        out.append(f"| {r.method} | {r.plans} | {pm} | {im} | {dens} | {r.no_box} | {r.errors} |")
+        jp = "-" if not r.plans else f"{r.plans_jolt} ({r.plans_jolt / r.plans:.0%})"
+        ji = "-" if not r.items else f"{r.items_jolt}/{r.items} ({r.items_jolt / r.items:.1%})"
+        out.append(
+            f"| {r.method} | {r.plans} | {pm} | {im} | {dens} | {r.no_box} | {r.errors} | {jp} | {ji} |"
+        )
     out += [f"- {t.method} {t.instance}: {m}" for t in trials for m in t.movers]
+    out += [f"- {t.method} {t.instance}, jolted: {m}" for t in trials for m in t.jolt_movers]
     out += [f"- {t.method} {t.instance}: {t.error}" for t in trials if t.error]
     return "\n".join(out)
