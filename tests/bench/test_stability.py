@@ -66,3 +66,24 @@ def test_cli_bench_stability_refuses_bad_options():
     assert r.returncode != 0 and "unknown plan shapes 'cubes'" in r.stderr + r.stdout
     r = run_cli("bench", "stability", "--n", "1", "--min-support", "0")
     assert r.returncode != 0 and "not in (0, 1]" in r.stderr + r.stdout
+
+
+def test_jolt_rolls_a_loose_ball_not_a_box():
+    """A 0.2 g jolt rolls a ball with room to roll; a box on the floor holds (friction 0.25)."""
+    from ipack.bench.stability import jolt_movers
+    from ipack.model import Container, Item, Scene
+    from ipack.model.item import Shape
+    from ipack.solve import plan as solve_plan
+
+    sc = Scene(
+        items=(
+            Item(id="ball", dims=(0.07, 0.07, 0.07), mass=0.1, shape=Shape.SPHERE),
+            Item(id="crate", dims=(0.1, 0.1, 0.1), mass=0.5, shape=Shape.BOX),
+        ),
+        containers=(Container(id="tray", dims=(0.4, 0.4, 0.15)),),
+    )
+    plan = solve_plan(sc.with_settings(time_limit=5, threads=1), "greedy", explain=False)
+    assert plan.status.has_solution
+    movers = jolt_movers(sc, plan)
+    assert any(m.startswith("item 'ball'") for m in movers), movers
+    assert not any("crate" in m for m in movers), movers
