@@ -103,3 +103,49 @@ def test_settle_box_without_the_solver(side, status, by):
     st, plan, solved, why = settle_box(sc, (side, side, side), "cpsat", 5)
     assert st.value == status and why == by and not solved
     assert (plan is not None and plan.validated) == (status == "feasible")
+
+
+def test_implied_constraints_never_change_the_verdict():
+    """Seeded scenes of boxes, cans and round items on square floors near the edge (support
+    and the load-path rule on): the CP-SAT model with its implied constraints and the swap
+    symmetry gives the verdict of the rules alone, and its packing is a valid plan."""
+    from ortools.sat.python import cp_model as cp
+
+    from ipack.model import Shape
+    from ipack.solve.cpsat_model import CpSatModel
+
+    rng = np.random.default_rng(11)
+    shapes = (Shape.BOX, Shape.CYLINDER, Shape.SPHERE)
+    verdicts = set()
+    for trial in range(16):
+        n = int(rng.integers(3, 6))
+        items = []
+        for k in range(n):
+            shape = shapes[int(rng.integers(0, 3))]
+            a, b, c = (float(v) for v in rng.uniform(0.04, 0.1, 3))
+            dims = (a, a, c) if shape is Shape.CYLINDER else (a, b, c)
+            items.append(Item(id=f"i{k}", dims=dims, shape=shape))
+        side = float(rng.uniform(0.11, 0.16))
+        box = (side, side, float(rng.uniform(0.1, 0.16)))
+        sc = Scene(items=items, containers=[Container(id="minbox", dims=box)])
+        sc = sc.with_settings(objective="none", support=True)
+        try:
+            prob = build_problem(sc)
+        except Exception:
+            continue  # an item fits no orientation
+        got = []
+        for implied in (True, False):
+            b = CpSatModel(cp, prob, prob.boxes[0], implied=implied)
+            if b.trivially_infeasible:
+                got.append("INFEASIBLE")
+                continue
+            solver = cp.CpSolver()
+            solver.parameters.num_workers = 1
+            solver.parameters.max_time_in_seconds = 60
+            code = solver.Solve(b.m)
+            got.append(solver.StatusName(code))
+            if implied and code in (cp.OPTIMAL, cp.FEASIBLE):
+                _validated_plan(sc, box, prob, Status.FEASIBLE, b.solution(solver), "cpsat")
+        assert got[0] == got[1], (trial, got)
+        verdicts.add(got[0])
+    assert {"OPTIMAL", "INFEASIBLE"} <= verdicts  # both kinds of verdict were compared
