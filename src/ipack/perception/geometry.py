@@ -359,6 +359,38 @@ def _top_beside(p: np.ndarray, m: Measured) -> float:
     return top_height(p[out, 2] if out.sum() >= 30 else p[:, 2])
 
 
+THIN = 0.04  # m: an item this low is seen from above: its pixels without depth lie on its top
+
+
+def _with_holes(
+    m: Measured, mask: np.ndarray, depth_m: np.ndarray, camera: Camera, T: np.ndarray, pts: np.ndarray
+) -> Measured:
+    """A thin item's length with its pixels that have no depth (dropout on a dark or shiny top
+    cuts it short) placed where their rays meet the plane half its height up (within half the
+    height of the true place for any view), when they are at least 10 % of its mask: those
+    along its length axis, within its measured width (holes at its sides are the stereo
+    occlusion band and edge pixels), extend it along the axis."""
+    holes = mask & ~(depth_m > 0)
+    if holes.sum() < 0.1 * mask.sum() or len(pts) < 10:
+        return m
+    rays = camera.rays()[holes] @ T[:3, :3].T  # world directions
+    ok = rays[:, 2] < -1e-6  # rays going down
+    t = (0.5 * m.dims[2] - T[2, 3]) / np.where(ok, rays[:, 2], -1.0)
+    xy = (T[:3, 3] + t[:, None] * rays)[ok, :2]
+    c, s = np.cos(m.yaw), np.sin(m.yaw)
+    axis, side = np.array([c, s]), np.array([-s, c])
+    u, v = (xy - np.array(m.centre)) @ axis, (xy - np.array(m.centre)) @ side
+    u = u[(np.abs(v) <= m.dims[1] / 2 + 0.003) & (np.abs(u) <= m.dims[0] / 2 + 0.1)]
+    if len(u) < 10:
+        return m
+    lo, hi = min(-m.dims[0] / 2, float(np.quantile(u, 0.01))), max(m.dims[0] / 2, float(np.quantile(u, 0.99)))
+    if hi - lo <= m.dims[0] + 0.003:
+        return m
+    centre = np.array(m.centre) + (lo + hi) / 2 * axis
+    dims = (hi - lo, m.dims[1], m.dims[2])
+    return Measured(dims=dims, centre=(float(centre[0]), float(centre[1])), yaw=m.yaw, points=m.points)
+
+
 def measure_instances(
     depth_m: np.ndarray, masks: list[np.ndarray], camera: Camera, T_world_camera: np.ndarray
 ) -> tuple[list[Measured | None], list[int | None]]:
@@ -371,6 +403,9 @@ def measure_instances(
     edge = occluding_edges(depth_m)
     pts = [(lambda q: q[np.isfinite(q).all(axis=1)] @ R.T + t)(cloud[_core(m, edge)]) for m in masks]
     out: list[Measured | None] = [measure(p) if len(p) >= 10 else None for p in pts]
+    for k, m in enumerate(out):
+        if m is not None and m.dims[2] < THIN:
+            out[k] = _with_holes(m, masks[k], depth_m, camera, T_world_camera, pts[k])
     on: list[int | None] = [None] * len(masks)
     tops = [m.dims[2] if m is not None else 0.0 for m in out]
     for a, ma in enumerate(list(out)):

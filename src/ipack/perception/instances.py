@@ -12,6 +12,7 @@ from ipack.perception.support import (
     ITEM_MAX_HEIGHT,
     Workspace,
     _basis,
+    _foot_unseen,
     find_workspace,
     inside_extent,
 )
@@ -70,8 +71,12 @@ def segment_frame(
         m = lab[sl] == k
         if int((m & fg[sl]).sum()) < min_pixels:
             continue
-        pts_k = (camera.rays()[sl][m & fg[sl]] * depth[sl][m & fg[sl]][:, None]) @ _basis(ws.plane.n)
-        if (~inside_extent(pts_k, ws.extent)).mean() > 0.5:
+        cam_k = camera.rays()[sl][m & fg[sl]] * depth[sl][m & fg[sl]][:, None]
+        pts_k = cam_k @ _basis(ws.plane.n)
+        # points whose foot is outside the image may stand on the table there (a support box
+        # cut by the image border): the extent, seen only within the image, cannot rule them out
+        inside = inside_extent(pts_k, ws.extent) | _foot_unseen(cam_k, ws.plane, camera)
+        if (~inside).mean() > 0.5:
             ws.warnings.append(
                 f"a structure at pixels {_box(sl)} stands mostly outside the table: not an item, left out"
             )
@@ -106,20 +111,20 @@ def join_side_faces(
     """Give a region that is a face of a neighbour to it: ``regions`` are (mask, plane
     coordinates (N, 2) and heights (N,) of its points). A smaller region that touches a larger
     one, whose points lie over the larger one's footprint (90 % within ``margin`` of its
-    minimum-area rectangle) and whose top is the larger one's (within max(2 cm, 15 %)), is a
+    rectangle, ``geometry.footprint``) and whose top is the larger one's (within max(2 cm, 15 %)), is a
     side face or a strip of it (a support's side beside what stands on it, a shaded side of a
     dark box that a colour edge cut off): an item on it has a higher top, its support a larger
     footprint, an item beside it a footprint of its own. Returns the masks."""
     from scipy import ndimage
 
-    from ipack.perception.geometry import min_area_rect
+    from ipack.perception.geometry import footprint
 
     if len(regions) < 2:
         return [r[0] for r in regions]
     rects, tops = [], []
     for _, uv, h in regions:
         q = uv if len(uv) <= 1500 else uv[np.random.default_rng(0).choice(len(uv), 1500, replace=False)]
-        rects.append(min_area_rect(q) if len(q) >= 3 else None)
+        rects.append(footprint(q) if len(q) >= 10 else None)
         tops.append(float(np.quantile(h, 0.9)) if len(h) else 0.0)
     masks = [r[0].copy() for r in regions]
     size = [int(m.sum()) for m in masks]
