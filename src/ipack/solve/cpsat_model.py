@@ -19,9 +19,10 @@ class CpSatModel:
     With ``assume=True`` every pairwise constraint is guarded by an assumption literal so that
     an infeasible model yields a core of constraints (conflict analysis). ``implied`` adds
     constraints the rules imply (overlap sums of support, no lone small top under a rolling
-    item) and breaks the swap symmetry of a square floor; neither changes which boxes are
-    feasible, both shorten CP-SAT's infeasibility proofs (deterministic time on the 86 CP-SAT
-    checks of 20 ``bench solvers`` scenes: 7.35 -> 4.77 s).
+    item, the floor's and each top's area as capacities) and breaks the swap symmetry of a
+    square floor; neither changes which boxes are feasible, both shorten CP-SAT's
+    infeasibility proofs (deterministic time on the 86 CP-SAT checks of 20 ``bench solvers``
+    scenes, ipack: 7.35 -> 4.16 s).
     """
 
     def __init__(
@@ -203,6 +204,7 @@ class CpSatModel:
         n = prob.n
         need = prob.support_permille
         self.floor, self.sup, self.patches = [], {}, []
+        riders: dict[int, list[Any]] = {}  # per supporter: the patch areas on its top
         for i in range(n):
             fl = m.NewBoolVar(f"floor{i}")
             m.Add(z[i] == 0).OnlyEnforceIf(fl)
@@ -244,6 +246,7 @@ class CpSatModel:
                 m.Add(a_ij <= prod)
                 m.Add(a_ij == 0).OnlyEnforceIf(s.Not())
                 areas.append(a_ij)
+                riders.setdefault(j, []).append(a_ij)
                 patches.append((j, s))
                 self.sup[(i, j)] = s
                 lits.append(s)
@@ -261,7 +264,30 @@ class CpSatModel:
                 m.Add(fl == 1)
             if prob.centre_rule or any(prob.items[j].round_top for j, _ in patches):
                 self._centre(i, fl, patches)
+        if self.implied:
+            self._capacities(riders)
         self._load_path(stack_idx, contact)
+
+    def _capacities(self, riders: dict[int, list[Any]]) -> None:
+        """Implied: the items on the floor have disjoint footprints within it, and the items
+        resting on one top (all at its height) disjoint patches within that top."""
+        m = self.m
+        L, W, _ = self.box.dims
+        used = []
+        for i, fl in enumerate(self.floor):
+            cap = max(d[0] * d[1] for _, d in self.obool[i][1])
+            fa = m.NewIntVar(0, cap, f"fa{i}")
+            m.Add(fa >= self._area(i) - cap * (1 - fl))
+            used.append(fa)
+        m.Add(sum(used) <= L * W)
+        for j, areas in riders.items():
+            if len(areas) < 2:
+                continue
+            bools, ors = self.obool[j]
+            it = self.prob.items[j]
+            tops = [it.down_of(k)[0] * it.down_of(k)[1] for k, _ in ors]
+            top = tops[0] if len(ors) == 1 else sum(b * t for (_, b), t in zip(bools, tops))
+            m.Add(sum(areas) <= top)
 
     def _rolls(self, i: int) -> Any:
         """True, False or a literal: whether i rolls as placed (round, or a lying cylinder)."""
