@@ -134,7 +134,7 @@ def _measured_items(
             warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
         elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws)):
             warnings.append(f"a region at pixels {d.box} {why}: not an item, left out")
-        elif m.dims[1] < 0.03 and m.dims[2] > max(0.06, 3 * m.dims[1]):
+        elif m.dims[1] < 0.03 and m.dims[2] > max(0.04, 3 * m.dims[1]):
             dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
             warnings.append(
                 f"a region at pixels {d.box} ({dims} mm) is a thin upright face (under 3 cm deep, over "

@@ -1,0 +1,64 @@
+"""Pieces of one item rejoin: a side face over a neighbour's footprint with the neighbour's
+top, and a piece that continues across the narrower one's whole width; an item on top, one
+beside, and two items touching at a corner stay apart. Thin items keep their length where
+dropout left no depth."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ipack.perception.camera import Camera
+from ipack.perception.geometry import Measured, _with_holes
+from ipack.perception.instances import _joined_across, join_side_faces
+
+
+def _region(mask: np.ndarray, x0: float, x1: float, y0: float, y1: float, top: float, n: int = 400):
+    rng = np.random.default_rng(int(1000 * (x0 + y0 + top)) % 2**31)
+    uv = np.c_[rng.uniform(x0, x1, n), rng.uniform(y0, y1, n)]
+    return mask, uv, np.linspace(0.0, top, n)
+
+
+def _mask(r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+    m = np.zeros((60, 60), bool)
+    m[r0:r1, c0:c1] = True
+    return m
+
+
+def test_side_face_joins_its_box_and_others_stay():
+    box = _region(_mask(10, 40, 10, 40), 0.0, 0.2, 0.0, 0.1, 0.15, 2000)
+    side = _region(_mask(40, 44, 10, 40), 0.0, 0.2, 0.095, 0.1, 0.15)  # its front face, same top
+    on_top = _region(_mask(5, 10, 15, 30), 0.05, 0.15, 0.02, 0.08, 0.25)  # stands on it: higher top
+    beside = _region(_mask(10, 40, 40, 44), 0.21, 0.3, 0.0, 0.1, 0.15)  # its own footprint
+    out = join_side_faces([box, side, on_top, beside])
+    assert len(out) == 3
+    assert out[0].sum() == box[0].sum() + side[0].sum()  # the box took its side face
+    assert {int(m.sum()) for m in out[1:]} == {int(on_top[0].sum()), int(beside[0].sum())}
+
+
+def test_pieces_meeting_across_their_width_join_but_not_at_a_corner():
+    a, b = _mask(10, 20, 5, 30), _mask(10, 20, 30, 55)  # a bar cut across its width
+    assert _joined_across(a, b)
+    c, d = _mask(5, 20, 5, 20), _mask(20, 35, 20, 35)  # touching at a corner
+    assert not _joined_across(c, d)
+
+
+def test_thin_item_length_over_its_dropout():
+    f = 600.0
+    cam = Camera(K=np.array([[f, 0, 80], [0, f, 60], [0, 0, 1.0]]), width=160, height=120, depth_scale=0.001)
+    T = np.diag([1.0, -1.0, -1.0, 1.0])  # looking straight down from 1 m
+    T[2, 3] = 1.0
+    depth = np.zeros((120, 160))
+    mask = np.zeros((120, 160), bool)
+    mask[55:65, 20:140] = True  # a 20 mm high bar, 0.2 m long at 1 m: 120 px
+    depth[55:65, 20:80] = 0.98  # the right half dropped out
+    pts = cam.backproject(depth)[mask & (depth > 0)] @ T[:3, :3].T + T[:3, 3]
+    xy = pts[:, :2]
+    m = Measured(
+        dims=(float(np.ptp(xy[:, 0])), float(np.ptp(xy[:, 1])), 0.02),
+        centre=tuple(xy.mean(0)),
+        yaw=0.0,
+        points=len(pts),
+    )
+    got = _with_holes(m, mask, depth, cam, T, pts)
+    assert m.dims[0] < 0.11 and abs(got.dims[0] - 0.2) < 0.01  # its length, not the half with depth
+    assert got.dims[1] == m.dims[1] and got.dims[2] == m.dims[2]
