@@ -149,3 +149,31 @@ def test_implied_constraints_never_change_the_verdict():
         assert got[0] == got[1], (trial, got)
         verdicts.add(got[0])
     assert {"OPTIMAL", "INFEASIBLE"} <= verdicts  # both kinds of verdict were compared
+
+
+def test_a_hint_is_turned_to_the_swap_symmetry():
+    """On a square floor the pivot item is asked for x <= y; a hint with the pivot's x > y is
+    given turned (x and y swapped, orientations quarter-turned), so it stays a solution."""
+    from ortools.sat.python import cp_model as cp
+
+    from ipack.solve.base import Solution
+    from ipack.solve.cpsat_model import CpSatModel
+
+    items = [Item(id="long", dims=(0.12, 0.05, 0.04)), Item(id="cube", dims=(0.04, 0.04, 0.04))]
+    sc = Scene(items=items, containers=[Container(id="b", dims=(0.2, 0.2, 0.1))])
+    prob = build_problem(sc.with_settings(objective="none"))
+    b = CpSatModel(cp, prob, prob.boxes[0])
+    assert b.pivot == 0  # the largest item
+    k_long = next(k for k, d in prob.items[0].orients if d == (120, 50, 40))
+    k_cube = prob.items[1].orients[0][0]
+    # the long item along x at x = 60 > y = 10: the mirror the symmetry excludes
+    b.add_hint(Solution("b", {0: (k_long, (60.0, 10.0, 0.0)), 1: (k_cube, (0.0, 100.0, 0.0))}))
+    hint = b.m.Proto().solution_hint
+    vals = dict(zip(hint.vars, hint.values))
+    assert (vals[b.x[0].Index()], vals[b.y[0].Index()]) == (10, 60)
+    assert (vals[b.x[1].Index()], vals[b.y[1].Index()]) == (100, 0)
+    solver = cp.CpSolver()
+    solver.parameters.num_workers = 1
+    assert solver.Solve(b.m) == cp.OPTIMAL
+    sol = b.solution(solver)
+    assert sol.layout[0][1][0] <= sol.layout[0][1][1]
