@@ -121,7 +121,8 @@ def join_side_faces(
 
     if len(regions) < 2:
         return [r[0] for r in regions]
-    rects, tops = [], []
+    rects: list[tuple[float, float, float, tuple[float, float]] | None] = []
+    tops: list[float] = []
     for _, uv, h in regions:
         q = uv if len(uv) <= 1500 else uv[np.random.default_rng(0).choice(len(uv), 1500, replace=False)]
         rects.append(footprint(q) if len(q) >= 10 else None)
@@ -133,12 +134,13 @@ def join_side_faces(
         grown = ndimage.binary_dilation(masks[a], iterations=3)
         best, contact = -1, 0
         for b in range(len(masks)):
-            if b == a or not alive[b] or size[b] <= size[a] or rects[b] is None:
+            rect = rects[b]
+            if b == a or not alive[b] or size[b] <= size[a] or rect is None:
                 continue
             touch = int((grown & masks[b]).sum())
             if touch < 5 or abs(tops[a] - tops[b]) > max(0.02, 0.15 * tops[b]):
                 continue
-            L, W, yaw, (cx, cy) = rects[b]
+            L, W, yaw, (cx, cy) = rect
             c, s = np.cos(yaw), np.sin(yaw)
             loc = (regions[a][1] - np.array([cx, cy])) @ np.array([[c, -s], [s, c]])
             over = (np.abs(loc[:, 0]) <= L / 2 + margin) & (np.abs(loc[:, 1]) <= W / 2 + margin)
@@ -174,9 +176,10 @@ def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, r
 def join_same_solid(
     lab: np.ndarray, height: np.ndarray, colour: np.ndarray, measured: np.ndarray, solidity: float = 0.8
 ) -> np.ndarray:
-    """Join neighbouring segments that are pieces of one solid: the same colour, tops at the
-    same height (within max(1 cm, 15 %)), no height step along their common boundary (median
-    within 1.5 cm across it; a gap of two pixels counts as a boundary) and a compact union
+    """Join neighbouring segments that are pieces of one solid: the same colour (or the same
+    hue, a lit and a shaded half of a shiny can), tops at the same height (within max(1 cm,
+    15 %)), no height step along their common boundary (median within 1.5 cm across it; a gap
+    of two pixels counts as a boundary, of five where it has no depth) and a compact union
     (``solidity`` of its convex hull, holes filled; 0.55 where they meet across the narrower
     one's whole width): a dark or shiny item that dropout cut in two, a lying can split along
     its length, an item bent in the middle (a banana)."""
@@ -194,8 +197,13 @@ def join_same_solid(
     )
     col = np.stack([np.asarray(ndimage.mean(colour[..., q], lab, idx)) for q in range(3)], 1)
     steps: dict[tuple[int, int], list[float]] = {}
-    g = np.where(lab > 0, lab, ndimage.maximum_filter(lab, 5))  # across a gap of a few pixels
-    hg = np.where(lab > 0, h, ndimage.maximum_filter(np.nan_to_num(h, nan=-1.0), 5))
+    # across a gap of two pixels, or of five where the gap has no depth (dropout between pieces)
+    wide = ~measured & (lab == 0)
+    g = np.where(
+        lab > 0, lab, np.where(wide, ndimage.maximum_filter(lab, 11), ndimage.maximum_filter(lab, 5))
+    )
+    h1 = np.nan_to_num(h, nan=-1.0)
+    hg = np.where(lab > 0, h, np.where(wide, ndimage.maximum_filter(h1, 11), ndimage.maximum_filter(h1, 5)))
     hg = np.where(hg < -0.5, np.nan, hg)
     for la, lb, ha, hb in ((g[:, :-1], g[:, 1:], hg[:, :-1], hg[:, 1:]), (g[:-1], g[1:], hg[:-1], hg[1:])):
         sel = (la != lb) & (la > 0) & (lb > 0) & np.isfinite(ha) & np.isfinite(hb)
@@ -212,7 +220,10 @@ def join_same_solid(
         ta, tb = top[a - 1], top[b - 1]
         if len(d) < 5 or not np.isfinite(ta + tb) or abs(ta - tb) > max(0.01, 0.15 * max(ta, tb)):
             continue
-        if float(np.median(d)) > 0.015 or _colour_distance(col[a - 1], col[b - 1])[0] > COLOUR_CLOSE:
+        dc, ds = _colour_distance(col[a - 1], col[b - 1])
+        if float(np.median(d)) > 0.015 or not (
+            dc <= COLOUR_CLOSE or (ds < 0.6 * COLOUR_CLOSE and dc < 2 * COLOUR_CLOSE)
+        ):
             continue
         ra, rb = root(a), root(b)
         if ra == rb:
