@@ -22,7 +22,7 @@ class CpSatModel:
     item, the floor's and each top's area as capacities) and breaks the swap symmetry of a
     square floor; neither changes which boxes are feasible, both shorten CP-SAT's
     infeasibility proofs (deterministic time on the 86 CP-SAT checks of 20 ``bench solvers``
-    scenes, ipack: 7.35 -> 4.16 s).
+    scenes, ipack: 7.35 -> 4.23 s).
     """
 
     def __init__(
