@@ -210,7 +210,8 @@ def bench_stability(
     as_json: bool = JsonOpt,
 ) -> None:
     """Do the plans stand? Each method's min-box plan settles 2 s in PyBullet with real shapes;
-    prints the share of plans with a moving item and of items moved (extra ipack[sim])."""
+    prints the share of plans with a moving item and of items moved, then the same after a
+    0.2 g horizontal jolt along each side (extra ipack[sim])."""
     from ipack.bench.stability import run_stability, stability_table
 
     names = [m.strip() for m in methods.split(",") if m.strip()]
