@@ -17,17 +17,13 @@ from ipack.errors import IpackError
 from ipack.model import Plan, Scene
 from ipack.solve.minbox import minbox
 from ipack.verify.physics import (
-    FRICTION,
     MOVE_TOL,
-    ROLLING_FRICTION,
     SETTLE_S,
     STEP_HZ,
     TILT_TOL_DEG,
-    _container,
     _pybullet,
-    _tilt_deg,
-    collision_shape,
-    item_mass,
+    build_world,
+    pose_change,
     settle,
 )
 
@@ -127,27 +123,7 @@ def jolt_movers(scene: Scene, plan: Plan) -> list[str]:
     for name, (ax, ay) in {"+x": (1, 0), "-x": (-1, 0), "+y": (0, 1), "-y": (0, -1)}.items():
         cid = pb.connect(pb.DIRECT)
         try:
-            pb.setGravity(0, 0, -g, physicsClientId=cid)
-            pb.setPhysicsEngineParameter(
-                fixedTimeStep=1.0 / STEP_HZ, numSolverIterations=50, physicsClientId=cid
-            )
-            _container(pb, cid, tuple(plan.container_dims))  # type: ignore[arg-type]
-            bodies = []
-            for p in plan.placements:
-                it = scene.item(p.item_id)
-                body = pb.createMultiBody(
-                    item_mass(it), collision_shape(pb, cid, it, p), basePosition=p.center, physicsClientId=cid
-                )
-                pb.changeDynamics(
-                    body,
-                    -1,
-                    lateralFriction=FRICTION,
-                    rollingFriction=ROLLING_FRICTION,
-                    spinningFriction=ROLLING_FRICTION,
-                    restitution=0.0,
-                    physicsClientId=cid,
-                )
-                bodies.append((body, it, p))
+            bodies = build_world(pb, cid, scene, plan)
             for seconds, gravity in (
                 (SETTLE_S, (0.0, 0.0, -g)),
                 (JOLT_S, (-JOLT_G * g * ax, -JOLT_G * g * ay, -g)),  # the box accelerates along +dir
@@ -156,13 +132,11 @@ def jolt_movers(scene: Scene, plan: Plan) -> list[str]:
                 pb.setGravity(*gravity, physicsClientId=cid)
                 for _ in range(int(round(seconds * STEP_HZ))):
                     pb.stepSimulation(physicsClientId=cid)
-            for body, it, p in bodies:
-                pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
-                moved = float(np.linalg.norm(np.asarray(pos) - np.asarray(p.center)))
-                tilt = _tilt_deg(it, p, quat)
+            for iid, (body, it, p) in bodies.items():
+                moved, tilt = pose_change(pb, cid, body, it, p)
                 fails = moved > MOVE_TOL or tilt > TILT_TOL_DEG
-                if fails and (it.id not in worst or moved > worst[it.id][0]):
-                    worst[it.id] = (moved, tilt, name)
+                if fails and (iid not in worst or moved > worst[iid][0]):
+                    worst[iid] = (moved, tilt, name)
         finally:
             pb.disconnect(physicsClientId=cid)
     return [

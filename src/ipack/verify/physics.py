@@ -174,6 +174,40 @@ def _matrix(q: tuple[float, ...]) -> list[list[float]]:
     ]
 
 
+def build_world(pb: Any, cid: int, scene: Scene, plan: Plan) -> dict[str, tuple[int, Item, Placement]]:
+    """Fill PyBullet client ``cid`` with ``plan``: gravity (-z), the container's walls and one
+    body per placement (the item's real shape and mass, centre at the planned centre, world
+    frame = container frame). Returns {item id: (body id, item, placement)}."""
+    pb.setGravity(0, 0, -9.81, physicsClientId=cid)
+    pb.setPhysicsEngineParameter(fixedTimeStep=1.0 / STEP_HZ, numSolverIterations=50, physicsClientId=cid)
+    ids = {c.id for c in scene.containers}
+    box = plan.container_dims if plan.container_id not in ids else scene.container(plan.container_id).dims
+    _container(pb, cid, tuple(box))  # type: ignore[arg-type]
+    bodies: dict[str, tuple[int, Item, Placement]] = {}
+    for p in plan.placements:
+        it = scene.item(p.item_id)
+        col = collision_shape(pb, cid, it, p)
+        body = pb.createMultiBody(item_mass(it), col, basePosition=p.center, physicsClientId=cid)
+        pb.changeDynamics(
+            body,
+            -1,
+            lateralFriction=FRICTION,
+            rollingFriction=ROLLING_FRICTION,
+            spinningFriction=ROLLING_FRICTION,
+            restitution=0.0,
+            physicsClientId=cid,
+        )
+        bodies[p.item_id] = (body, it, p)
+    return bodies
+
+
+def pose_change(pb: Any, cid: int, body: int, item: Item, p: Placement) -> tuple[float, float]:
+    """How far body ``body`` is from placement ``p``: (centre displacement in metres, tilt of
+    its planned up axis in degrees)."""
+    pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
+    return float(np.linalg.norm(np.asarray(pos) - np.asarray(p.center))), _tilt_deg(item, p, quat)
+
+
 def settle(
     scene: Scene,
     plan: Plan,
@@ -189,33 +223,12 @@ def settle(
         return PhysicsReport(items=0, seconds=seconds)
     cid = pb.connect(pb.DIRECT)
     try:
-        pb.setGravity(0, 0, -9.81, physicsClientId=cid)
-        pb.setPhysicsEngineParameter(fixedTimeStep=1.0 / STEP_HZ, numSolverIterations=50, physicsClientId=cid)
-        ids = {c.id for c in scene.containers}
-        box = plan.container_dims if plan.container_id not in ids else scene.container(plan.container_id).dims
-        _container(pb, cid, tuple(box))  # type: ignore[arg-type]
-        bodies: dict[str, tuple[int, Item, Placement]] = {}
-        for p in plan.placements:
-            it = scene.item(p.item_id)
-            col = collision_shape(pb, cid, it, p)
-            body = pb.createMultiBody(item_mass(it), col, basePosition=p.center, physicsClientId=cid)
-            pb.changeDynamics(
-                body,
-                -1,
-                lateralFriction=FRICTION,
-                rollingFriction=ROLLING_FRICTION,
-                spinningFriction=ROLLING_FRICTION,
-                restitution=0.0,
-                physicsClientId=cid,
-            )
-            bodies[p.item_id] = (body, it, p)
+        bodies = build_world(pb, cid, scene, plan)
         for _ in range(int(round(seconds * STEP_HZ))):
             pb.stepSimulation(physicsClientId=cid)
         rep = PhysicsReport(items=len(bodies), seconds=seconds)
         for iid, (body, it, p) in bodies.items():
-            pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
-            moved = float(np.linalg.norm(np.asarray(pos) - np.asarray(p.center)))
-            tilt = _tilt_deg(it, p, quat)
+            moved, tilt = pose_change(pb, cid, body, it, p)
             rep.moved[iid] = (moved, tilt)
             if moved > move_tol or tilt > tilt_tol_deg:
                 rep.movers.append(Mover(iid, moved, tilt))
