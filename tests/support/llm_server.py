@@ -19,6 +19,19 @@ from collections import deque
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 
+
+class _Server(ThreadingHTTPServer):
+    """A client that gives up on a slow answer (the timeout tests) hangs up mid-reply: that
+    is expected, not an error to print from the server thread."""
+
+    daemon_threads = True
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        if isinstance(sys.exc_info()[1], ConnectionError):
+            return
+        super().handle_error(request, client_address)
+
+
 FRAGILE = (
     "egg",
     "bread",
@@ -113,8 +126,7 @@ class StandIn:
                     beh = srv.script.popleft() if srv.script else {}
                 srv._respond(self, body, beh)
 
-        self.httpd = ThreadingHTTPServer(("127.0.0.1", port), Handler)
-        self.httpd.daemon_threads = True
+        self.httpd = _Server(("127.0.0.1", port), Handler)
         self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
 
     @property
