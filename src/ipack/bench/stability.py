@@ -8,6 +8,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -120,29 +121,34 @@ def jolt_movers(scene: Scene, plan: Plan) -> list[str]:
     pb = _pybullet()
     worst: dict[str, tuple[float, float, str]] = {}
     g = 9.81
-    for name, (ax, ay) in {"+x": (1, 0), "-x": (-1, 0), "+y": (0, 1), "-y": (0, -1)}.items():
-        cid = pb.connect(pb.DIRECT)
-        try:
-            bodies = build_world(pb, cid, scene, plan)
-            for seconds, gravity in (
-                (SETTLE_S, (0.0, 0.0, -g)),
-                (JOLT_S, (-JOLT_G * g * ax, -JOLT_G * g * ay, -g)),  # the box accelerates along +dir
-                (JOLT_REST_S, (0.0, 0.0, -g)),
-            ):
-                pb.setGravity(*gravity, physicsClientId=cid)
-                for _ in range(int(round(seconds * STEP_HZ))):
-                    pb.stepSimulation(physicsClientId=cid)
+    cid = pb.connect(pb.DIRECT)
+    try:
+        bodies = build_world(pb, cid, scene, plan)
+        _steps(pb, cid, SETTLE_S, (0.0, 0.0, -g))
+        settled = pb.saveState(physicsClientId=cid)  # settle once; every jolt starts from here
+        for name, (ax, ay) in {"+x": (1, 0), "-x": (-1, 0), "+y": (0, 1), "-y": (0, -1)}.items():
+            pb.restoreState(stateId=settled, physicsClientId=cid)
+            # the box accelerates along +dir: the items feel -dir
+            _steps(pb, cid, JOLT_S, (-JOLT_G * g * ax, -JOLT_G * g * ay, -g))
+            _steps(pb, cid, JOLT_REST_S, (0.0, 0.0, -g))
             for iid, (body, it, p) in bodies.items():
                 moved, tilt = pose_change(pb, cid, body, it, p)
                 fails = moved > MOVE_TOL or tilt > TILT_TOL_DEG
                 if fails and (iid not in worst or moved > worst[iid][0]):
                     worst[iid] = (moved, tilt, name)
-        finally:
-            pb.disconnect(physicsClientId=cid)
+    finally:
+        pb.disconnect(physicsClientId=cid)
     return [
         f"item '{iid}' moved {100 * m:.1f} cm and tipped {t:.0f} deg (jolt {d})"
         for iid, (m, t, d) in sorted(worst.items())
     ]
+
+
+def _steps(pb: Any, cid: int, seconds: float, gravity: tuple[float, float, float]) -> None:
+    """Simulate ``seconds`` under ``gravity`` (m/s^2, world frame = container frame)."""
+    pb.setGravity(*gravity, physicsClientId=cid)
+    for _ in range(int(round(seconds * STEP_HZ))):
+        pb.stepSimulation(physicsClientId=cid)
 
 
 def run_stability(
