@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ipack import Container, Item, NoContact, Scene, Status
+from ipack.errors import ItemFitError
 from ipack.model import Constraints
 from ipack.solve.bounds import heuristic_packing, infeasible_reason
 from ipack.solve.cpsat import CpSatBackend
@@ -73,7 +74,7 @@ def test_bounds_never_contradict_cp_sat():
         sc = sc.with_settings(objective="none")
         try:
             prob = build_problem(sc)
-        except Exception:
+        except ItemFitError:
             continue  # an item fits no orientation: the largest-item case, tested above
         why = infeasible_reason(prob, prob.boxes[0])
         status, _ = CpSatBackend().solve_box(prob, prob.boxes[0], 20)
@@ -131,7 +132,7 @@ def test_implied_constraints_never_change_the_verdict():
         sc = sc.with_settings(objective="none", support=True)
         try:
             prob = build_problem(sc)
-        except Exception:
+        except ItemFitError:
             continue  # an item fits no orientation
         got = []
         for implied in (True, False):
