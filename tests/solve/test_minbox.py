@@ -36,6 +36,28 @@ def test_paper_shape_floors_the_first_side():
     assert res.calls[0].dims == (0.5, 0.5, 0.5)  # the paper starts from a 0.5 m cube
 
 
+def test_paper_box_stands_on_its_end_for_a_tall_upright_item():
+    # a carton that must stand (0.16 m tall) and four small boxes: lying, (max(a, floor), a, a)
+    # needs a >= 0.16; the same box turned up, (a, a, floor), holds the carton at any a
+    tall = Item(id="eggs", dims=(0.07, 0.1, 0.16), upright=True, mass=0.4)
+    small = [Item(id=f"b{k}", dims=(0.07, 0.05, 0.04), mass=0.2) for k in range(4)]
+    sc = Scene(items=[tall, *small], containers=[Container(id="c", dims=(1, 1, 1))])
+    fam = _Family(sc, BoxShape.PAPER, None)
+    floor = 0.16 + 0.005
+    assert fam.dims(0.2) == pytest.approx((0.2, 0.2, 0.2))  # a above the floor: the cube
+    assert fam.dims(0.15) == pytest.approx((0.15, 0.15, floor))  # standing: the carton fits
+    assert fam.dims(0.05) == pytest.approx((floor, 0.05, 0.05))  # fits neither way: lying
+    res = minbox(sc, shape="paper", protocol="ipack")
+    assert res.dims is not None and res.plan is not None and res.plan.validated
+    assert res.dims[2] == pytest.approx(floor) and max(res.dims[:2]) < 0.16  # stood up
+    boxed = sc.with_containers([Container(id="minbox", dims=res.dims)])
+    assert independent_check(boxed, res.plan) == []
+    # may the carton lie, the box keeps the paper's orientation at every a
+    free = sc.model_copy(update={"items": (tall.model_copy(update={"upright": False}), *small)})
+    lying = _Family(free, BoxShape.PAPER, None)
+    assert all(lying.dims(a)[0] == pytest.approx(max(a, floor)) for a in (0.05, 0.1, 0.15, 0.3))
+
+
 def test_paper_protocol_stops_early_on_density():
     sc = cubes(8, 0.1, (1, 1, 1))
     paper = minbox(sc, shape="cube", protocol="paper")

@@ -2,7 +2,10 @@
 
 Box families (``shape``), all parametrised by one side ``a`` in metres:
 - ``paper``: ``(max(a, floor), a, a)`` from a 0.5 m cube; the first side is never below the
-  largest item dimension + 5 mm + 2 x padding (the paper's evaluation code);
+  largest item dimension + 5 mm + 2 x padding (the paper's evaluation code). Where an item
+  fits that box only standing on its end, ``(a, a, max(a, floor))`` (an egg carton or a
+  bleach bottle that must stay upright and is taller than ``a``), the box stands: the same box
+  turned up, of the same volume; otherwise it lies as in the paper;
 - ``cube``: ``(a, a, a)``;
 - ``proportional``: ``a * ref / ref[0]`` keeps a given box's proportions;
 - ``free``: the ``paper`` family first, then every side on its own, which finds flatter or

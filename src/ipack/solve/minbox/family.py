@@ -14,7 +14,16 @@ PAPER_MARGIN = 0.005
 
 
 class _Family:
+    """The boxes of one search, a function of one side ``a`` (see ``ipack.solve.minbox``).
+
+    A box of the paper family, ``(max(a, floor), a, a)``, stands on its end, as
+    ``(a, a, max(a, floor))``, where an item does not fit it lying but fits it standing: an item
+    that must stay upright and is taller than ``a`` (an egg carton, a bleach bottle). The box is
+    the same, turned up, with the same volume; lying is kept wherever both fit (the paper's
+    orientation), so scenes whose items may all lie down search exactly the paper's boxes."""
+
     def __init__(self, scene: Scene, shape: BoxShape, ref: Vec3 | None):
+        self.scene = scene
         self.shape = shape
         pad = scene.settings.padding
         self.floor = max(max(it.dims) for it in scene.items) + PAPER_MARGIN + 2 * pad
@@ -22,7 +31,12 @@ class _Family:
 
     def dims(self, a: float) -> Vec3:
         if self.shape is BoxShape.PAPER:
-            return (max(a, self.floor), a, a)
+            lying = (max(a, self.floor), a, a)
+            if a < self.floor and not _fits_alone(self.scene, lying):
+                standing = (a, a, self.floor)
+                if _fits_alone(self.scene, standing):
+                    return standing
+            return lying
         if self.shape is BoxShape.CUBE:
             return (a, a, a)
         assert self.ref is not None
@@ -37,13 +51,15 @@ def _volume(d: Vec3) -> float:
 
 
 def _fits_alone(scene: Scene, dims: Vec3) -> bool:
+    """Does every item fit a box of ``dims`` on its own, in one of its allowed orientations?"""
     pad = scene.settings.padding
+    kinds = {(it.dims, scene.allowed_orientations(it)) for it in scene.items}
     return all(
         any(
             d[0] + 2 * pad <= dims[0] and d[1] + 2 * pad <= dims[1] and d[2] <= dims[2]
-            for d in (placed_dims(it.dims, k) for k in scene.allowed_orientations(it))
+            for d in (placed_dims(item_dims, k) for k in allowed)
         )
-        for it in scene.items
+        for item_dims, allowed in kinds
     )
 
 

@@ -25,7 +25,10 @@ class Protocol(str, Enum):
 
 #: What each family searches, in words (printed by ``ipack minbox``).
 FAMILIES = {
-    BoxShape.PAPER: "paper family (max(a, largest item + 5 mm + 2 x padding), a, a)",
+    BoxShape.PAPER: (
+        "paper family (max(a, largest item + 5 mm + 2 x padding), a, a); stood on its end where "
+        "an upright item is taller than a"
+    ),
     BoxShape.CUBE: "cube family (a, a, a)",
     BoxShape.PROPORTIONAL: "proportional family (the first candidate's proportions, scaled)",
     BoxShape.FREE: "free shape (every side on its own, from the paper family's box)",

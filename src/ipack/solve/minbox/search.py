@@ -101,7 +101,8 @@ class _Search:
             return a * 2  # ``run`` stops once a side would exceed MAX_SIDE
         if self.lo is None:
             return a / 2
-        dh, dl = self.fam.dims(self.hi), self.fam.dims(self.lo)
+        # sorted: a paper-family box may stand on its end at one a and lie at the other
+        dh, dl = sorted(self.fam.dims(self.hi)), sorted(self.fam.dims(self.lo))
         if max(dh[k] - dl[k] for k in range(3)) <= self.tol:
             return None
         return (self.lo + self.hi) / 2
