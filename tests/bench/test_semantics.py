@@ -118,3 +118,41 @@ def test_a_free_box_search_is_never_less_dense_than_the_box_family():
     assert family["density"] is not None and free["density"] is not None
     assert free["density"] >= family["density"] - 1e-9
     assert free["constraints"] == family["constraints"]
+
+
+def test_split_bench_hands_deterministic_budgets_and_prefer_growth_to_every_solve(monkeypatch):
+    import ipack.bench.semantics_split as split
+
+    seen = []
+
+    def fake_trial(fold, sc, method, solver, protocol, theta, shape="paper", prefer_growth=0.0):
+        seen.append((sc.settings, method, shape, prefer_growth))
+        return {"fold": fold.name, "scene": sc.name, "method": method, "density": 0.5, "C": 0}
+
+    monkeypatch.setattr(split, "trial", fake_trial)
+    monkeypatch.setattr(split, "_summary", lambda trials: {})
+    rep = split.run_split_bench(
+        "participants", n=1, folds=2, time_limit=3, progress=False, deterministic=True, prefer_growth=0.05
+    )
+    assert len(seen) == 2 * len(split.METHODS)
+    assert all(s.deterministic and s.threads == 1 and s.time_limit == 3 for s, *_ in seen)
+    assert {g for *_, g in seen} == {0.05}
+    assert rep["config"]["deterministic"] is True and rep["config"]["prefer_growth"] == 0.05
+    seen.clear()
+    split.run_split_bench("participants", n=1, folds=2, time_limit=3, progress=False)
+    assert not any(s.deterministic for s, *_ in seen) and {g for *_, g in seen} == {0.0}
+
+
+def test_split_bench_rejects_a_growth_outside_zero_to_one():
+    with pytest.raises(IpackError, match="prefer_growth 1.5"):
+        run_split_bench("participants", prefer_growth=1.5)
+    r = run_cli("bench", "semantics", "--split", "participants", "--prefer-growth", "2")
+    assert r.returncode == 2 and "--prefer-growth" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_deterministic_trial_gives_the_same_box_twice():
+    fold = participant_folds(2, 1, seed=3)[0]
+    sc = fold.scenes[0].with_settings(time_limit=1, deterministic=True, threads=1)
+    a = trial(fold, sc, "both", "cpsat", "paper", 0.4)
+    b = trial(fold, sc, "both", "cpsat", "paper", 0.4)
+    assert a["box"] is not None and a["box"] == b["box"] and a["violations"] == b["violations"]

@@ -64,10 +64,16 @@ def run_semantics_bench(
     theta: float = 0.4,
     prefs_path: str | None = None,
     progress: bool = True,
+    deterministic: bool = False,
+    prefer_growth: float = 0.0,
 ) -> dict[str, Any]:
-    """Min-box each scene under each method; score density, C and N_o."""
+    """Min-box each scene under each method; score density, C and N_o. ``deterministic``:
+    CP-SAT work budgets instead of the clock; ``prefer_growth``: as ``minbox``'s."""
     prefs = load_preferences(prefs_path)
-    scenes = [s.with_settings(time_limit=time_limit) for s in semantic_scenes(n, seed)]
+    solve: dict[str, Any] = {"time_limit": time_limit}
+    if deterministic:
+        solve |= {"deterministic": True, "threads": 1}
+    scenes = [s.with_settings(**solve) for s in semantic_scenes(n, seed)]
     trials = []
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("semantics", total=len(scenes) * len(METHODS))
@@ -80,7 +86,7 @@ def run_semantics_bench(
                     run, _ = apply_generator(sc, "knowledge:rules")
                 else:
                     run = sc.with_constraints(oracle_constraints(sc, prefs, theta))
-                res = minbox(run, solver=solver, protocol=protocol)
+                res = minbox(run, solver=solver, protocol=protocol, prefer_growth=prefer_growth)
                 row: dict[str, Any] = {
                     "scene": sc.name,
                     "method": method,
@@ -117,6 +123,8 @@ def run_semantics_bench(
             "time_limit": time_limit,
             "protocol": protocol,
             "theta": theta,
+            "deterministic": deterministic,
+            "prefer_growth": prefer_growth,
             "prefs": prefs.source,
         },
         "trials": trials,
@@ -129,7 +137,9 @@ def print_semantics(console: Console, report: dict[str, Any]) -> None:
     cfg = report["config"]
     t = Table(
         title=f"bench semantics: {cfg['n']} BoxED scenes (4 fragile + 5 other), seed "
-        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']}",
+        f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, theta {cfg['theta']}"
+        + (", deterministic" if cfg.get("deterministic") else "")
+        + (f", prefer-growth {cfg['prefer_growth']:g}" if cfg.get("prefer_growth") else ""),
         title_justify="left",
     )
     for col in (

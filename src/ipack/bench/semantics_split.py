@@ -218,18 +218,27 @@ def run_split_bench(
     progress: bool = True,
     shape: str = "paper",
     prefer_growth: float = 0.0,
+    deterministic: bool = False,
 ) -> dict[str, Any]:
     """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only.
-    ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box)."""
+    ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box).
+    ``deterministic``: every CP-SAT solve stops on a work budget of ``time_limit``
+    deterministic seconds on one worker (``Settings.deterministic``), so a run gives the same
+    boxes under any load. ``prefer_growth``: see ``trial``."""
     if split not in SPLITS:
         raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
+    if not 0.0 <= prefer_growth <= 1.0:
+        raise IpackError(f"prefer_growth {prefer_growth:g} must lie in [0, 1] (a share of the box volume)")
+    solve_settings: dict[str, Any] = {"time_limit": time_limit}
+    if deterministic:
+        solve_settings |= {"deterministic": True, "threads": 1}
     fs = participant_folds(folds, n, seed) if split == "participants" else class_folds(k, n, seed)
     trials = []
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("semantics", total=sum(len(f.scenes) for f in fs) * len(METHODS))
         for fold in fs:
             for sc in fold.scenes:
-                sc = sc.with_settings(time_limit=time_limit)
+                sc = sc.with_settings(**solve_settings)
                 for m in METHODS:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
                     trials.append(trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth))
@@ -246,6 +255,7 @@ def run_split_bench(
             "protocol": protocol,
             "shape": shape,
             "prefer_growth": prefer_growth,
+            "deterministic": deterministic,
             "theta": theta,
         },
         "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
@@ -314,7 +324,9 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
     t = Table(
         title=f"bench semantics --split {cfg['split']}: {cfg['folds']} folds x {cfg['n']} scenes, seed "
         f"{cfg['seed']}, {cfg['solver']}, protocol {cfg['protocol']}, shape {cfg.get('shape', 'paper')}, "
-        f"theta {cfg['theta']} (scores on unseen "
+        f"prefer-growth {cfg.get('prefer_growth', 0.0):g}, "
+        + ("deterministic, " if cfg.get("deterministic") else "")
+        + f"theta {cfg['theta']} (scores on unseen "
         + ("participants" if cfg["split"] == "participants" else "classes and participants")
         + " only)",
         title_justify="left",

@@ -10,7 +10,15 @@ from typing import Optional
 
 import typer
 
-from ipack.cli.common import JsonOpt, NoCacheOpt, console, emit_json, err_console
+from ipack.cli.common import (
+    DeterministicOpt,
+    JsonOpt,
+    NoCacheOpt,
+    PreferGrowthOpt,
+    console,
+    emit_json,
+    err_console,
+)
 from ipack.errors import IpackError
 
 app = typer.Typer()
@@ -34,6 +42,8 @@ def bench_semantics(
     k: int = typer.Option(4, "--k", help="Classes held out per fold (--split classes)."),
     folds: int = typer.Option(4, "--folds", help="Participant folds (--split participants)."),
     shape: str = typer.Option("paper", "--shape", help="paper (the authors' box family) or free (--split)."),
+    deterministic: bool = DeterministicOpt,
+    prefer_growth: float = PreferGrowthOpt,
     as_json: bool = JsonOpt,
 ) -> None:
     """Vanilla vs knowledge-base vs oracle constraints: median density and aC; with --split,
@@ -55,6 +65,8 @@ def bench_semantics(
             theta=theta,
             progress=not as_json,
             shape=shape,
+            prefer_growth=prefer_growth,
+            deterministic=deterministic,
         )
         if as_json:
             emit_json(rep)
@@ -70,6 +82,8 @@ def bench_semantics(
         theta=theta,
         prefs_path=prefs,
         progress=not as_json,
+        deterministic=deterministic,
+        prefer_growth=prefer_growth,
     )
     if as_json:
         emit_json(report)
