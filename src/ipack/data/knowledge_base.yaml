@@ -26,6 +26,10 @@
 #     upright       must stay upright (open top or loose lid: oil, opened punnets,
 #                   cups, egg cartons); else a bottle or can may lie on its side, carrying nothing
 #     leaks         optional, default false: liquid that leaks when laid down (cleaning liquids): kept upright
+#     up            optional, default given: which side is up for an item kept upright -- given (the
+#                   item's own h axis), shortest (tray, punnet, egg carton: lid up on its largest
+#                   face) or longest (carton, bottle: stands on its smallest face), whatever frame
+#                   a scene's dims come in (a mesh's canonical pose, a detector's box)
 #     top           flat | lidded | deformable | round | uneven: what the upper face offers as a
 #                   base (lidded: film, foil or snap lid of a cup, tub, punnet or sealed tray --
 #                   not a base). Default: from shape, rigidity and stack_base (kb.py)
@@ -33,19 +37,19 @@
 #                   Default: from shape, rigidity and breakable (kb.py)
 version: 1
 families:
-  berries:      {shape: box, rigidity: soft, crush_kg: 0.0, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, top: lidded, packaging: punnet}
+  berries:      {shape: box, rigidity: soft, crush_kg: 0.0, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, top: lidded, packaging: punnet, up: shortest}
   soft_fruit:   {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, top: round, packaging: loose}
   hard_fruit:   {shape: sphere, rigidity: firm, crush_kg: 0.3, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: loose}
   vegetable:    {shape: irregular, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false, packaging: loose}
   leafy:        {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: loose}
   produce_bag:  {shape: bag, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
   bakery:       {shape: irregular, rigidity: soft, crush_kg: 0.1, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false, packaging: bag}
-  eggs:         {shape: box, rigidity: firm, crush_kg: 0.3, breakable: true, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: true, packaging: carton}
+  eggs:         {shape: box, rigidity: firm, crush_kg: 0.3, breakable: true, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: true, packaging: carton, up: shortest}
   dairy_cup:    {shape: cylinder, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, top: lidded, packaging: tub}
   dairy_block:  {shape: box, rigidity: firm, crush_kg: 3.0, breakable: false, stack_base: good, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false}
-  carton:       {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton}
-  chilled_carton: {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton}
-  raw_meat:     {shape: box, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: raw_meat, food: true, ready_to_eat: false, upright: true, top: lidded, packaging: tray}
+  carton:       {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton, up: longest}
+  chilled_carton: {shape: box, rigidity: rigid, crush_kg: 4.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: true, packaging: carton, up: longest}
+  raw_meat:     {shape: box, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: good, temperature: chilled, wet: true, moisture_sensitive: false, contamination: raw_meat, food: true, ready_to_eat: false, upright: true, top: lidded, packaging: tray, up: shortest}
   deli:         {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: chilled, wet: false, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: true, upright: false, top: lidded, packaging: tray}
   frozen:       {shape: box, rigidity: rigid, crush_kg: 5.0, breakable: false, stack_base: good, temperature: frozen, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
   frozen_bag:   {shape: bag, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: frozen, wet: true, moisture_sensitive: false, contamination: none, food: true, ready_to_eat: false, upright: false}
@@ -58,7 +62,7 @@ families:
   dry_bag:      {shape: bag, rigidity: firm, crush_kg: 8.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: false, upright: false}
   snack_bag:    {shape: bag, rigidity: soft, crush_kg: 0.2, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
   sweets:       {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: true, ready_to_eat: true, upright: false}
-  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false, leaks: true, packaging: bottle}
+  cleaning:     {shape: irregular, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: chemical, food: false, ready_to_eat: false, upright: false, leaks: true, packaging: bottle, up: longest}
   cleaning_box: {shape: box, rigidity: firm, crush_kg: 5.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: chemical, food: false, ready_to_eat: false, upright: false}
   toiletry:     {shape: irregular, rigidity: firm, crush_kg: 2.0, breakable: false, stack_base: poor, temperature: ambient, wet: false, moisture_sensitive: false, contamination: none, food: false, ready_to_eat: false, upright: false, packaging: bottle}
   paper:        {shape: box, rigidity: firm, crush_kg: 1.0, breakable: false, stack_base: good, temperature: ambient, wet: false, moisture_sensitive: true, contamination: none, food: false, ready_to_eat: false, upright: false}
@@ -79,7 +83,7 @@ classes:
   - {id: plum, family: soft_fruit, aliases: [plums, pflaume, pflaumen, prune, prunes, zwetschgen], dims: [0.05, 0.05, 0.05], mass: [0.03, 0.08], shape: sphere}
   - {id: apricot, family: soft_fruit, aliases: [apricots, aprikose, aprikosen, abricot, abricots], dims: [0.045, 0.045, 0.045], mass: [0.03, 0.06], shape: sphere}
   - {id: avocado, family: soft_fruit, aliases: [avocados, avocat, avocats], dims: [0.10, 0.07, 0.07], mass: [0.15, 0.3]}
-  - {id: tomato, family: soft_fruit, aliases: [tomatoes, cherry tomatoes, vine tomatoes, tomate, tomaten, tomates], dims: [0.07, 0.07, 0.06], mass: [0.08, 0.5], ready_to_eat: true, upright: true}
+  - {id: tomato, family: soft_fruit, aliases: [tomatoes, cherry tomatoes, vine tomatoes, tomate, tomaten, tomates], dims: [0.07, 0.07, 0.06], mass: [0.08, 0.5], ready_to_eat: true, upright: true, up: shortest}
   - {id: mango, family: soft_fruit, aliases: [mangos, mangoes, mangue], dims: [0.13, 0.09, 0.08], mass: [0.25, 0.5]}
   - {id: kiwi, family: soft_fruit, aliases: [kiwis, kiwifruit, kiwi fruit], dims: [0.07, 0.05, 0.05], mass: [0.07, 0.12]}
   - {id: fig, family: soft_fruit, aliases: [figs, feige, feigen, figue, figues], dims: [0.05, 0.05, 0.05], mass: [0.04, 0.07]}
@@ -107,7 +111,7 @@ classes:
   - {id: cauliflower, family: vegetable, aliases: [blumenkohl, chou-fleur, chou fleur], dims: [0.18, 0.18, 0.15], mass: [0.6, 1.2], crush_kg: 2.0}
   - {id: cabbage, family: vegetable, aliases: [white cabbage, red cabbage, kohl, weisskohl, rotkohl, chou], dims: [0.18, 0.18, 0.16], mass: [0.8, 2.0], crush_kg: 5.0}
   - {id: eggplant, family: vegetable, aliases: [aubergine, aubergines, eggplants], dims: [0.20, 0.08, 0.08], mass: [0.25, 0.4], crush_kg: 0.5}
-  - {id: mushrooms, family: leafy, aliases: [mushroom, fresh mushrooms, champignons, pilze], dims: [0.15, 0.10, 0.06], mass: [0.2, 0.5], shape: box, upright: true, ready_to_eat: false, top: lidded, packaging: punnet}
+  - {id: mushrooms, family: leafy, aliases: [mushroom, fresh mushrooms, champignons, pilze], dims: [0.15, 0.10, 0.06], mass: [0.2, 0.5], shape: box, upright: true, ready_to_eat: false, top: lidded, packaging: punnet, up: shortest}
   - {id: corn_cob, family: vegetable, aliases: [corn on the cob, sweetcorn cobs, maiskolben], dims: [0.20, 0.06, 0.06], mass: [0.2, 0.4], shape: cylinder}
   - {id: leek, family: vegetable, aliases: [leeks, lauch, poireau], dims: [0.40, 0.05, 0.05], mass: [0.2, 0.4], shape: cylinder}
   - {id: celery, family: vegetable, aliases: [celery sticks, sellerie, staudensellerie, celeri], dims: [0.35, 0.10, 0.08], mass: [0.4, 0.8]}
@@ -121,8 +125,8 @@ classes:
   - {id: baguette, family: bakery, aliases: [french bread, baguettes, stangenbrot], dims: [0.60, 0.07, 0.06], mass: [0.25, 0.3]}
   - {id: bread_rolls, family: bakery, aliases: [rolls, buns, bread rolls, broetchen, semmeln, petits pains], dims: [0.25, 0.18, 0.08], mass: [0.2, 0.5], shape: bag}
   - {id: croissants, family: bakery, aliases: [croissant, pastries, pastry, danish], dims: [0.25, 0.15, 0.07], mass: [0.15, 0.4], crush_kg: 0.0}
-  - {id: cake, family: bakery, aliases: [cakes, birthday cake, kuchen, torte, gateau], dims: [0.22, 0.22, 0.10], mass: [0.5, 1.5], shape: box, crush_kg: 0.0, upright: true, packaging: box}
-  - {id: muffins, family: bakery, aliases: [muffin, cupcakes, cupcake], dims: [0.20, 0.14, 0.08], mass: [0.25, 0.5], shape: box, crush_kg: 0.0, upright: true, packaging: box}
+  - {id: cake, family: bakery, aliases: [cakes, birthday cake, kuchen, torte, gateau], dims: [0.22, 0.22, 0.10], mass: [0.5, 1.5], shape: box, crush_kg: 0.0, upright: true, packaging: box, up: shortest}
+  - {id: muffins, family: bakery, aliases: [muffin, cupcakes, cupcake], dims: [0.20, 0.14, 0.08], mass: [0.25, 0.5], shape: box, crush_kg: 0.0, upright: true, packaging: box, up: shortest}
   - {id: tortillas, family: bakery, aliases: [tortilla wraps, wraps, flatbread, pita], dims: [0.26, 0.22, 0.03], mass: [0.3, 0.5], crush_kg: 2.0, shape: bag, stack_base: good}
   - {id: donuts, family: bakery, aliases: [doughnut, doughnuts, donut, krapfen, berliner], dims: [0.25, 0.18, 0.07], mass: [0.2, 0.5], shape: box, crush_kg: 0.0, packaging: box}
   - {id: crispbread, family: dry_box, aliases: [knaeckebrot, rice cakes, reiswaffeln, crispbread, ryvita, wasa], dims: [0.25, 0.10, 0.05], mass: [0.1, 0.25], crush_kg: 0.5, breakable: true}
@@ -133,9 +137,9 @@ classes:
   - {id: pudding_cup, family: dairy_cup, aliases: [pudding cups, dessert cup, creme dessert, mousse au chocolat], dims: [0.07, 0.07, 0.06], mass: [0.1, 0.5]}
   - {id: cream_tub, family: dairy_cup, aliases: [sour cream, creme fraiche, cream cheese tub, saure sahne, schmand, cottage cheese, hummus], dims: [0.09, 0.09, 0.07], mass: [0.15, 0.3]}
   - {id: milk_carton, family: chilled_carton, aliases: [milk, milk carton, 1 l milk, whole milk, semi skimmed milk, vollmilch, milch, h-milch, lait, lait demi ecreme], dims: [0.07, 0.07, 0.195], mass: [1.0, 1.1]}
-  - {id: milk_bottle, family: plastic_bottle, aliases: [milk jug, bottle of milk, milchflasche, 2 l milk, bouteille de lait], dims: [0.11, 0.11, 0.26], mass: [1.0, 2.1], temperature: chilled, wet: true, upright: true}
+  - {id: milk_bottle, family: plastic_bottle, aliases: [milk jug, bottle of milk, milchflasche, 2 l milk, bouteille de lait], dims: [0.11, 0.11, 0.26], mass: [1.0, 2.1], temperature: chilled, wet: true, upright: true, up: longest}
   - {id: cream_carton, family: chilled_carton, aliases: [cream, whipping cream, heavy cream, sahne, schlagsahne, creme liquide], dims: [0.06, 0.045, 0.11], mass: [0.2, 0.3]}
-  - {id: drinking_yogurt, family: plastic_bottle, aliases: [kefir, buttermilk, buttermilch, ayran, yogurt drink], dims: [0.07, 0.07, 0.18], mass: [0.5, 1.0], temperature: chilled, wet: true, upright: true}
+  - {id: drinking_yogurt, family: plastic_bottle, aliases: [kefir, buttermilk, buttermilch, ayran, yogurt drink], dims: [0.07, 0.07, 0.18], mass: [0.5, 1.0], temperature: chilled, wet: true, upright: true, up: longest}
   - {id: butter, family: dairy_block, aliases: [butter block, pack of butter, margarine, beurre], dims: [0.103, 0.053, 0.024], mass: [0.25, 0.25]}
   - {id: cheese_block, family: dairy_block, aliases: [cheese, cheddar, gouda, emmental, parmesan wedge, kaese, fromage, comte], dims: [0.12, 0.07, 0.04], mass: [0.2, 0.5]}
   - {id: cheese_slices, family: deli, aliases: [sliced cheese, cheese slices, kaesescheiben, fromage en tranches], dims: [0.15, 0.12, 0.02], mass: [0.15, 0.25]}
@@ -189,8 +193,8 @@ classes:
   - {id: wine_bottle, family: glass_bottle, aliases: [wine, red wine, white wine, rose, prosecco, champagne, wein, rotwein, weisswein, sekt, vin, bouteille de vin], dims: [0.08, 0.08, 0.30], mass: [1.2, 1.6]}
   - {id: beer_bottle, family: glass_bottle, aliases: [beer, bottle of beer, lager, ale, bier, flaschenbier, biere], dims: [0.065, 0.065, 0.23], mass: [0.5, 0.9]}
   - {id: spirits_bottle, family: glass_bottle, aliases: [vodka, whisky, whiskey, gin, rum, schnaps, liquor, spiritueux], dims: [0.09, 0.09, 0.28], mass: [1.2, 1.8]}
-  - {id: oil_bottle, family: glass_bottle, aliases: [olive oil, oil, vegetable oil, sunflower oil, olivenoel, oel, huile, huile d olive], dims: [0.07, 0.07, 0.28], mass: [0.8, 1.2], upright: true}
-  - {id: vinegar_bottle, family: glass_bottle, aliases: [vinegar, balsamic vinegar, essig, vinaigre], dims: [0.07, 0.07, 0.25], mass: [0.6, 1.0], upright: true}
+  - {id: oil_bottle, family: glass_bottle, aliases: [olive oil, oil, vegetable oil, sunflower oil, olivenoel, oel, huile, huile d olive], dims: [0.07, 0.07, 0.28], mass: [0.8, 1.2], upright: true, up: longest}
+  - {id: vinegar_bottle, family: glass_bottle, aliases: [vinegar, balsamic vinegar, essig, vinaigre], dims: [0.07, 0.07, 0.25], mass: [0.6, 1.0], upright: true, up: longest}
   - {id: sauce_bottle_glass, family: glass_bottle, aliases: [soy sauce, worcestershire, hot sauce, tabasco, sojasauce, sauce soja], dims: [0.06, 0.06, 0.18], mass: [0.2, 0.5]}
   - {id: juice_glass_bottle, family: glass_bottle, aliases: [glass bottle of juice, smoothie bottle, fresh juice, saft glasflasche], dims: [0.07, 0.07, 0.22], mass: [0.5, 1.2], temperature: chilled, wet: true}
   # --- plastic bottles, drinks ---
@@ -202,7 +206,7 @@ classes:
   - {id: mustard_bottle, family: plastic_bottle, aliases: [mustard, senf, moutarde, mustard bottle, dijon], dims: [0.065, 0.049, 0.16], mass: [0.25, 0.6]}
   - {id: mayonnaise_bottle, family: plastic_bottle, aliases: [mayonnaise, mayo, plastic bottle of mayonaise, plastic bottle of mayonnaise, remoulade], dims: [0.0646, 0.041, 0.148], mass: [0.4, 0.5]}
   - {id: bbq_sauce, family: plastic_bottle, aliases: [bbq sauce, barbecue sauce, plastic bottle of bbq sauce, grillsauce, salad dressing, dressing, sauce barbecue], dims: [0.065, 0.0435, 0.148], mass: [0.4, 0.6]}
-  - {id: syrup_bottle, family: plastic_bottle, aliases: [maple syrup, syrup, sirup, sirop, chocolate syrup], dims: [0.07, 0.07, 0.20], mass: [0.4, 0.8], upright: true}
+  - {id: syrup_bottle, family: plastic_bottle, aliases: [maple syrup, syrup, sirup, sirop, chocolate syrup], dims: [0.07, 0.07, 0.20], mass: [0.4, 0.8], upright: true, up: longest}
   - {id: sports_drink, family: plastic_bottle, aliases: [energy drink bottle, isotonic drink, gatorade, powerade, iced tea, eistee, the glace], dims: [0.07, 0.07, 0.22], mass: [0.5, 0.8]}
   - {id: soda_can, family: drink_can, aliases: [can of soda, can of cola, coke can, beer can, energy drink, red bull, dose cola, bierdose, canette], dims: [0.066, 0.066, 0.122], mass: [0.35, 0.55]}
   - {id: can_six_pack, family: drink_can, aliases: [six pack, 6 pack cans, sixpack, pack of cans], dims: [0.20, 0.135, 0.122], mass: [2.0, 3.3], shape: box}
@@ -213,7 +217,7 @@ classes:
   - {id: uht_milk, family: carton, aliases: [uht milk, long life milk, h milch, haltbare milch, lait uht], dims: [0.07, 0.07, 0.195], mass: [1.0, 1.1]}
   - {id: broth_carton, family: carton, aliases: [broth, stock, chicken stock, vegetable broth, bruehe, gemuesebruehe, bouillon], dims: [0.07, 0.06, 0.17], mass: [0.5, 1.05]}
   - {id: passata_carton, family: carton, aliases: [passata, tomato passata, strained tomatoes, passierte tomaten, coulis de tomate], dims: [0.07, 0.06, 0.16], mass: [0.5, 0.55]}
-  - {id: wine_box, family: carton, aliases: [boxed wine, bag in box, wine box], dims: [0.25, 0.12, 0.20], mass: [2.0, 3.2], crush_kg: 10.0}
+  - {id: wine_box, family: carton, aliases: [boxed wine, bag in box, wine box], dims: [0.25, 0.12, 0.20], mass: [2.0, 3.2], crush_kg: 10.0, up: given}
   # --- dry goods: boxes ---
   - {id: cereal_box, family: dry_box, aliases: [cereal, breakfast cereal, cornflakes, corn flakes, muesli, granola, cheerios, kelloggs, muesli box, cereales, muesli packung], dims: [0.30, 0.20, 0.07], mass: [0.375, 0.75]}
   - {id: pasta_box, family: dry_box, aliases: [pasta, spaghetti, spaghetti box, macaroni, penne, lasagne sheets, nudeln, teigwaren, pates, spaghetti in a cardboard box, barilla], dims: [0.25, 0.05, 0.03], mass: [0.5, 0.5]}
@@ -263,13 +267,13 @@ classes:
   # --- toiletries ---
   - {id: toothpaste, family: toiletry, aliases: [toothpaste, toothpaste tube, zahnpasta, zahncreme, dentifrice, colgate, signal, sensodyne], dims: [0.19, 0.05, 0.035], mass: [0.1, 0.15], rigidity: soft, packaging: tube}
   - {id: toothbrush, family: toiletry, aliases: [toothbrush, tooth brush, zahnbuerste, brosse a dents, oral b], dims: [0.19, 0.025, 0.02], mass: [0.015, 0.03], crush_kg: 0.5, packaging: loose}
-  - {id: shampoo, family: toiletry, aliases: [shampoo, conditioner, hair conditioner, shampooing, spuelung, head and shoulders, pantene], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical}
-  - {id: shower_gel, family: toiletry, aliases: [shower gel, body wash, liquid soap, hand soap, duschgel, gel douche, savon liquide, dove body wash], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical}
+  - {id: shampoo, family: toiletry, aliases: [shampoo, conditioner, hair conditioner, shampooing, spuelung, head and shoulders, pantene], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical, up: longest}
+  - {id: shower_gel, family: toiletry, aliases: [shower gel, body wash, liquid soap, hand soap, duschgel, gel douche, savon liquide, dove body wash], dims: [0.08, 0.05, 0.20], mass: [0.3, 0.6], upright: true, contamination: chemical, up: longest}
   - {id: deodorant, family: toiletry, aliases: [deodorant, deo, antiperspirant, body spray, deodorant spray, axe, rexona, hairspray, haarspray], dims: [0.05, 0.05, 0.15], mass: [0.1, 0.25], shape: cylinder}
   - {id: soap_bar, family: toiletry, aliases: [soap, bar of soap, seife, savon, dove soap], dims: [0.09, 0.06, 0.03], mass: [0.1, 0.15], shape: box, stack_base: good}
   - {id: lotion, family: toiletry, aliases: [lotion, body lotion, hand cream, moisturizer, sunscreen, sun cream, creme, nivea, sonnencreme], dims: [0.07, 0.04, 0.18], mass: [0.2, 0.5]}
   - {id: razor, family: toiletry, aliases: [razor, razors, razor blades, rasierer, rasierklingen, rasoir, gillette], dims: [0.18, 0.08, 0.03], mass: [0.05, 0.15], shape: box}
-  - {id: mouthwash, family: toiletry, aliases: [mouthwash, mundwasser, bain de bouche, listerine], dims: [0.09, 0.06, 0.22], mass: [0.5, 1.1], upright: true}
+  - {id: mouthwash, family: toiletry, aliases: [mouthwash, mundwasser, bain de bouche, listerine], dims: [0.09, 0.06, 0.22], mass: [0.5, 1.1], upright: true, up: longest}
   - {id: cotton_pads, family: paper, aliases: [cotton pads, cotton wool, cotton buds, q tips, wattepads, wattestaebchen, coton], dims: [0.15, 0.08, 0.08], mass: [0.05, 0.1], shape: bag}
   - {id: feminine_hygiene, family: paper, aliases: [tampons, sanitary pads, pads, binden, serviettes hygieniques, always], dims: [0.15, 0.10, 0.08], mass: [0.1, 0.3]}
   - {id: medicine, family: household, aliases: [medicine, pills, tablets, painkillers, aspirin, ibuprofen, paracetamol, vitamins, tabletten, medikamente, medicaments, cough syrup], dims: [0.10, 0.05, 0.03], mass: [0.02, 0.2], crush_kg: 2.0}

@@ -11,6 +11,7 @@ from typing import Protocol
 
 from ipack.errors import IpackError, MissingDependencyError, ProviderError
 from ipack.model import Constraints, Item, Scene
+from ipack.model.orientation import ALL_ORIENTATIONS, placed_dims
 from ipack.semantics.combine import MODES, derive_classes, derive_constraints
 from ipack.semantics.learned import StackingModel
 from ipack.semantics.matching import Match, Matcher, default_matcher
@@ -36,6 +37,9 @@ class Derivation:
     constraints: Constraints
     matches: dict[str, Match] = field(default_factory=dict)
     upright: set[str] = field(default_factory=set)
+    #: for upright items whose class says which side is up whatever the frame of the dims:
+    #: ``shortest`` (lid up on the largest face) or ``longest`` (standing on the smallest face)
+    up: dict[str, str] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     source: str = ""
     stats: dict = field(default_factory=dict)  # e.g. LLM latency and token counts
@@ -129,6 +133,8 @@ class KnowledgeGenerator:
                 log.warning(msg)
             elif p.props.upright or p.props.leaks:
                 d.upright.add(p.item.id)
+                if p.props.up != "given":
+                    d.up[p.item.id] = p.props.up
         return d
 
 
@@ -228,11 +234,21 @@ def apply_generator(scene: Scene, spec: str | ConstraintGenerator = "knowledge")
     upright set on items the generator knows must stay upright (unless the scene says)."""
     gen = get_generator(spec) if isinstance(spec, str) else spec
     d = gen.generate(scene)
-    items = tuple(
-        it.model_copy(update={"upright": True})
-        if it.id in d.upright and it.allowed_orientations is None and not it.upright
-        else it
-        for it in scene.items
-    )
+    items = tuple(kept_up(it, d.up.get(it.id, "given")) if it.id in d.upright else it for it in scene.items)
     out = scene.model_copy(update={"items": items, "constraints": scene.constraints.merged(d.constraints)})
     return out, d
+
+
+def kept_up(item: Item, up: str = "given") -> Item:
+    """``item`` kept upright, unless the scene already fixes its orientations. ``up`` says
+    which side is up: ``given`` (the item's own h axis), ``shortest`` or ``longest`` (its
+    shortest or longest side vertical, in any frame the dims came in: an egg carton whose dims
+    list its 0.16 m length last lies lid up, a juice carton listed lying stands)."""
+    if item.allowed_orientations is not None or item.upright:
+        return item
+    if up != "given":
+        side = min(item.dims) if up == "shortest" else max(item.dims)
+        if item.dims[2] != side:
+            keep = tuple(k for k in ALL_ORIENTATIONS if placed_dims(item.dims, k)[2] == side)
+            return item.model_copy(update={"allowed_orientations": keep})
+    return item.model_copy(update={"upright": True})

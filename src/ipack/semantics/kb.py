@@ -118,6 +118,15 @@ class Properties(BaseModel):
     leaks: bool = Field(
         False, description="Liquid that leaks when laid down (cleaning liquids): kept upright like upright."
     )
+    up: str = Field(
+        "given",
+        pattern="^(given|shortest|longest)$",
+        description=(
+            "Which side is 'up' for an item kept upright: given (the item's own h axis), "
+            "shortest (a tray, punnet or egg carton lies lid up on its largest face) or longest "
+            "(a carton or bottle stands on its smallest face), whatever frame the dims came in."
+        ),
+    )
     top: Top
     packaging: Packaging
 
