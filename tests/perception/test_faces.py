@@ -1,6 +1,7 @@
 """Pieces of one item rejoin: a side face over a neighbour's footprint with the neighbour's
-top, and a piece that continues across the narrower one's whole width; an item on top, one
-beside, and two items touching at a corner stay apart. Thin items keep their length where
+top, a lower piece of an upright side on that side's outline, and a piece that continues
+across the narrower one's whole width; an item on top, one beside, a support's side under an
+item and two items touching at a corner stay apart. Thin items keep their length where
 dropout left no depth."""
 
 from __future__ import annotations
@@ -62,3 +63,47 @@ def test_thin_item_length_over_its_dropout():
     got = _with_holes(m, mask, depth, cam, T, pts)
     assert m.dims[0] < 0.11 and abs(got.dims[0] - 0.2) < 0.01  # its length, not the half with depth
     assert got.dims[1] == m.dims[1] and got.dims[2] == m.dims[2]
+
+
+def _arc(r: float, z0: float, z1: float, n: int, seed: int, r_top: float | None = None):
+    """Plan points and heights of the camera-facing half of an upright cylinder's side (radius
+    ``r``, heights z0..z1), with its top disc of radius ``r_top`` at z1 if given."""
+    rng = np.random.default_rng(seed)
+    ang = rng.uniform(np.pi, 2 * np.pi, n)
+    uv = np.c_[r * np.cos(ang), r * np.sin(ang)] + rng.normal(0, 0.001, (n, 2))
+    h = rng.uniform(z0, z1, n)
+    if r_top is not None:
+        rho, phi = r_top * np.sqrt(rng.uniform(0, 1, n)), rng.uniform(0, 2 * np.pi, n)
+        uv, h = np.r_[uv, np.c_[rho * np.cos(phi), rho * np.sin(phi)]], np.r_[h, np.full(n, z1)]
+    return uv, h
+
+
+def test_lower_piece_of_a_side_joins_but_a_support_under_an_item_does_not():
+    upper = (_mask(10, 40, 20, 40), *_arc(0.03, 0.07, 0.16, 800, 1, r_top=0.03))  # can: top, upper side
+    lower = (_mask(40, 50, 20, 40), *_arc(0.03, 0.0, 0.065, 300, 2))  # its shaded lower side
+    assert len(join_side_faces([upper, lower])) == 1
+    can = (_mask(10, 40, 20, 40), *_arc(0.03, 0.05, 0.16, 800, 3, r_top=0.03))  # a can on a tin
+    tin = (_mask(40, 50, 20, 40), *_arc(0.038, 0.0, 0.045, 300, 4))  # the tin's side: 8 mm out
+    assert len(join_side_faces([can, tin])) == 2
+
+
+def test_a_support_is_not_taller_than_what_rests_on_it():
+    from ipack.perception.geometry import measure_instances
+
+    f = 600.0
+    cam = Camera(K=np.array([[f, 0, 80], [0, f, 60], [0, 0, 1.0]]), width=160, height=120, depth_scale=0.001)
+    T = np.diag([1.0, -1.0, -1.0, 1.0])  # looking straight down from 1 m
+    T[2, 3] = 1.0
+    v, u = np.mgrid[0:120, 0:160]
+    r = np.hypot(u - 80, v - 60)  # px; 1 px is about 1.6 mm at this depth
+    depth = np.full((120, 160), 0.99)  # the table, 1 cm below the plane z = 0.01 (heights from 0)
+    depth[r <= 28] = 0.95  # a tin 5 cm tall
+    depth[r <= 18] = 0.85  # a can on it, 15 cm up
+    can = r <= 18
+    band = (u >= 112) & (u < 124) & (np.abs(v - 60) <= 30)  # table pixels the can's mask took in
+    depth[band] = 0.988
+    tin = (r > 18) & (r <= 28)
+    measured, on = measure_instances(depth, [tin, can | band], cam, T)
+    assert on[0] is None  # the tin does not rest on the can
+    assert measured[0] is not None and measured[1] is not None
+    assert abs(measured[0].dims[2] - 0.05) < 0.01 and measured[1].dims[2] > 0.1

@@ -413,7 +413,12 @@ def measure_instances(
             continue
         low = float(np.quantile(pts[a][:, 2], 0.05))
         top_of = {b: _top_beside(pts[b], ma) for b, mb in enumerate(out) if b != a and mb is not None}
-        below = [b for b, tb in top_of.items() if tb < tops[a] - 0.01 and low > tb - 0.03]
+        # a support's top beside the item is below the item's top and its base, and the support
+        # as a whole is not taller than the item (a can whose mask took in some of the tin
+        # under it rests on the tin, not the tin on the can)
+        below = [
+            b for b, tb in top_of.items() if tb < tops[a] - 0.01 and low > tb - 0.03 and tops[b] < tops[a]
+        ]
         below = [b for b in below if _over(pts[a][:, :2], out[b]) > 0.75]  # type: ignore[arg-type]
         below = [b for b in below if _not_larger(ma, out[b])]  # type: ignore[arg-type]
         if below:

@@ -123,10 +123,14 @@ def join_side_faces(
         return [r[0] for r in regions]
     rects: list[tuple[float, float, float, tuple[float, float]] | None] = []
     tops: list[float] = []
+    lows: list[float] = []
+    plan: list[np.ndarray] = []
     for _, uv, h in regions:
         q = uv if len(uv) <= 1500 else uv[np.random.default_rng(0).choice(len(uv), 1500, replace=False)]
+        plan.append(q)
         rects.append(footprint(q) if len(q) >= 10 else None)
         tops.append(float(np.quantile(h, 0.9)) if len(h) else 0.0)
+        lows.append(float(np.quantile(h, 0.05)) if len(h) else 0.0)
     masks = [r[0].copy() for r in regions]
     size = [int(m.sum()) for m in masks]
     alive = [True] * len(masks)
@@ -138,7 +142,11 @@ def join_side_faces(
             if b == a or not alive[b] or size[b] <= size[a] or rect is None:
                 continue
             touch = int((grown & masks[b]).sum())
-            if touch < 5 or abs(tops[a] - tops[b]) > max(0.02, 0.15 * tops[b]):
+            same_top = abs(tops[a] - tops[b]) <= max(0.02, 0.15 * tops[b])
+            # lower down b's own side (split off by shading or dropout): its top lower, b's
+            # surface reaching down to it (across a dropout band), seen in plan on b's outline
+            lower = tops[a] < tops[b] and lows[b] <= tops[a] + 0.04
+            if touch < 5 or not (same_top or (lower and _same_wall(plan[a], plan[b]))):
                 continue
             L, W, yaw, (cx, cy) = rect
             c, s = np.cos(yaw), np.sin(yaw)
@@ -151,6 +159,18 @@ def join_side_faces(
             size[best] += size[a]
             alive[a] = False
     return [m for m, ok in zip(masks, alive) if ok]
+
+
+def _same_wall(a: np.ndarray, b: np.ndarray, tol: float = 0.003) -> bool:
+    """In plan (points (N, 2) on the support plane), ``a`` lies on ``b``'s own points: the
+    median distance from a point of ``a`` to the nearest of ``b`` is under ``tol``. A lower
+    piece of one upright side lies on that side's outline; the side of a support under an item
+    lies outside the item's (a tin under a can: 6 mm or more in the bench), its top between."""
+    from scipy.spatial import cKDTree
+
+    if len(a) < 10 or len(b) < 10:
+        return False
+    return float(np.median(cKDTree(b).query(a)[0])) < tol
 
 
 def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, reach: int = 12) -> np.ndarray:
@@ -229,7 +249,7 @@ def join_same_solid(
         if ra == rb:
             continue
         members = [k for k in range(1, n + 1) if root(k) in (ra, rb)]
-        sol = _solidity(np.isin(lab, members), fill=True)
+        sol = _solidity(np.isin(lab, members), fill=True, unknown=~measured & (lab == 0))
         if sol >= solidity or (sol >= 0.55 and _joined_across(lab == a, lab == b)):
             parent[rb] = ra
     roots = np.array([root(k) for k in range(n + 1)])

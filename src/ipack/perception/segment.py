@@ -200,12 +200,14 @@ def _pairs(lab: np.ndarray, c: Cues) -> dict[tuple[int, int], np.ndarray]:
     return stats
 
 
-def _solidity(mask: np.ndarray, fill: bool = False) -> float:
+def _solidity(mask: np.ndarray, fill: bool = False, unknown: np.ndarray | None = None) -> float:
     """Share of its convex hull that the mask fills (gaps of a few pixels closed; with
-    ``fill``, holes inside the outline too: dropout specks in a dark or shiny item)."""
+    ``fill``, holes inside the outline too: dropout specks in a dark or shiny item; pixels of
+    ``unknown`` (no depth, no segment) count as filled: they are no evidence of a gap)."""
     sk = _skimage()
     ys, xs = np.nonzero(mask)
-    crop = mask[ys.min() : ys.max() + 1, xs.min() : xs.max() + 1]
+    box = (slice(ys.min(), ys.max() + 1), slice(xs.min(), xs.max() + 1))
+    crop = mask[box]
     if crop.shape[0] < 3 or crop.shape[1] < 3:
         return 1.0
     from scipy import ndimage
@@ -214,7 +216,9 @@ def _solidity(mask: np.ndarray, fill: bool = False) -> float:
     if fill:
         crop = ndimage.binary_fill_holes(crop)
     hull = sk.morphology.convex_hull_image(crop)
-    return float(crop.sum() / max(hull.sum(), 1))
+    if unknown is not None:
+        crop = crop | np.pad(unknown[box], 3)
+    return float((crop & hull).sum() / max(hull.sum(), 1))
 
 
 class _Clusters:
