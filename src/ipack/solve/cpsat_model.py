@@ -55,6 +55,8 @@ class CpSatModel:
         self.patches: list[list[tuple[int, Any]]] = []  # per item: (supporter, literal), set by _support
         self.pivot: int | None = None  # the item asked for x <= y (``_swap_symmetry``)
         self.turned: list[dict[int, int]] = []  # per item: orientation -> its quarter-turned twin
+        #: (item, variable, its value per orientation) of every extent variable, for hints
+        self.valued: list[tuple[int, Any, dict[int, int]]] = []
         for i, it in enumerate(prob.items):
             if not self._add_item(i, it):
                 self.trivially_infeasible = True
@@ -93,8 +95,12 @@ class CpSatModel:
         else:
             bools = [(k, m.NewBoolVar(f"o{i}_{k}")) for k, _ in ors]
             m.AddExactlyOne(b for _, b in bools)
-            dims = tuple(sum(b * d[a] for (_, b), (_, d) in zip(bools, ors)) for a in range(3))
-            down = tuple(sum(b * dn[a] for (_, b), dn in zip(bools, downs)) for a in range(3))
+            # each extent as a variable of its own (equal to its sum over the orientation
+            # literals): the pair constraints then have three terms, not 2 + orientations, which
+            # presolve and propagation handle far better (deterministic time of the replayed
+            # bench-solvers solves about 2.9x lower, the same verdicts)
+            dims = tuple(self._var(i, f"d{a}_{i}", bools, [d[a] for _, d in ors]) for a in range(3))
+            down = tuple(self._var(i, f"n{a}_{i}", bools, [dn[a] for dn in downs]) for a in range(3))
         self.obool.append((bools, ors))
         lo = [min(d[a] for _, d in ors) for a in range(3)]
         x = m.NewIntVar(p, L - p - lo[0], f"x{i}")
@@ -140,6 +146,17 @@ class CpSatModel:
             ct = m.AddBoolOr(gap)
             if guard is not None:
                 ct.OnlyEnforceIf(guard)
+
+    def _var(self, i: int, name: str, bools: list[tuple[int, Any]], values: list[int]) -> Any:
+        """The value of the chosen orientation (``values`` aligned with ``bools``): an int when
+        all agree, else an IntVar over them equal to their sum over the orientation literals."""
+        vals = sorted(set(values))
+        if len(vals) == 1:
+            return vals[0]
+        v = self.m.NewIntVarFromDomain(self.cp.Domain.FromValues(vals), name)
+        self.m.Add(v == sum(b * w for (_, b), w in zip(bools, values)))
+        self.valued.append((i, v, {k: w for (k, _), w in zip(bools, values)}))
+        return v
 
     def _objective(self, objective: str | None) -> None:
         """``sum_z`` lexicographic: fewest reversed soft preferences, then items low."""
@@ -535,6 +552,8 @@ class CpSatModel:
             for kk, b in bools:
                 if b is not None:
                     m.AddHint(b, int(kk == k))
+        for i, v, val in self.valued:
+            m.AddHint(v, val[sol.layout[i][0]])
         p2 = 2 * self.prob.pad
         for (i, j), lits in self.rel.items():
             xi, yi, zi, di, _ = pos[i]
