@@ -107,3 +107,23 @@ def test_a_support_is_not_taller_than_what_rests_on_it():
     assert on[0] is None  # the tin does not rest on the can
     assert measured[0] is not None and measured[1] is not None
     assert abs(measured[0].dims[2] - 0.05) < 0.01 and measured[1].dims[2] > 0.1
+
+
+def test_pixels_below_the_support_top_go_to_the_support():
+    from ipack.perception.pipeline import support_pixels
+
+    height = np.zeros((60, 60))
+    tin, can = _mask(20, 35, 5, 35), _mask(5, 20, 10, 30)
+    height[tin] = 0.05
+    height[can] = 0.12
+    can[20:30, 5:10] = True  # the can's segment took in a piece of the tin's side ...
+    height[20:30, 5:10] = 0.03
+    can[5:8, 30:34] = True  # ... and some table pixels
+    height[5:8, 30:34] = 0.002
+    sup = Measured(dims=(0.1, 0.1, 0.05), centre=(0.0, 0.0), yaw=0.0, points=100)
+    top = Measured(dims=(0.06, 0.06, 0.07), centre=(0.0, 0.0), yaw=0.0, points=100)
+    out = support_pixels([tin, can], [sup, top], [None, 0], height)
+    assert out is not None
+    assert out[1].sum() == 15 * 20 and out[1][5:20, 10:30].all()  # the can keeps only its own
+    assert out[0][20:30, 5:10].all() and not out[0][5:8, 30:34].any()  # the tin gets its side
+    assert support_pixels([tin, can], [sup, top], [None, None], height) is None  # nothing on a support

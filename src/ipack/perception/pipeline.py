@@ -128,6 +128,10 @@ def _measured_items(
     upright faces or larger than any container (each with a warning). Returns the kept
     detections, measurements, supports, warnings."""
     measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera)
+    masks = support_pixels([d.mask for d in dets], measured, on, ws.height)
+    if masks is not None:
+        dets = [Detection(m, _mask_box(m), d.score, d.label) for m, d in zip(masks, dets)]
+        measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera)
     keep, warnings = [], []
     for k, (d, m) in enumerate(zip(dets, measured)):
         if m is None:
@@ -150,6 +154,38 @@ def _measured_items(
     index = {k: i for i, k in enumerate(keep)}
     sup = [index.get(on[k]) if on[k] is not None else None for k in keep]  # type: ignore[arg-type]
     return [dets[k] for k in keep], [measured[k] for k in keep], sup, warnings  # type: ignore[misc]
+
+
+def support_pixels(
+    masks: list[np.ndarray],
+    measured: list[Measured | None],
+    on: list[int | None],
+    height: np.ndarray,
+    below: float = 0.01,
+    min_moved: int = 30,
+) -> list[np.ndarray] | None:
+    """An item resting on another has no surface below that support's top: the pixels of its
+    mask more than ``below`` under it (a tin's side that the segment of the can on it
+    took in) go to the support; those on the table (lower than ``below``) leave the mask.
+    Returns the new masks, or None where no item had ``min_moved`` such pixels."""
+    out = [m.copy() for m in masks]
+    changed = False
+    h = np.nan_to_num(height, nan=np.inf)  # pixels without depth stay where they are
+    for a, b in enumerate(on):
+        if b is None or (sup := measured[b]) is None:
+            continue
+        low = out[a] & (h < sup.dims[2] - below)
+        if int(low.sum()) < min_moved or int(low.sum()) > 0.5 * int(out[a].sum()):
+            continue
+        out[a] &= ~low
+        out[b] |= low & (h >= below)
+        changed = True
+    return out if changed else None
+
+
+def _mask_box(m: np.ndarray) -> tuple[int, int, int, int]:
+    ys, xs = np.nonzero(m)
+    return (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
 
 
 def _dims_and_mass(
