@@ -28,7 +28,9 @@ def pairs(cs):
     return {(c.bottom, c.top) for c in cs}
 
 
-def test_a_learned_constraint_that_would_forbid_both_orders_is_dropped():
+def test_a_learned_constraint_that_would_forbid_both_orders_is_dropped(monkeypatch):
+    # the bundled model's P for this pair lies under its hard threshold: use the lowest one
+    monkeypatch.setattr("ipack.semantics.learned.HARD_RISK", 0.5)
     profs = [profile(CAN), profile(BREAD)]
     rules, _ = derive(profs)
     learned, _ = derive_learned(profs)

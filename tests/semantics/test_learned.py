@@ -61,7 +61,7 @@ def test_unseen_classes_fruit_on_a_lidded_cup_and_a_can_on_bagged_pasta():
     can_on_pasta = stacks[("pasta", "can")]
     assert "gives way" in can_on_pasta.reason and ("can", "pasta") not in stacks
     p = float(peach_on_cup.reason.split("above) ")[1].split(";")[0])
-    assert p >= HARD_P
+    assert p >= default_model().hard_p >= HARD_P
     assert not d.constraints.no_contact  # learned only: no hygiene rules
 
 
@@ -129,7 +129,7 @@ def test_judgement_rules_can_be_let_yield_to_a_confident_model():
     by_id = {p.item.id: p for p in profs}
     overruled = 0
     for c in rules:
-        drop = c.rule in JUDGEMENT_RULES and m.p_below(by_id[c.bottom], by_id[c.top]) >= HARD_P
+        drop = c.rule in JUDGEMENT_RULES and m.p_below(by_id[c.bottom], by_id[c.top]) >= m.hard_p
         overruled += drop
         assert ((c.bottom, c.top, c.rule) in kept) != drop
     assert overruled > 0  # the scene exercises the branch
@@ -177,3 +177,25 @@ def test_constraints_command_shows_probability_and_features(tmp_path):
     # rest on the cup rather than forbid both orders (the rule wins)
     assert ("yogurt", "peach") not in both
     assert "gives way under a load" in both[("pasta", "soup")]
+
+
+def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order():
+    from ipack.semantics.learned import HARD_RISK
+
+    m = default_model()
+    # the hard threshold grows with the spread of unseen people's P: 1 - THETA + sigma z
+    assert HARD_P < m.hard_p < 1
+    assert m.risk(1 - m.hard_p) == pytest.approx(HARD_RISK, abs=1e-9)
+    sure = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=1e-3)
+    assert sure.hard_p == pytest.approx(HARD_P, abs=0.01)  # a model people never stray from
+    wide = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=2 * m.sigma)
+    assert wide.hard_p > m.hard_p
+    # between HARD_P and hard_p a verdict is a soft weight only
+    profs = [profile(it) for it in scene(EGGS, CAN, BREAD, APPLE, YOGURT, PEACH, PASTA).items]
+    hard_default, soft_default = derive_learned(profs, m)
+    hard_low, _ = derive_learned(profs, m, hard_p=HARD_P)
+    assert len(hard_default) < len(hard_low)
+    by_id = {p.item.id: p for p in profs}
+    assert all(m.p_below(by_id[c.top], by_id[c.bottom]) >= m.hard_p for c in hard_default)
+    moved = {(c.top, c.bottom) for c in hard_low} - {(c.top, c.bottom) for c in hard_default}
+    assert moved and moved <= {(c.lower, c.upper) for c in soft_default}  # still weighed against

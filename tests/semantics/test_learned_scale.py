@@ -2,7 +2,7 @@
 
 from ipack import Item
 from ipack.model import NoStackOn, PreferBelow
-from ipack.semantics.learned import HARD_P, default_model, derive_learned, feature_groups, learned_pairs, why
+from ipack.semantics.learned import default_model, derive_learned, feature_groups, learned_pairs, why
 from ipack.semantics.profile import profile
 
 BASE = [
@@ -28,7 +28,7 @@ def per_pair(profiles, model):
         if lo.item.id.rstrip("0123456789") == up.item.id.rstrip("0123456789"):
             continue  # copies of one item
         reason, lo_id, up_id = why(model, lo, up), lo.item.id, up.item.id
-        if q >= HARD_P:
+        if q >= model.hard_p:
             text = f"{lo.label} on {up.label}: P(person puts the {up.label} above) {q:.2f}; {reason}"
             hard.append(
                 NoStackOn(bottom=up_id, top=lo_id, reason=text, source="knowledge", rule="learned_order")

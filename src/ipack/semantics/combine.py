@@ -31,7 +31,7 @@ from typing import TypeVar
 from ipack.errors import IpackError
 from ipack.model import Constraints, NoContact, NoStackOn, PreferBelow
 from ipack.model.constraints import ClassNoContact, ClassNoStackOn, ClassPreferBelow, ItemClass, class_ends
-from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned, group_decisions
+from ipack.semantics.learned import StackingModel, default_model, derive_learned, group_decisions
 from ipack.semantics.profile import Profile
 from ipack.semantics.rules import (
     SOURCE,
@@ -64,7 +64,7 @@ def derive_constraints(
 ) -> tuple[list[NoStackOn], list[NoContact], list[PreferBelow]]:
     """Hard stacking constraints, no-contact constraints and soft preferences for ``mode``;
     in ``both`` a rule named in ``yielding`` is dropped where the model gives P(bottom below
-    top) >= ``HARD_P``."""
+    top) >= ``model.hard_p``."""
     if mode not in MODES:
         raise IpackError(f"unknown knowledge mode '{mode}'; choose one of {list(MODES)}")
     if mode == "rules":
@@ -78,7 +78,9 @@ def derive_constraints(
     stacks, contacts = derive(profiles, hardware=hardware)
     by_id = {p.item.id: p for p in profiles}
     kept = [
-        c for c in stacks if c.rule not in yielding or model.p_below(by_id[c.bottom], by_id[c.top]) < HARD_P
+        c
+        for c in stacks
+        if c.rule not in yielding or model.p_below(by_id[c.bottom], by_id[c.top]) < model.hard_p
     ]
     have = {(c.bottom, c.top) for c in kept}
     kept += [c for c in learned_hard if not _conflicts(c, have)]
@@ -191,7 +193,7 @@ def derive_classes(
     kept = [
         c
         for c in rule_stacks
-        if c.rule not in yielding or m.p_below(reps[index[c.bottom]], reps[index[c.top]]) < HARD_P
+        if c.rule not in yielding or m.p_below(reps[index[c.bottom]], reps[index[c.top]]) < m.hard_p
     ]
     have = {(c.bottom, c.top) for c in kept}
     kept += [c for c in learned_hard if not _conflicts(c, have)]
@@ -205,7 +207,7 @@ def _learned_classes(
     of = {g[0]: k for k, g in enumerate(groups)}
     hard: list[ClassNoStackOn] = []
     soft: list[ClassPreferBelow] = []
-    for g in group_decisions(profiles, model, HARD_P, groups):
+    for g in group_decisions(profiles, model, None, groups):
         lo, up = profiles[g.lower[0]], profiles[g.upper[0]]
         clo, cup = cid[of[g.lower[0]]], cid[of[g.upper[0]]]
         if g.hard:

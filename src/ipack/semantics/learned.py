@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
+from statistics import NormalDist
 from typing import Any
 
 import numpy as np
@@ -26,10 +27,17 @@ from ipack.semantics.profile import Profile
 MODEL_FILE = "stacking_model.json"
 SOURCE = "knowledge"
 
-#: Hard ``no_stack_on`` where the model is this sure which of two items people put below:
-#: the other way round has P <= 1 - HARD_P = 0.4, the threshold under which metric C counts a
-#: stacking as one people reject.
+#: The least P for a hard ``no_stack_on``: the other way round then has P <= 1 - HARD_P = 0.4,
+#: the threshold under which metric C counts a stacking as one people reject.
 HARD_P = 0.6
+#: A learned hard ``no_stack_on`` only where the chance that people the fit never saw reject
+#: the stacking it forbids, ``risk(1 - P)``, is at least this (``StackingModel.hard_p``; 0.5
+#: would give HARD_P for any sigma; 0.8 with the bundled sigma 0.214: P >= 0.78). Chosen on
+#: the development seed (``bench semantics --split participants --n 5 --seed 1
+#: --deterministic``: 0.5 / 0.8 / 0.9 gave aC 0.20 / 0.15 / 0.15, density loss 8.3 / 8.1 /
+#: 8.1 %): below it the model's verdict is a soft weight only, as people the fit never saw
+#: often order such pairs (two cans, two boxes: P 0.6-0.75) the other way round.
+HARD_RISK = 0.8
 #: Metric C's threshold: a stacking people accept with P below it counts as rejected.
 THETA = 0.4
 #: Spread of a group of people's P around the model's, when the model was fitted without
@@ -98,6 +106,13 @@ class StackingModel:
         if not 0 < sigma < 10:
             raise IpackError(f"{origin}: sigma must be a positive spread of probabilities, got {sigma}")
         return cls(feats, arrs[0], arrs[1], arrs[2], dict(data.get("meta", {})), sigma)
+
+    @property
+    def hard_p(self) -> float:
+        """The P from which a verdict is a hard constraint: where unseen people, spread by
+        ``sigma`` around the model, reject the other way round with a chance of at least
+        ``HARD_RISK`` (1 - THETA + sigma * Phi^-1(HARD_RISK)), and never under HARD_P."""
+        return min(0.999, max(HARD_P, 1.0 - THETA + self.sigma * NormalDist().inv_cdf(HARD_RISK)))
 
     def risk(self, p: float) -> float:
         """The chance that people reject a stacking the model accepts with P = ``p``."""
@@ -171,12 +186,13 @@ class GroupDecision:
 def group_decisions(
     profiles: list[Profile],
     model: StackingModel,
-    hard_p: float = HARD_P,
+    hard_p: float | None = None,
     groups: list[list[int]] | None = None,
 ) -> list[GroupDecision]:
     """The model once per pair of ``feature_groups`` (or of ``groups``, a partition at least as
     fine; the cost grows with the number of distinct items, not of item pairs); pairs within
-    one group (copies of an item) get nothing."""
+    one group (copies of an item) get nothing. ``hard_p``: default ``model.hard_p``."""
+    hard_p = model.hard_p if hard_p is None else hard_p
     groups = feature_groups(profiles) if groups is None else groups
     reps = [profiles[g[0]] for g in groups]
     scores = [model.score(p) for p in reps]
@@ -195,13 +211,13 @@ def group_decisions(
 
 
 def derive_learned(
-    profiles: list[Profile], model: StackingModel | None = None, hard_p: float = HARD_P
+    profiles: list[Profile], model: StackingModel | None = None, hard_p: float | None = None
 ) -> tuple[list[NoStackOn], list[PreferBelow]]:
-    """Hard ``no_stack_on`` for pairs with P >= ``hard_p`` (the item people put above must not
-    be below) and soft ``prefer_below`` weighted by the risk that people reject a stacking
-    (``StackingModel.risk_weight``): against the order people disfavour (rule ``learned_below``)
-    and, where even the order they favour is at risk, against that one too (rule
-    ``learned_unsure``: rather not stacked at all).
+    """Hard ``no_stack_on`` for pairs with P >= ``hard_p`` (default ``model.hard_p``; the item
+    people put above must not be below) and soft ``prefer_below`` weighted by the risk that
+    people reject a stacking (``StackingModel.risk_weight``): against the order people
+    disfavour (rule ``learned_below``) and, where even the order they favour is at risk,
+    against that one too (rule ``learned_unsure``: rather not stacked at all).
 
     ``group_decisions`` expanded to the item pairs, in the order of the per-pair loop over
     ``learned_pairs`` (same constraints, same order). The output has one constraint per item
