@@ -34,8 +34,11 @@ def deterministic_safety_net(seconds: float) -> float:
 #: Measured on the 108 CP-SAT checks of 10 ``bench solvers`` scenes (ipack and vanilla, paper
 #: protocol): an easy check spent most of its time in presolve's repeated passes and the LP
 #: relaxation; one presolve pass and no LP cut the median check from 0.32 s to 0.16 s and the
-#: checks' total by about a third, the hard infeasibility proofs included.
-FEASIBILITY_PARAMS = {"linearization_level": 0, "max_presolve_iterations": 1}
+#: checks' total by about a third, the hard infeasibility proofs included. Without SAT
+#: inprocessing (clause vivification and the like between restarts, which pays off in long
+#: searches, not in these short ones) the 187 checks of 20 scenes (ipack, vanilla) replayed
+#: took 27 % less deterministic time and 11 % less CPU time, with the same verdicts.
+FEASIBILITY_PARAMS = {"linearization_level": 0, "max_presolve_iterations": 1, "use_sat_inprocessing": False}
 
 
 @register

@@ -69,8 +69,11 @@ def _validated_plan(
     return check_plan(boxed, solution_to_plan(boxed, prob, SolveResult(status, sol), name))
 
 
-#: randomised heuristic restarts before the exact solver is called on a box
-LOCAL_SEARCH_TRIES = 24
+#: randomised heuristic restarts before the exact solver is called on a box. In 40 bench-solvers
+#: searches (ipack, vanilla) 24 restarts failed on 189 boxes (4.0 s) and packed 17 (9 within the
+#: first 6); with CP-SAT checks now about 0.1 s, 6 restarts search faster (median ipack search
+#: 0.67 -> 0.58 s at load 7), the boxes unchanged
+LOCAL_SEARCH_TRIES = 6
 #: with two cores (``threads`` != 1, not deterministic): rounds of heuristic restarts run
 #: beside CP-SAT on a box the cheap checks left open (``ipack.solve.portfolio``)
 RACE_ROUNDS = 64
