@@ -219,6 +219,7 @@ def run_solver_bench(
     methods = [_spec(s) for s in (solvers or DEFAULT_METHODS)]
     for m in methods:
         get_method(m)  # unknown names fail before any work starts
+    _load_solvers()
     rows: list[SolverTrial] = []
     scenes = grocery_scenes(n, seed)
     for k, sc in enumerate(scenes):
@@ -236,6 +237,20 @@ def run_solver_bench(
         summary={m: _summary([r for r in rows if r.method == m]) for m in methods},
         ratios=[_ratios(rows, p) for p in _pairs(methods)],
     )
+
+
+def _load_solvers() -> None:
+    """Import the solver libraries before any search is timed: loading them (OR-Tools' CP-SAT
+    about 0.5 s, most of it pandas, which its module imports unconditionally) is a cost of the
+    process, not of the first scene's search, and would otherwise land on whichever method
+    happens to run first."""
+    import importlib
+
+    for mod in ("ortools.sat.python.cp_model", "pyscipopt"):
+        try:
+            importlib.import_module(mod)
+        except ImportError:
+            pass  # a method that needs it reports the error in its own trial
 
 
 def _write_csv(rows: list[SolverTrial], path: Path) -> None:
