@@ -179,10 +179,13 @@ def test_constraints_command_shows_probability_and_features(tmp_path):
     assert "gives way under a load" in both[("pasta", "soup")]
 
 
-def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order():
-    from ipack.semantics.learned import HARD_RISK
+def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order(monkeypatch):
+    import ipack.semantics.learned as learned
 
     m = default_model()
+    assert m.hard_p == pytest.approx(HARD_P)  # HARD_RISK 0.5: P >= 0.6 whatever sigma
+    monkeypatch.setattr(learned, "HARD_RISK", 0.8)
+    HARD_RISK = learned.HARD_RISK
     # the hard threshold grows with the spread of unseen people's P: 1 - THETA + sigma z
     assert HARD_P < m.hard_p < 1
     assert m.risk(1 - m.hard_p) == pytest.approx(HARD_RISK, abs=1e-9)

@@ -32,12 +32,11 @@ SOURCE = "knowledge"
 HARD_P = 0.6
 #: A learned hard ``no_stack_on`` only where the chance that people the fit never saw reject
 #: the stacking it forbids, ``risk(1 - P)``, is at least this (``StackingModel.hard_p``; 0.5
-#: would give HARD_P for any sigma; 0.8 with the bundled sigma 0.214: P >= 0.78). Chosen on
-#: the development seed (``bench semantics --split participants --n 5 --seed 1
-#: --deterministic``: 0.5 / 0.8 / 0.9 gave aC 0.20 / 0.15 / 0.15, density loss 8.3 / 8.1 /
-#: 8.1 %): below it the model's verdict is a soft weight only, as people the fit never saw
-#: often order such pairs (two cans, two boxes: P 0.6-0.75) the other way round.
-HARD_RISK = 0.8
+#: gives HARD_P for any sigma). 0.8 (P >= 0.78 with the bundled sigma 0.214) won on the
+#: development seed (``bench semantics --split participants --n 5 --seed 1 --deterministic``:
+#: both aC 0.20 -> 0.15, density loss 8.3 -> 8.1 %) but lost on the checks (seed 2 aC 0.10 ->
+#: 0.15, seed 7 0.05 -> 0.15, densities +0.4-0.5 %): 0.5 stays (README, Benchmarks).
+HARD_RISK = 0.5
 #: Metric C's threshold: a stacking people accept with P below it counts as rejected.
 THETA = 0.4
 #: Spread of a group of people's P around the model's, when the model was fitted without
