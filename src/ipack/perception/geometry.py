@@ -359,6 +359,29 @@ def _top_beside(p: np.ndarray, m: Measured) -> float:
     return top_height(p[out, 2] if out.sum() >= 30 else p[:, 2])
 
 
+def _above(p: np.ndarray, top: float, m: Measured) -> Measured:
+    """``m`` measured from the points of ``p`` above ``top`` only (a support's ring taken
+    into the mask of the item on it would widen it)."""
+    own = p[p[:, 2] > top + 0.01]
+    return measure(own) if len(own) >= 10 else m
+
+
+def _in_round_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
+    """The points ``p`` above ``top`` (the support's top beside the item: what is not the
+    support's ring in the item's mask) lie within the circle of a round support seen in part
+    (a tin seen only as a crescent or ring around the can on it: its footprint rectangle is the
+    sliver, its outline still follows the circle)."""
+    own = p[p[:, 2] > top + 0.01, :2]
+    if len(support) < 30 or len(own) < 10:
+        return False
+    arc = arc_fit(support[:, :2])
+    if arc is None:
+        return False
+    cx, cy, r = arc
+    inside = np.linalg.norm(own - np.array([cx, cy]), axis=1) <= r + 0.005
+    return float(inside.mean()) > 0.75
+
+
 THIN = 0.04  # m: an item this low is seen from above: its pixels without depth lie on its top
 
 
@@ -392,12 +415,18 @@ def _with_holes(
 
 
 def measure_instances(
-    depth_m: np.ndarray, masks: list[np.ndarray], camera: Camera, T_world_camera: np.ndarray
+    depth_m: np.ndarray,
+    masks: list[np.ndarray],
+    camera: Camera,
+    T_world_camera: np.ndarray,
+    prior: dict[int, tuple[int, float]] | None = None,
 ) -> tuple[list[Measured | None], list[int | None]]:
-    """Measure every mask; an item whose footprint lies over a lower item's footprint (and whose
-    lowest points are not below that item's top, measured beside the item) rests on it: its
-    height is counted from that top. Returns the measurements and, per item, the index of the
-    item it rests on."""
+    """Measure every mask; an item whose footprint lies over a lower item's footprint (or
+    within the circle of a round one seen in part), and whose lowest points are not below that
+    item's top measured beside the item, rests on it: its height is counted from that top.
+    ``prior``: item -> (support, support's top) found before the masks were refined (pixels
+    handed to the support can hide the signs); such a support is kept where it is still lower.
+    Returns the measurements and, per item, the index of the item it rests on."""
     cloud = camera.backproject(depth_m)
     R, t = T_world_camera[:3, :3], T_world_camera[:3, 3]
     edge = occluding_edges(depth_m)
@@ -416,11 +445,21 @@ def measure_instances(
         # a support's top beside the item is below the item's top and its base, and the support
         # as a whole is not taller than the item (a can whose mask took in some of the tin
         # under it rests on the tin, not the tin on the can)
+        # (or within the circle of a round support seen in part, whose ring its mask may have
+        # taken in down the support's side: a few more of its points may lie below that top)
+        low12 = float(np.quantile(pts[a][:, 2], 0.12))
+        below = [b for b, tb in top_of.items() if tb < tops[a] - 0.01 and tops[b] < tops[a]]
         below = [
-            b for b, tb in top_of.items() if tb < tops[a] - 0.01 and low > tb - 0.03 and tops[b] < tops[a]
+            b
+            for b in below
+            if (low > top_of[b] - 0.03 and _over(pts[a][:, :2], out[b]) > 0.75)  # type: ignore[arg-type]
+            or (low12 > top_of[b] - 0.03 and _in_round_support(pts[a], pts[b], top_of[b]))
         ]
-        below = [b for b in below if _over(pts[a][:, :2], out[b]) > 0.75]  # type: ignore[arg-type]
-        below = [b for b in below if _not_larger(ma, out[b])]  # type: ignore[arg-type]
+        below = [b for b in below if _not_larger(_above(pts[a], top_of[b], ma), out[b])]  # type: ignore[arg-type]
+        if not below and prior and a in prior and out[prior[a][0]] is not None:
+            b, tb = prior[a]
+            if tb < tops[a] - 0.01 and tops[b] < tops[a]:
+                below, top_of[b] = [b], min(tb, tops[b])
         if below:
             b = max(below, key=lambda k: top_of[k])
             tb = top_of[b]

@@ -131,7 +131,10 @@ def _measured_items(
     masks = support_pixels([d.mask for d in dets], measured, on, ws.height)
     if masks is not None:
         dets = [Detection(m, _mask_box(m), d.score, d.label) for m, d in zip(masks, dets)]
-        measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera)
+        prior = {
+            a: (b, mb.dims[2]) for a, b in enumerate(on) if b is not None and (mb := measured[b]) is not None
+        }
+        measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera, prior)
     keep, warnings = [], []
     for k, (d, m) in enumerate(zip(dets, measured)):
         if m is None:

@@ -21,6 +21,7 @@ CONCAVE = -0.3  # (n1 - n2) . (x1 - x2) / |x1 - x2| below this: a concave crease
 CONVEX = 0.25
 COLOUR_CLOSE = 12.0  # Lab chroma distance (+ a quarter of the lightness difference)
 NECK = 2.0  # px: a distance peak this much above its neck seeds its own segment
+ISLAND = 20  # px: an unseeded edge-free island at least this large seeds its own segment
 SOLIDITY = 0.7  # a merged union must fill at least this much of its convex hull
 
 
@@ -153,7 +154,8 @@ def cues(
     if rgb is not None:
         lab = sk.color.rgb2lab(rgb)
         g = sum(ndimage.sobel(lab[..., c], 0) ** 2 + ndimage.sobel(lab[..., c], 1) ** 2 for c in range(3))
-        colour = np.sqrt(g) / 8.0
+        # a closing bridges the dips that noise leaves along a colour edge (without widening it)
+        colour = ndimage.grey_closing(np.sqrt(g) / 8.0, size=3)
     else:
         lab, colour = np.zeros(depth_m.shape + (3,)), np.zeros(depth_m.shape)
     return Cues(jump=jump, measured=measured, conv_h=ch, conv_v=cv, colour=colour, lab=lab, reliable=reliable)
@@ -170,7 +172,18 @@ def oversegment(fg: np.ndarray, c: Cues) -> np.ndarray:
     dist = ndimage.distance_transform_edt(low)
     # one marker per distance peak: a gap in an edge leaves a neck, which splits the marker
     seeds = (sk.morphology.h_maxima(dist, NECK) > 0) & (dist >= 3)
-    markers, _ = ndimage.label(seeds, structure=np.ones((3, 3)))
+    markers, n = ndimage.label(seeds, structure=np.ones((3, 3)))
+    # an edge-free island too narrow for a distance peak (the ring of a tin left beside the
+    # can standing on it) is a surface of its own: it seeds too, or a neighbour floods it
+    isl, m = ndimage.label(low)
+    if m:
+        seeded = np.zeros(m + 1, bool)
+        seeded[isl[markers > 0]] = True
+        new = ~seeded & (np.bincount(isl.ravel(), minlength=m + 1) >= ISLAND)
+        new[0] = False
+        add = new[isl]
+        _, ids = np.unique(isl[add], return_inverse=True)
+        markers[add] = n + 1 + ids.ravel()
     lab = sk.segmentation.watershed(edge, markers, mask=fg)
     rest, m = ndimage.label(fg & (lab == 0))  # foreground pieces no marker reached
     lab[rest > 0] = rest[rest > 0] + lab.max()
