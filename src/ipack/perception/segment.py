@@ -154,8 +154,7 @@ def cues(
     if rgb is not None:
         lab = sk.color.rgb2lab(rgb)
         g = sum(ndimage.sobel(lab[..., c], 0) ** 2 + ndimage.sobel(lab[..., c], 1) ** 2 for c in range(3))
-        # a closing bridges the dips that noise leaves along a colour edge (without widening it)
-        colour = ndimage.grey_closing(np.sqrt(g) / 8.0, size=3)
+        colour = np.sqrt(g) / 8.0
     else:
         lab, colour = np.zeros(depth_m.shape + (3,)), np.zeros(depth_m.shape)
     return Cues(jump=jump, measured=measured, conv_h=ch, conv_v=cv, colour=colour, lab=lab, reliable=reliable)
