@@ -246,3 +246,23 @@ def test_a_family_that_outgrows_the_largest_side_says_so(ref):
     assert r.dims is None and r.plan is None
     assert "no feasible box found up to 64 m" in r.message
     assert all(max(c.dims) <= 64.0 for c in r.calls)
+
+
+def test_a_heuristic_only_backend_gets_the_longer_restart_search(monkeypatch):
+    # greedy never proves a box empty: its restarts are its whole search, so they stay at
+    # HEURISTIC_ONLY_TRIES while the exact backends, which decide the box anyway, get fewer
+    from ipack.solve.minbox import checks
+
+    seen: list[int] = []
+    real = checks.heuristic_packing
+
+    def spy(prob, box, tries=0, seed=0, greedy_first=True):
+        seen.append(tries)
+        return real(prob, box, tries, seed, greedy_first)
+
+    monkeypatch.setattr(checks, "heuristic_packing", spy)
+    sc = cubes(3, 0.1, (1, 1, 1))
+    for name in ("greedy", "cpsat"):
+        checks.settle_box(sc, (0.3, 0.1, 0.1), name, 5.0)
+    assert seen == [checks.HEURISTIC_ONLY_TRIES, checks.LOCAL_SEARCH_TRIES]
+    assert checks.HEURISTIC_ONLY_TRIES > checks.LOCAL_SEARCH_TRIES

@@ -74,21 +74,25 @@ def _validated_plan(
 #: first 6); with CP-SAT checks now about 0.1 s, 6 restarts search faster (median ipack search
 #: 0.67 -> 0.58 s at load 7), the boxes unchanged
 LOCAL_SEARCH_TRIES = 6
+#: restarts where the backend cannot decide a box itself (``greedy``: it never proves a box
+#: empty, so the restarts are its whole search). Cutting them to 6 with the exact backends
+#: cost the greedy method 6 % density on the stability scenes (0.357 -> 0.334, deterministic)
+HEURISTIC_ONLY_TRIES = 24
 #: with two cores (``threads`` != 1, not deterministic): rounds of heuristic restarts run
 #: beside CP-SAT on a box the cheap checks left open (``ipack.solve.portfolio``)
 RACE_ROUNDS = 64
 
 
 def _heuristics(
-    prob: Problem, box: GridBox, hint: Solution | None, seed: int
+    prob: Problem, box: GridBox, hint: Solution | None, seed: int, tries: int = LOCAL_SEARCH_TRIES
 ) -> Iterator[tuple[Solution, str]]:
     """Candidate packings, cheapest first: the last layout slid towards the walls
-    (``compaction``), the greedy packing, then its randomised restarts."""
+    (``compaction``), the greedy packing, then ``tries`` randomised restarts."""
     if hint is not None:
         sol = compact(prob, box, hint)
         if sol is not None:
             yield sol, "compaction"
-    sol, how = heuristic_packing(prob, box, LOCAL_SEARCH_TRIES, seed)
+    sol, how = heuristic_packing(prob, box, tries, seed)
     if sol is not None:
         yield sol, how
 
@@ -111,14 +115,15 @@ def settle_box(
     why = infeasible_reason(prob, box)
     if why is not None:
         return Status.INFEASIBLE, None, False, why
-    for sol, how in _heuristics(prob, box, hint, scene.settings.seed):
+    backend = get_backend(name)
+    tries = LOCAL_SEARCH_TRIES if backend.capabilities.proves_infeasibility else HEURISTIC_ONLY_TRIES
+    for sol, how in _heuristics(prob, box, hint, scene.settings.seed, tries):
         try:
             return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
         except PlanInvalidError:
             pass  # a heuristic that breaks a rule proves nothing: the exact solver decides
     if not scene.settings.deterministic:
         time_limit = max(0.01, time_limit - (time.perf_counter() - t0))
-    backend = get_backend(name)
     if isinstance(backend, CpSatBackend) and scene.settings.threads != 1 and not scene.settings.deterministic:
         out, found = race(prob, box, time_limit, hint, RACE_ROUNDS, scene.settings.seed + 1)
         if found is not None:
