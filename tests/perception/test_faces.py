@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ipack.perception.camera import Camera
 from ipack.perception.geometry import Measured, _with_holes
 from ipack.perception.instances import _joined_across, join_side_faces
+from tests.support.frames import top_down_camera
 
 
 def _region(mask: np.ndarray, x0: float, x1: float, y0: float, y1: float, top: float, n: int = 400):
@@ -44,10 +44,7 @@ def test_pieces_meeting_across_their_width_join_but_not_at_a_corner():
 
 
 def test_thin_item_length_over_its_dropout():
-    f = 600.0
-    cam = Camera(K=np.array([[f, 0, 80], [0, f, 60], [0, 0, 1.0]]), width=160, height=120, depth_scale=0.001)
-    T = np.diag([1.0, -1.0, -1.0, 1.0])  # looking straight down from 1 m
-    T[2, 3] = 1.0
+    cam, T = top_down_camera()  # looking straight down from 1 m
     depth = np.zeros((120, 160))
     mask = np.zeros((120, 160), bool)
     mask[55:65, 20:140] = True  # a 20 mm high bar, 0.2 m long at 1 m: 120 px
@@ -90,10 +87,7 @@ def test_lower_piece_of_a_side_joins_but_a_support_under_an_item_does_not():
 def test_a_support_is_not_taller_than_what_rests_on_it():
     from ipack.perception.geometry import measure_instances
 
-    f = 600.0
-    cam = Camera(K=np.array([[f, 0, 80], [0, f, 60], [0, 0, 1.0]]), width=160, height=120, depth_scale=0.001)
-    T = np.diag([1.0, -1.0, -1.0, 1.0])  # looking straight down from 1 m
-    T[2, 3] = 1.0
+    cam, T = top_down_camera()  # looking straight down from 1 m
     v, u = np.mgrid[0:120, 0:160]
     r = np.hypot(u - 80, v - 60)  # px; 1 px is about 1.6 mm at this depth
     depth = np.full((120, 160), 0.99)  # the table, 1 cm below the plane z = 0.01 (heights from 0)

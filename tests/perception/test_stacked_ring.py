@@ -9,6 +9,7 @@ import numpy as np
 from ipack.perception.camera import Camera
 from ipack.perception.geometry import measure_instances
 from ipack.perception.segment import Cues, oversegment
+from tests.support.frames import top_down_camera
 
 
 def test_a_narrow_edge_free_strip_seeds_its_own_segment():
@@ -31,10 +32,7 @@ def test_a_narrow_edge_free_strip_seeds_its_own_segment():
 
 
 def _scene() -> tuple[np.ndarray, Camera, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    f = 600.0
-    cam = Camera(K=np.array([[f, 0, 80], [0, f, 60], [0, 0, 1.0]]), width=160, height=120, depth_scale=0.001)
-    T = np.diag([1.0, -1.0, -1.0, 1.0])  # looking straight down from 1 m
-    T[2, 3] = 1.0
+    cam, T = top_down_camera()  # looking straight down from 1 m
     v, u = np.mgrid[0:120, 0:160]
     r = np.hypot(u - 80, v - 60)  # px; 1 px is about 1.6 mm at this depth
     ang = np.degrees(np.arctan2(v - 60, -(u - 80)))  # 0 = towards the left

@@ -55,6 +55,16 @@ def semantic_scenes(n: int, seed: int) -> list[Scene]:
     return [draw_scene(boxed_catalog(), 4, 5, rng, f"boxed-{seed}-{k}", constrained=False) for k in range(n)]
 
 
+def solve_settings(time_limit: float, deterministic: bool) -> dict[str, Any]:
+    """Scene settings of a semantics bench's solves: ``time_limit`` seconds, or with
+    ``deterministic`` that many deterministic seconds of work on one worker (the same boxes
+    under any load)."""
+    out: dict[str, Any] = {"time_limit": time_limit}
+    if deterministic:
+        out |= {"deterministic": True, "threads": 1}
+    return out
+
+
 def run_semantics_bench(
     n: int = 10,
     seed: int = 0,
@@ -70,10 +80,7 @@ def run_semantics_bench(
     """Min-box each scene under each method; score density, C and N_o. ``deterministic``:
     CP-SAT work budgets instead of the clock; ``prefer_growth``: as ``minbox``'s."""
     prefs = load_preferences(prefs_path)
-    solve: dict[str, Any] = {"time_limit": time_limit}
-    if deterministic:
-        solve |= {"deterministic": True, "threads": 1}
-    scenes = [s.with_settings(**solve) for s in semantic_scenes(n, seed)]
+    scenes = [s.with_settings(**solve_settings(time_limit, deterministic)) for s in semantic_scenes(n, seed)]
     trials = []
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("semantics", total=len(scenes) * len(METHODS))

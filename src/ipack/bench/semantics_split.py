@@ -28,6 +28,7 @@ from rich.progress import Progress
 from rich.table import Table
 
 from ipack.bench.instances import boxed_catalog, draw_scene
+from ipack.bench.semantics import solve_settings
 from ipack.errors import IpackError
 from ipack.metrics import PreferenceTable, consistency
 from ipack.model import Scene
@@ -229,16 +230,14 @@ def run_split_bench(
         raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
     if not 0.0 <= prefer_growth <= 1.0:
         raise IpackError(f"prefer_growth {prefer_growth:g} must lie in [0, 1] (a share of the box volume)")
-    solve_settings: dict[str, Any] = {"time_limit": time_limit}
-    if deterministic:
-        solve_settings |= {"deterministic": True, "threads": 1}
+    settings = solve_settings(time_limit, deterministic)
     fs = participant_folds(folds, n, seed) if split == "participants" else class_folds(k, n, seed)
     trials = []
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("semantics", total=sum(len(f.scenes) for f in fs) * len(METHODS))
         for fold in fs:
             for sc in fold.scenes:
-                sc = sc.with_settings(**solve_settings)
+                sc = sc.with_settings(**settings)
                 for m in METHODS:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
                     trials.append(trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth))

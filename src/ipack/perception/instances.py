@@ -97,10 +97,11 @@ def segment_frame(
         full[sl] = m
         hk = np.nan_to_num(ws.height[sl][m & fg[sl]])
         out.append((full, pts_k, hk))
-    return [Detection(mask=m, box=_mask_box(m)) for m in join_side_faces(out)], ws
+    return [Detection(mask=m, box=mask_box(m)) for m in join_side_faces(out)], ws
 
 
-def _mask_box(m: np.ndarray) -> tuple[int, int, int, int]:
+def mask_box(m: np.ndarray) -> tuple[int, int, int, int]:
+    """The pixel box (x0, y0, x1, y1) of a mask, end exclusive."""
     ys, xs = np.nonzero(m)
     return (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
 
@@ -218,7 +219,7 @@ def join_same_solid(
     col = np.stack([np.asarray(ndimage.mean(colour[..., q], lab, idx)) for q in range(3)], 1)
     steps: dict[tuple[int, int], list[float]] = {}
     # across a gap of two pixels, or of five where the gap has no depth (dropout between pieces)
-    wide = ~measured & (lab == 0)
+    wide = ~measured & (lab == 0)  # no depth, no segment (no evidence of a gap either)
     g = np.where(
         lab > 0, lab, np.where(wide, ndimage.maximum_filter(lab, 11), ndimage.maximum_filter(lab, 5))
     )
@@ -249,7 +250,7 @@ def join_same_solid(
         if ra == rb:
             continue
         members = [k for k in range(1, n + 1) if root(k) in (ra, rb)]
-        sol = _solidity(np.isin(lab, members), fill=True, unknown=~measured & (lab == 0))
+        sol = _solidity(np.isin(lab, members), fill=True, unknown=wide)
         if sol >= solidity or (sol >= 0.55 and _joined_across(lab == a, lab == b)):
             parent[rb] = ra
     roots = np.array([root(k) for k in range(n + 1)])

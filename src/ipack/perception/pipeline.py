@@ -16,6 +16,7 @@ from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection
 from ipack.perception.detectors import DepthDetector, get_detector
 from ipack.perception.geometry import Measured, measure_instances
+from ipack.perception.instances import mask_box
 from ipack.perception.naming import SKIP, parse_names, size_conflict
 from ipack.perception.rle import encode
 from ipack.perception.support import Workspace, find_workspace
@@ -130,7 +131,7 @@ def _measured_items(
     measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera)
     masks = support_pixels([d.mask for d in dets], measured, on, ws.height)
     if masks is not None:
-        dets = [Detection(m, _mask_box(m), d.score, d.label) for m, d in zip(masks, dets)]
+        dets = [Detection(m, mask_box(m), d.score, d.label) for m, d in zip(masks, dets)]
         prior = {
             a: (b, mb.dims[2]) for a, b in enumerate(on) if b is not None and (mb := measured[b]) is not None
         }
@@ -184,11 +185,6 @@ def support_pixels(
         out[b] |= low & (h >= below)
         changed = True
     return out if changed else None
-
-
-def _mask_box(m: np.ndarray) -> tuple[int, int, int, int]:
-    ys, xs = np.nonzero(m)
-    return (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
 
 
 def _dims_and_mass(
