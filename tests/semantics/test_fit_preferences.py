@@ -9,8 +9,10 @@ from ipack.semantics.fit_preferences import (
     dev_scenes,
     fit_model,
     inner_sigma,
+    inner_spread,
     main,
     pair_table,
+    residual_tail,
 )
 from ipack.semantics.learned import StackingModel, default_model
 
@@ -71,3 +73,14 @@ def test_inner_sigma_reads_only_the_scenes_it_is_given():
 def test_shipped_model_carries_its_inner_cv_sigma():
     m = default_model()
     assert 0.1 < m.sigma < 0.4 and "inner CV" in m.meta["sigma"]
+
+
+def test_residual_tail_is_the_symmetric_weighted_spread_of_held_out_residuals():
+    tail = residual_tail(np.array([0.3, 0.1]), np.array([1.0, 3.0]), k=4)
+    assert list(tail) == sorted(tail) and tail == pytest.approx(tuple(-v for v in reversed(tail)))
+    # weighted mid-ranks -0.3: 1/16, -0.1: 5/16, 0.1: 11/16, 0.3: 15/16; levels 1/8 ... 7/8
+    assert tail == pytest.approx((-0.25, -1 / 15, 1 / 15, 0.25))
+    odd = [s for s in dev_scenes() if s.participant % 4 == 1]
+    sigma, inner = inner_spread(odd, folds=2)
+    assert sigma == inner_sigma(odd, folds=2) and len(inner) == 99
+    assert inner != inner_spread([s for s in dev_scenes() if s.participant % 4 != 1], folds=2)[1]

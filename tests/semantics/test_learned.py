@@ -10,7 +10,7 @@ from ipack.semantics import KnowledgeGenerator, get_generator
 from ipack.semantics.combine import JUDGEMENT_RULES, derive_constraints, dropped_learned
 from ipack.semantics.features import BASE_SCORE, FEATURES, item_features
 from ipack.semantics.kb import Top, default_kb
-from ipack.semantics.learned import HARD_P, StackingModel, default_model, derive_learned
+from ipack.semantics.learned import HARD_P, THETA, StackingModel, default_model, derive_learned
 from ipack.semantics.profile import profile
 from ipack.semantics.rules import derive
 
@@ -83,10 +83,31 @@ def test_soft_preferences_follow_the_model():
 
 def test_soft_weights_grow_with_the_risk_that_people_reject_a_stacking():
     m = default_model()
-    ws = [m.risk_weight(p) for p in (0.1, 0.3, 0.4, 0.5, 0.6, 0.9)]
-    assert ws == sorted(ws, reverse=True) and ws[-1] == 0 and ws[2] == 10  # at P = THETA: 50 %
+    ws = [m.risk_weight(p) for p in (0.1, 0.3, 0.4, 0.5, 0.6, 0.99)]
+    assert ws == sorted(ws, reverse=True) and ws[-1] <= 1 and ws[2] == 50  # at P = THETA: 50 %
+    normal = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=m.sigma)  # no tail
     wide = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=2 * m.sigma)
-    assert wide.risk_weight(0.7) > m.risk_weight(0.7)  # a less certain model weighs more orders
+    assert wide.risk_weight(0.7) > normal.risk_weight(0.7)  # a less certain model weighs more orders
+    spread = StackingModel(m.features, m.mean, m.scale, m.coef, tail=tuple(2 * v for v in m.tail))
+    assert spread.risk_weight(0.7) > m.risk_weight(0.7)
+
+
+def test_risk_reads_the_empirical_spread_of_held_out_people():
+    m = default_model()
+    # symmetric (both orders of every pair), sorted, with tails heavier than a normal spread
+    assert len(m.tail) == 99 and list(m.tail) == sorted(m.tail)
+    assert all(a == pytest.approx(-b, abs=1e-6) for a, b in zip(m.tail, reversed(m.tail)))
+    normal = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=m.sigma)
+    assert m.risk(0.85) > normal.risk(0.85) > 0  # a confident verdict is wrong more often
+    # risk(p) is the share of held-out residuals under THETA - p
+    flat = StackingModel(m.features, m.mean, m.scale, m.coef, tail=tuple((i - 49) / 100 for i in range(99)))
+    assert flat.risk(THETA) == pytest.approx(0.5) and flat.risk(THETA + 0.2) == pytest.approx(0.3, abs=0.011)
+    assert flat.risk(THETA + 0.6) == 0 and flat.risk(THETA - 0.6) == 1
+    back = StackingModel.from_json(m.to_json())
+    assert back.tail == pytest.approx(m.tail) and back.risk(0.7) == pytest.approx(m.risk(0.7))
+    bad = m.to_json() | {"tail": [0.1, -0.1]}
+    with pytest.raises(IpackError, match="tail"):
+        StackingModel.from_json(bad)
 
 
 def test_rules_mode_is_the_written_rules_only():
@@ -188,7 +209,9 @@ def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order
     HARD_RISK = learned.HARD_RISK
     # the hard threshold grows with the spread of unseen people's P: 1 - THETA + sigma z
     assert HARD_P < m.hard_p < 1
-    assert m.risk(1 - m.hard_p) == pytest.approx(HARD_RISK, abs=1e-9)
+    assert m.risk(1 - m.hard_p) == pytest.approx(HARD_RISK, abs=1e-6)
+    normal = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=m.sigma)  # no tail
+    assert normal.risk(1 - normal.hard_p) == pytest.approx(HARD_RISK, abs=1e-9)
     sure = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=1e-3)
     assert sure.hard_p == pytest.approx(HARD_P, abs=0.01)  # a model people never stray from
     wide = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=2 * m.sigma)

@@ -38,7 +38,7 @@ from ipack.semantics.fit_preferences import (
     PairTable,
     dev_scenes,
     fit_model,
-    inner_sigma,
+    inner_spread,
     pair_table,
 )
 from ipack.semantics.learned import StackingModel
@@ -83,7 +83,8 @@ def participant_folds(folds: int, n: int, seed: int) -> list[Fold]:
         test = [s for s in scenes if s.participant in test_p]
         tr_t, te_t = pair_table(train), pair_table(test)
         model = fit_model(tr_t, meta={"fold": f})
-        model = replace(model, sigma=inner_sigma(train, folds=3, seed=seed))
+        sigma, tail = inner_spread(train, folds=3, seed=seed)
+        model = replace(model, sigma=sigma, tail=tail)
         sizes = {
             "train participants": len(set(people) - test_p),
             "test participants": len(test_p),
@@ -117,8 +118,8 @@ def class_folds(k: int, n: int, seed: int) -> list[Fold]:
         test = [s for s in scenes if s.participant not in fit_half]
         tr_t, te_t = pair_table(train), pair_table(test)
         model = fit_model(tr_t, classes=set(classes) - held, meta={"fold": f})
-        sigma = inner_sigma(train, set(classes) - held, hold_classes=k, folds=2, seed=seed)
-        model = replace(model, sigma=sigma)
+        sigma, tail = inner_spread(train, set(classes) - held, hold_classes=k, folds=2, seed=seed)
+        model = replace(model, sigma=sigma, tail=tail)
         seen = [c for c in cat if c.key not in held]
         planned = []
         for j in range(n):

@@ -37,6 +37,8 @@ BOXED_NAMES = {"012_strawberry": "single strawberry"}
 
 #: L2 regularisation of the logistic regression (scikit-learn's C, on standardised features).
 DEFAULT_C = 1.0
+#: Quantiles of the held-out residuals kept in a model's ``tail``.
+TAIL_POINTS = 99
 
 #: (a, b) -> (instance pairs with a packed first, instance pairs of a and b)
 PairTable = dict[tuple[str, str], tuple[float, int]]
@@ -144,26 +146,27 @@ def fit_model(
     return StackingModel(FEATURES, mean, scale, reg.coef_[0].copy(), info)
 
 
-def inner_sigma(
+def inner_residuals(
     scenes: list[DevScene],
     classes: set[str] | None = None,
     hold_classes: int = 0,
     folds: int = 3,
     seed: int = 0,
     c: float = DEFAULT_C,
-) -> float:
-    """The model's ``sigma`` by cross-validation inside ``scenes`` (a training part only): the
-    participants in ``folds`` groups; each is scored against a model fitted on the others'
-    scenes, as the root mean square (weighted by instance pairs) of P(model) - P(group) over
-    the group's class pairs among ``classes``. With ``hold_classes`` > 0 the fits also leave
-    that many classes out at a time and only pairs involving them count (unseen classes)."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """Cross-validation inside ``scenes`` (a training part only): the participants in
+    ``folds`` groups; each is scored against a model fitted on the others' scenes. Returns
+    P(group) - P(model) for every class pair among ``classes`` the group has, with its weight
+    (instance pairs). With ``hold_classes`` > 0 the fits also leave that many classes out at a
+    time and only pairs involving them count (unseen classes)."""
     profiles = boxed_profiles()
     used = sorted(set(profiles) if classes is None else set(profiles) & classes)
     rng = np.random.default_rng(seed)
     people = [int(p) for p in rng.permutation(sorted({s.participant for s in scenes}))]
     order = [str(x) for x in rng.permutation(used)]
     n_groups = -(-len(order) // hold_classes) if hold_classes else 1
-    sq = wsum = 0.0
+    res: list[float] = []
+    wts: list[float] = []
     for f in range(folds):
         test_p = set(people[f::folds])
         train = pair_table(s for s in scenes if s.participant not in test_p)
@@ -176,9 +179,53 @@ def inner_sigma(
                     continue
                 if held and a not in held and b not in held:
                     continue
-                r = model.p_below(profiles[a], profiles[b]) - k / n
-                sq, wsum = sq + n * r * r, wsum + n
-    return math.sqrt(sq / wsum) if wsum else DEFAULT_SIGMA
+                res.append(k / n - model.p_below(profiles[a], profiles[b]))
+                wts.append(float(n))
+    return np.array(res), np.array(wts)
+
+
+def inner_sigma(
+    scenes: list[DevScene],
+    classes: set[str] | None = None,
+    hold_classes: int = 0,
+    folds: int = 3,
+    seed: int = 0,
+    c: float = DEFAULT_C,
+) -> float:
+    """The model's ``sigma`` by cross-validation inside ``scenes`` (``inner_residuals``): the
+    root mean square of P(model) - P(group), weighted by instance pairs."""
+    return inner_spread(scenes, classes, hold_classes, folds, seed, c)[0]
+
+
+def residual_tail(res: np.ndarray, wts: np.ndarray, k: int = TAIL_POINTS) -> tuple[float, ...]:
+    """``k`` weighted quantiles (levels (i + 0.5) / k) of the residuals and their negatives
+    (a pair's residual, seen from its other order): ``StackingModel.tail``."""
+    if not len(res):
+        return ()
+    r = np.concatenate([res, -res])
+    w = np.concatenate([wts, wts])
+    order = np.argsort(r)
+    r, w = r[order], w[order]
+    cum = (np.cumsum(w) - 0.5 * w) / w.sum()
+    levels = (np.arange(k) + 0.5) / k
+    return tuple(float(v) for v in np.interp(levels, cum, r))
+
+
+def inner_spread(
+    scenes: list[DevScene],
+    classes: set[str] | None = None,
+    hold_classes: int = 0,
+    folds: int = 3,
+    seed: int = 0,
+    c: float = DEFAULT_C,
+) -> tuple[float, tuple[float, ...]]:
+    """(``sigma``, ``tail``) of the model by cross-validation inside ``scenes``
+    (``inner_residuals``): the weighted root mean square of the residuals and their
+    quantiles (``residual_tail``)."""
+    res, wts = inner_residuals(scenes, classes, hold_classes, folds, seed, c)
+    if not wts.sum():
+        return DEFAULT_SIGMA, ()
+    return math.sqrt(float((wts * res * res).sum() / wts.sum())), residual_tail(res, wts)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -189,9 +236,12 @@ def main(argv: list[str] | None = None) -> None:
     out = args.out or Path(str(resources.files("ipack.data").joinpath(MODEL_FILE)))
     model = fit_model(csv_table(), c=args.c, meta={"data": "BoxED dev table (boxed_preferences_dev.csv)"})
     # unseen people and unseen classes, as in use: 4 participant groups x 4 classes left out
-    sigma = inner_sigma(list(dev_scenes()), hold_classes=4, folds=4, c=args.c)
+    sigma, tail = inner_spread(list(dev_scenes()), hold_classes=4, folds=4, c=args.c)
     model = replace(
-        model, sigma=sigma, meta=model.meta | {"sigma": "inner CV, 4 participant folds x 4 classes out"}
+        model,
+        sigma=sigma,
+        tail=tail,
+        meta=model.meta | {"sigma": "inner CV, 4 participant folds x 4 classes out (sigma and tail)"},
     )
     out.write_text(json.dumps(model.to_json(), indent=1) + "\n", encoding="utf-8")
     print(

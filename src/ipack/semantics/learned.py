@@ -32,7 +32,7 @@ SOURCE = "knowledge"
 HARD_P = 0.6
 #: A learned hard ``no_stack_on`` only where the chance that people the fit never saw reject
 #: the stacking it forbids, ``risk(1 - P)``, is at least this (``StackingModel.hard_p``; 0.5
-#: gives HARD_P for any sigma). 0.8 (P >= 0.78 with the bundled sigma 0.214) won on the
+#: gives HARD_P for any sigma or symmetric tail). 0.8 (P >= 0.78 with the bundled sigma 0.214) won on the
 #: development seed (``bench semantics --split participants --n 5 --seed 1 --deterministic``:
 #: both aC 0.20 -> 0.15, density loss 8.3 -> 8.1 %) but lost on the checks (seed 2 aC 0.10 ->
 #: 0.15, seed 7 0.05 -> 0.15, densities +0.4-0.5 %): 0.5 stays (README, Benchmarks).
@@ -43,9 +43,12 @@ THETA = 0.4
 #: them (``sigma`` in the model file, from inner cross-validation; this if the file has none).
 DEFAULT_SIGMA = 0.15
 #: Soft weight per unit of risk: ``prefer_below`` weight round(RISK_WEIGHT x risk), where
-#: risk = Phi((THETA - P) / sigma) is the chance that people reject the stacking the
-#: preference penalises; none under weight 1 (risk < 2.5 %).
-RISK_WEIGHT = 20
+#: risk is the chance that people reject the stacking the preference penalises
+#: (``StackingModel.risk``); none under weight 1 (risk < 0.5 %). The weights sum to the
+#: expected number of rejected stackings (x 100), which the final layout minimises. 100 (was
+#: 20, none under 2.5 %), with the empirical ``tail``: the dev seed's both aC 0.20 -> 0.15
+#: (p0-3: the egg carton on the tomato soup can, P 0.8 by the model, got no weight before).
+RISK_WEIGHT = 100
 #: At most this many features are named in a learned constraint's reason.
 TOP_FEATURES = 2
 
@@ -60,6 +63,10 @@ class StackingModel:
     coef: np.ndarray
     meta: dict[str, Any] = field(default_factory=dict)
     sigma: float = DEFAULT_SIGMA
+    #: sorted quantiles of P(group) - P(model) over held-out groups of people (inner cross-
+    #: validation, both orders of each pair, so symmetric): the spread ``risk`` reads; empty:
+    #: a normal spread of ``sigma``
+    tail: tuple[float, ...] = ()
 
     def z(self, p: Profile) -> np.ndarray:
         """Standardised features of one item."""
@@ -87,6 +94,7 @@ class StackingModel:
             "scale": [round(float(v), 6) for v in self.scale],
             "coef": [round(float(v), 6) for v in self.coef],
             "sigma": round(float(self.sigma), 6),
+            "tail": [round(float(v), 6) for v in self.tail],
             "meta": self.meta,
         }
 
@@ -96,6 +104,7 @@ class StackingModel:
             feats = tuple(str(f) for f in data["features"])
             arrs = [np.asarray(data[k], dtype=float) for k in ("mean", "scale", "coef")]
             sigma = float(data.get("sigma", DEFAULT_SIGMA))
+            tail = tuple(float(v) for v in data.get("tail", ()))
         except (KeyError, TypeError, ValueError) as e:
             raise IpackError(f"{origin}: malformed model ({e})") from None
         if feats != FEATURES:
@@ -104,17 +113,32 @@ class StackingModel:
             raise IpackError(f"{origin}: mean, scale and coef need one value per feature (scale > 0)")
         if not 0 < sigma < 10:
             raise IpackError(f"{origin}: sigma must be a positive spread of probabilities, got {sigma}")
-        return cls(feats, arrs[0], arrs[1], arrs[2], dict(data.get("meta", {})), sigma)
+        if any(b < a for a, b in zip(tail, tail[1:])) or any(abs(v) > 1 for v in tail):
+            raise IpackError(f"{origin}: tail must be sorted differences of probabilities")
+        return cls(feats, arrs[0], arrs[1], arrs[2], dict(data.get("meta", {})), sigma, tail)
 
     @property
     def hard_p(self) -> float:
         """The P from which a verdict is a hard constraint: where unseen people, spread by
         ``sigma`` around the model, reject the other way round with a chance of at least
-        ``HARD_RISK`` (1 - THETA + sigma * Phi^-1(HARD_RISK)), and never under HARD_P."""
-        return min(0.999, max(HARD_P, 1.0 - THETA + self.sigma * NormalDist().inv_cdf(HARD_RISK)))
+        ``HARD_RISK`` (1 - THETA + the HARD_RISK quantile of the spread: of ``tail``, or
+        sigma * Phi^-1(HARD_RISK)), and never under HARD_P."""
+        if self.tail:
+            k = len(self.tail)
+            q = float(np.interp(HARD_RISK, (np.arange(k) + 0.5) / k, self.tail))
+        else:
+            q = self.sigma * NormalDist().inv_cdf(HARD_RISK)
+        return min(0.999, max(HARD_P, 1.0 - THETA + q))
 
     def risk(self, p: float) -> float:
-        """The chance that people reject a stacking the model accepts with P = ``p``."""
+        """The chance that people reject a stacking the model accepts with P = ``p``: that
+        their P falls under THETA, read from ``tail`` (the empirical spread of held-out groups
+        around the model, heavier-tailed than a normal one) or, without it, a normal spread
+        of ``sigma``."""
+        if self.tail:
+            k = len(self.tail)
+            levels = (np.arange(k) + 0.5) / k
+            return float(np.interp(THETA - p, self.tail, levels, left=0.0, right=1.0))
         return 0.5 * (1.0 + math.erf((THETA - p) / (self.sigma * math.sqrt(2.0))))
 
     def risk_weight(self, p: float) -> int:
