@@ -38,7 +38,16 @@ def deterministic_safety_net(seconds: float) -> float:
 #: inprocessing (clause vivification and the like between restarts, which pays off in long
 #: searches, not in these short ones) the 187 checks of 20 scenes (ipack, vanilla) replayed
 #: took 27 % less deterministic time and 11 % less CPU time, with the same verdicts.
-FEASIBILITY_PARAMS = {"linearization_level": 0, "max_presolve_iterations": 1, "use_sat_inprocessing": False}
+#: Without presolve at all (issue 20): presolve was about three quarters of a check's wall
+#: time (0.05-0.08 s of a 0.07-0.1 s check); the 229 CP-SAT calls of 40 searches (20 scenes,
+#: seed 0, ipack and vanilla) replayed took 18.5 -> 13.5 s CPU (median call 0.059 -> 0.021 s),
+#: the same verdict on every call; the slowest proof 0.86 -> 1.4 s.
+FEASIBILITY_PARAMS = {
+    "linearization_level": 0,
+    "max_presolve_iterations": 1,
+    "use_sat_inprocessing": False,
+    "cp_model_presolve": False,
+}
 
 
 @register
