@@ -382,6 +382,24 @@ def _in_round_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     return float(inside.mean()) > 0.75
 
 
+def _band_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
+    """The item of points ``p`` stands on a support seen only as a band around its base (a
+    tin's ring in front of the can on it, the rest hidden by the can): the item's lowest points
+    are well above the table and near the support's top (median 3D distance to its points
+    within 2.5 cm: the corner where they meet has no clean depth) and the support's top points
+    lie in plan within 2.5 cm of the item's points (90 %; the top of a lower item in front of
+    an item whose feet it hides spreads over its whole depth, a gap away)."""
+    from scipy.spatial import cKDTree
+
+    base = p[p[:, 2] < np.quantile(p[:, 2], 0.05) + 0.01]
+    ring = support[support[:, 2] > top - 0.01]
+    if len(base) < 10 or len(ring) < 20 or float(np.quantile(p[:, 2], 0.05)) < 0.03:
+        return False
+    if float(np.median(cKDTree(ring).query(base)[0])) > 0.025:
+        return False
+    return float(np.quantile(cKDTree(p[:, :2]).query(ring[:, :2])[0], 0.9)) < 0.025
+
+
 THIN = 0.04  # m: an item this low is seen from above: its pixels without depth lie on its top
 
 
@@ -440,7 +458,6 @@ def measure_instances(
     for a, ma in enumerate(list(out)):
         if ma is None:
             continue
-        low = float(np.quantile(pts[a][:, 2], 0.05))
         top_of = {b: _top_beside(pts[b], ma) for b, mb in enumerate(out) if b != a and mb is not None}
         # a support's top beside the item is below the item's top and its base, and the support
         # as a whole is not taller than the item (a can whose mask took in some of the tin
@@ -449,16 +466,27 @@ def measure_instances(
         # taken in down the support's side: a few more of its points may lie below that top)
         low12 = float(np.quantile(pts[a][:, 2], 0.12))
         below = [b for b, tb in top_of.items() if tb < tops[a] - 0.01 and tops[b] < tops[a]]
-        below = [
+        # (its mask may hold some of the support's side below that top: dark or shiny faces
+        # with no edge between them; 12 % of its points may lie lower)
+        over = [
             b
             for b in below
-            if (low > top_of[b] - 0.03 and _over(pts[a][:, :2], out[b]) > 0.75)  # type: ignore[arg-type]
-            or (low12 > top_of[b] - 0.03 and _in_round_support(pts[a], pts[b], top_of[b]))
+            if low12 > top_of[b] - 0.03
+            and _over(pts[a][:, :2], out[b]) > 0.75  # type: ignore[arg-type]
+            and _not_larger(_above(pts[a], top_of[b], ma), out[b])  # type: ignore[arg-type]
         ]
-        below = [b for b in below if _not_larger(_above(pts[a], top_of[b], ma), out[b])]  # type: ignore[arg-type]
-        if not below and prior and a in prior and out[prior[a][0]] is not None:
-            b, tb = prior[a]
-            if tb < tops[a] - 0.01 and tops[b] < tops[a]:
+        # within the circle of a round support: not larger than it by that test itself (its
+        # footprint rectangle, the crescent seen, may be smaller than what stands on it)
+        below = over + [
+            b
+            for b in below
+            if b not in over
+            and low12 > top_of[b] - 0.03
+            and (_in_round_support(pts[a], pts[b], top_of[b]) or _band_support(pts[a], pts[b], top_of[b]))
+        ]
+        if prior and a in prior and out[prior[a][0]] is not None:
+            b, tb = prior[a]  # (its top as first measured: the pixels handed over since lower it)
+            if b in below or (not below and tb < tops[a] - 0.01 and tops[b] < tops[a]):
                 below, top_of[b] = [b], min(tb, tops[b])
         if below:
             b = max(below, key=lambda k: top_of[k])

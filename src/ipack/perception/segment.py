@@ -22,6 +22,7 @@ CONVEX = 0.25
 COLOUR_CLOSE = 12.0  # Lab chroma distance (+ a quarter of the lightness difference)
 NECK = 2.0  # px: a distance peak this much above its neck seeds its own segment
 ISLAND = 20  # px: an unseeded edge-free island at least this large seeds its own segment
+FRAGMENT_COLOUR = 3.0  # a fragment of a neighbour within this many COLOUR_CLOSE of its colour
 SOLIDITY = 0.7  # a merged union must fill at least this much of its convex hull
 
 
@@ -302,8 +303,11 @@ def merge(lab: np.ndarray, c: Cues, min_pixels: int) -> np.ndarray:
         if ra == rb:
             continue
         small, big = sorted((area[ra], area[rb]))
-        fragment = small < max(0.6 * min_pixels, 0.08 * big)
         dc, ds = _colour_distance(colour[ra] / area[ra], colour[rb] / area[rb])
+        # a piece small beside a large neighbour is a fragment of it only where its colour could
+        # be that neighbour's (a strip along its edge, shading): the visible part of another
+        # item (a shiny tin beside a tall box) is not
+        fragment = small < 0.6 * min_pixels or (small < 0.08 * big and dc < FRAGMENT_COLOUR * COLOUR_CLOSE)
         if not _may_join(cl.between[ra][rb], dc, ds, fragment):
             continue
         v = cl.between[ra][rb]
