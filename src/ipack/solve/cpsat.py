@@ -50,6 +50,61 @@ FEASIBILITY_PARAMS = {
 }
 
 
+class CheckModels:
+    """One CP-SAT model for the box checks of a search (issue 20): built once, for the first
+    box checked (or the largest box the search has asked about, ``cover``), with the box
+    sides as variables; each later check of a box within it fixes the sides by their domains
+    and clears the hints, so no check builds a model again. A box larger along some axis (a
+    search that doubles its box) builds one new model for the largest sides seen; a different
+    problem (other items or constraints) builds its own."""
+
+    def __init__(self) -> None:
+        self.outer: tuple[int, int, int] = (0, 0, 0)  # grid units: the largest sides asked about
+        self.model: CpSatModel | None = None
+        self.key: tuple[Any, ...] | None = None
+        self.builds = 0  # models built
+        self.uses = 0  # checks solved with one of them
+
+    def cover(self, dims: tuple[int, int, int]) -> None:
+        """The search asks about a box of ``dims`` (grid units, decided by a solve or not): a
+        model built from now on holds it too."""
+        self.outer = (max(self.outer[0], dims[0]), max(self.outer[1], dims[1]), max(self.outer[2], dims[2]))
+
+    @staticmethod
+    def _key(prob: Problem) -> tuple[Any, ...]:
+        return (
+            prob.items,
+            prob.no_stack,
+            prob.no_contact,
+            prob.prefer,
+            prob.pad,
+            prob.grid,
+            prob.support,
+            prob.margin,
+            prob.min_support,
+        )
+
+    def get(self, cp: Any, prob: Problem, box: GridBox, deadline: float | None) -> CpSatModel | None:
+        """The shared model fixed to ``box`` (None: building it ran past ``deadline``)."""
+        key = self._key(prob)
+        b = self.model
+        if b is None or self.key != key or any(box.dims[a] > b.box.dims[a] for a in range(3)):
+            was = b.box.dims if b is not None and self.key == key else (0, 0, 0)
+            sides = tuple(max(box.dims[a], was[a], self.outer[a]) for a in range(3))
+            outer = GridBox(box.id, sides, box.cost, box.rank)  # type: ignore[arg-type]
+            b = CpSatModel(cp, prob, outer, objective="none", deadline=deadline, shared=True)
+            self.builds += 1
+            if b.out_of_time:
+                self.model = self.key = None
+                return None
+            self.model, self.key = b, key
+        if b.trivially_infeasible:
+            return b
+        b.fix(box.dims)
+        self.uses += 1
+        return b
+
+
 @register
 class CpSatBackend(SolverBackend):
     """Exact CP-SAT model: orientation literals, six relative-position literals per pair."""
@@ -100,16 +155,27 @@ class CpSatBackend(SolverBackend):
         return int(code)
 
     def solve_box(
-        self, prob: Problem, box: GridBox, seconds: float, hint: Solution | None = None
+        self,
+        prob: Problem,
+        box: GridBox,
+        seconds: float,
+        hint: Solution | None = None,
+        shared: CheckModels | None = None,
     ) -> tuple[Status, Solution | None]:
-        """Solve in one container."""
+        """Solve in one container (with ``shared``, a box check without an objective: the
+        search's one model, fixed to this box)."""
         from ortools.sat.python import cp_model as cp
 
         if not prob.plausible(box):
             return Status.INFEASIBLE, None
         t0 = time.perf_counter()
         deadline = None if prob.scene.settings.deterministic else t0 + seconds
-        b = CpSatModel(cp, prob, box, deadline=deadline)
+        if shared is not None and prob.scene.settings.objective == "none":
+            b = shared.get(cp, prob, box, deadline)
+            if b is None:
+                return Status.UNKNOWN, None
+        else:
+            b = CpSatModel(cp, prob, box, deadline=deadline)
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None
         if b.out_of_time:  # building alone used the limit: plan() keeps the heuristic layout
@@ -175,7 +241,13 @@ class CpSatBackend(SolverBackend):
         sides = (int(solver.Value(ext[0])), int(solver.Value(ext[1])), int(solver.Value(ext[2])))
         return status, b.solution(solver), sides
 
-    def solve(self, prob: Problem, time_limit: float, hint: Solution | None = None) -> SolveResult:
+    def solve(
+        self,
+        prob: Problem,
+        time_limit: float,
+        hint: Solution | None = None,
+        shared: CheckModels | None = None,
+    ) -> SolveResult:
         deadline = time.perf_counter() + time_limit
         per_box: dict[str, Status] = {}
         best: tuple[Status, Solution] | None = None
@@ -192,7 +264,7 @@ class CpSatBackend(SolverBackend):
                     per_box.setdefault(box.id, Status.UNKNOWN)
                     group_proven = False
                     continue
-                status, sol = self.solve_box(prob, box, left, hint)
+                status, sol = self.solve_box(prob, box, left, hint, shared)
                 calls += 1
                 per_box[box.id] = status
                 if status is not Status.INFEASIBLE and status is not Status.OPTIMAL:

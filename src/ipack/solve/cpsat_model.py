@@ -34,8 +34,16 @@ class CpSatModel:
         objective: str | None = None,
         deadline: float | None = None,
         implied: bool = True,
+        shared: bool = False,
     ):
         self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
+        #: one model for every box within ``box`` (a search's checks): the sides are variables
+        #: bounded by ``box.dims``, fixed for each check by ``fix`` (no objective, no assumptions)
+        self.shared = shared
+        self.sides: tuple[Any, Any, Any] | None = None
+        self.floor_area: Any = None  # shared: the box's floor area, fixed with the sides
+        self.square: Any = None  # shared: a literal fixed to whether the floor is square
+        self.fixed_dims: tuple[int, int, int] | None = None  # shared: the box checked now
         #: state the implied constraints and the swap symmetry (False: the rules alone, for
         #: tests that compare both)
         self.implied = implied
@@ -57,6 +65,9 @@ class CpSatModel:
         self.turned: list[dict[int, int]] = []  # per item: orientation -> its quarter-turned twin
         #: (item, variable, its value per orientation) of every extent variable, for hints
         self.valued: list[tuple[int, Any, dict[int, int]]] = []
+        if shared:
+            self.sides = tuple(self.m.NewIntVar(0, v, f"side{a}") for a, v in enumerate(box.dims))
+            self.floor_area = self.m.NewIntVar(0, box.dims[0] * box.dims[1], "floor_area")
         for i, it in enumerate(prob.items):
             if not self._add_item(i, it):
                 self.trivially_infeasible = True
@@ -106,7 +117,11 @@ class CpSatModel:
         x = m.NewIntVar(p, L - p - lo[0], f"x{i}")
         y = m.NewIntVar(p, W - p - lo[1], f"y{i}")
         z = m.NewIntVar(0, H - lo[2], f"z{i}")
-        if len(ors) > 1:
+        if self.sides is not None:  # the walls of the box being checked
+            m.Add(x + dims[0] <= self.sides[0] - p)
+            m.Add(y + dims[1] <= self.sides[1] - p)
+            m.Add(z + dims[2] <= self.sides[2])
+        elif len(ors) > 1:
             m.Add(x + dims[0] <= L - p)
             m.Add(y + dims[1] <= W - p)
             m.Add(z + dims[2] <= H)
@@ -296,7 +311,7 @@ class CpSatModel:
             fa = m.NewIntVar(0, cap, f"fa{i}")
             m.Add(fa >= self._area(i) - cap * (1 - fl))
             used.append(fa)
-        m.Add(sum(used) <= L * W)
+        m.Add(sum(used) <= (L * W if self.floor_area is None else self.floor_area))
         for j, areas in riders.items():
             if len(areas) < 2:
                 continue
@@ -490,12 +505,16 @@ class CpSatModel:
         sides swapped, all else alike), swapping x and y maps each packing to one: ask the
         largest item not ordered above (``grouped``) for x <= y."""
         L, W, _ = self.box.dims
-        if L != W or not self.implied:
+        if (L != W and not self.shared) or not self.implied:
             return
         swap: list[dict[int, int]] = []
         for i, (_, ors) in enumerate(self.obool):
             it = self.prob.items[i]
-            key = {(d, it.down_of(k), it.inset_of(k), it.flat_of(k), it.roll_of(k)): k for k, d in ors}
+            # the twins among all allowed orientations: on a square floor within the largest
+            # box (shared), an orientation fits only if its twin fits; one whose twin does not
+            # fit that box is never used on a square floor
+            every = it.orients if self.shared else ors
+            key = {(d, it.down_of(k), it.inset_of(k), it.flat_of(k), it.roll_of(k)): k for k, d in every}
             turned: dict[int, int] = {}
             for k, d in ors:
                 dn, c = it.down_of(k), it.inset_of(k)
@@ -511,7 +530,25 @@ class CpSatModel:
             return
         self.pivot = max(free, key=lambda i: (self.prob.items[i].volume, -i))
         self.turned = swap
-        self.m.Add(self.x[self.pivot] <= self.y[self.pivot])
+        ct = self.m.Add(self.x[self.pivot] <= self.y[self.pivot])
+        if self.shared:
+            self.square = self.m.NewBoolVar("square")
+            ct.OnlyEnforceIf(self.square)
+
+    def fix(self, dims: tuple[int, int, int]) -> None:
+        """A shared model (``shared``): check the box of ``dims`` (grid units, each within the
+        sides it was built for) from now on; the hints are cleared."""
+        assert self.sides is not None and all(dims[a] <= self.box.dims[a] for a in range(3))
+        proto = self.m.Proto()
+        fixed = [(v, dims[a]) for a, v in enumerate(self.sides)]
+        fixed.append((self.floor_area, dims[0] * dims[1]))
+        if self.square is not None:
+            fixed.append((self.square, int(dims[0] == dims[1])))
+        for var, value in fixed:
+            dom = proto.variables[var.Index()].domain
+            dom[0] = dom[1] = value
+        self.m.ClearHints()
+        self.fixed_dims = dims
 
     def _reversed(self, lo: int, up: int) -> Any:
         """The literal "``up`` below ``lo``" (a soft preference reversed)."""
@@ -538,7 +575,9 @@ class CpSatModel:
 
     def add_hint(self, sol: Solution) -> None:
         m = self.m
-        if self.pivot is not None and sol.layout[self.pivot][1][0] > sol.layout[self.pivot][1][1]:
+        now = self.fixed_dims
+        square = not self.shared or (now is not None and now[0] == now[1])
+        if self.pivot is not None and square and sol.layout[self.pivot][1][0] > sol.layout[self.pivot][1][1]:
             sol = self._turn(sol)
         pos = {}
         for i, (bools, ors) in enumerate(self.obool):

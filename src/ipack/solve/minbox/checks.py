@@ -12,7 +12,7 @@ from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
 from ipack.solve.bounds import heuristic_packing, infeasible_reason
 from ipack.solve.compact import compact
-from ipack.solve.cpsat import CpSatBackend
+from ipack.solve.cpsat import CheckModels, CpSatBackend
 from ipack.solve.portfolio import race
 from ipack.solve.problem import GridBox, Problem, build_problem
 from ipack.solve.registry import get_backend
@@ -98,13 +98,19 @@ def _heuristics(
 
 
 def settle_box(
-    scene: Scene, dims: Vec3, name: str, time_limit: float, hint: Solution | None = None
+    scene: Scene,
+    dims: Vec3,
+    name: str,
+    time_limit: float,
+    hint: Solution | None = None,
+    models: CheckModels | None = None,
 ) -> tuple[Status, Plan | None, bool, str]:
     """Does every item fit a box of ``dims``? Cheap proofs first (``ipack.solve.bounds``), then
     the heuristic packings (the last layout compacted, greedy, restarts), then one feasibility
     solve of backend ``name`` seeded with ``hint``. Returns (status, validated plan or None,
     whether the solver ran, what decided). The time the cheap steps take counts against
-    ``time_limit`` (unless solves are deterministic)."""
+    ``time_limit`` (unless solves are deterministic). ``models``: the search's one CP-SAT
+    model for its checks (``CheckModels``), built on the first CP-SAT check."""
     t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
@@ -133,6 +139,8 @@ def settle_box(
             except PlanInvalidError:
                 out = out or backend.solve(prob, time_limit, hint)
         assert out is not None
+    elif isinstance(backend, CpSatBackend):
+        out = backend.solve(prob, time_limit, hint, shared=models)
     else:
         out = backend.solve(prob, time_limit, hint)
     if out.solution is None:

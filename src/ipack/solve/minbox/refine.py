@@ -201,6 +201,8 @@ def _polish(
     assert res.dims is not None and res.plan is not None
     if scene.settings.objective == "none" or budget.spent:
         return
+    if _plan_objective(scene, res.plan) == (0.0, 0.0):
+        return  # every item on the floor, no preference reversed: no plan is better
     hint = _as_hint(scene, res.plan)
     if work is not None and name == "cpsat":
         _polish_work(scene, res, hint, work)

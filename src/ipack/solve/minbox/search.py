@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ipack.errors import ItemFitError, SceneError
 from ipack.model import Container, Plan, Scene, Status
 from ipack.solve.api import plan as plan_scene
 from ipack.solve.base import Solution
+from ipack.solve.cpsat import CheckModels
 from ipack.solve.minbox.checks import _as_hint, _plan_box, settle_box
 from ipack.solve.minbox.family import _Budget, _Family, _fits_alone, _volume, lower_bound
 from ipack.solve.minbox.refine import _honour_preferences, _polish, _shrink_sides, _shrink_volume
@@ -23,6 +24,7 @@ from ipack.solve.minbox.result import (
     _note,
     parse_search,
 )
+from ipack.solve.problem import to_grid_down
 from ipack.typed import Vec3
 
 PAPER_DENSITY_STOP = 0.01
@@ -57,6 +59,8 @@ class _Search:
     lo_proven: bool = False
     prev_density: float | None = None
     hint: Solution | None = None
+    #: one CP-SAT model for every box check of this search (``CheckModels``)
+    models: CheckModels = field(default_factory=CheckModels)
 
     @property
     def fast(self) -> bool:
@@ -68,8 +72,12 @@ class _Search:
         if not _fits_alone(self.scene, d):
             return Status.INFEASIBLE, None, False, "largest-item"
         if self.check is None:
+            g = self.scene.settings.grid
+            self.models.cover((to_grid_down(d[0], g), to_grid_down(d[1], g), to_grid_down(d[2], g)))
             hint = self.hint if self.hints else None
-            status, p, solved, why = settle_box(self.scene, d, self.name, self.clock.limit(), hint)
+            status, p, solved, why = settle_box(
+                self.scene, d, self.name, self.clock.limit(), hint, self.models
+            )
             if p is not None:
                 self.hint = _as_hint(self.scene, p)
             return status, p, solved, why
