@@ -137,3 +137,24 @@ def test_the_polish_is_skipped_where_the_plan_cannot_improve(monkeypatch):
     res = minbox(tall, solver="cpsat", shape="cube", protocol="paper")
     assert res.plan is not None and any(q.position[2] > 0 for q in res.plan.placements)
     assert len(calls) == 1
+
+
+def test_a_reboxed_problem_is_the_problem_built_for_that_box():
+    """A search reduces its items once and re-boxes the problem for each check: the result
+    equals ``build_problem`` of the boxed scene (constraints, padding and all), and an item
+    that fits the new box in no orientation is the same error."""
+    from ipack.errors import ItemFitError
+    from ipack.model import Constraints, NoContact, NoStackOn
+    from ipack.solve.problem import rebox
+
+    items = _items(np.random.default_rng(2), 5)
+    cons = Constraints(
+        no_stack_on=(NoStackOn(bottom="i0", top="i1"),), no_contact=(NoContact(a="i2", b="i3", gap=0.01),)
+    )
+    sc = Scene(items=items, containers=[Container(id="c", dims=(1, 1, 1))], constraints=cons)
+    sc = sc.with_settings(padding=0.002, support=True)
+    base = build_problem(_boxed(sc, (0.3, 0.3, 0.3)))
+    for dims in ((0.2, 0.25, 0.15), (0.31, 0.12, 0.4)):
+        assert rebox(base, _boxed(sc, dims)) == build_problem(_boxed(sc, dims))
+    with pytest.raises(ItemFitError):
+        rebox(base, _boxed(sc, (0.03, 0.03, 0.03)))

@@ -64,6 +64,10 @@ class CheckModels:
         self.key: tuple[Any, ...] | None = None
         self.builds = 0  # models built
         self.uses = 0  # checks solved with one of them
+        #: the search's grid problem (``ipack.solve.minbox.checks``: each check re-boxes it,
+        #: ``rebox``) and the scene it was reduced from
+        self.problem: Problem | None = None
+        self.problem_of: object = None
 
     def cover(self, dims: tuple[int, int, int]) -> None:
         """The search asks about a box of ``dims`` (grid units, decided by a solve or not): a

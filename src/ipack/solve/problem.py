@@ -240,20 +240,7 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
                 "mass: give every item a mass or drop max_mass"
             )
     items = _grid_items(scene, g)
-    ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
-    ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
-    boxes = tuple(
-        GridBox(
-            c.id,
-            tuple(to_grid_down(v, g) for v in c.dims),  # type: ignore[arg-type]
-            c.effective_cost,
-            ranks[c.effective_cost],
-        )
-        for c in ordered
-        if c.max_mass is None or (total_mass is not None and total_mass <= c.max_mass + 1e-9)
-    )
-    if conts and not boxes:
-        raise SceneError(f"total item mass {total_mass:.3f} kg exceeds max_mass of every container")
+    boxes = _grid_boxes(scene, conts)
     pad = to_grid_up(s.padding, g)
     idx = {it.id: k for k, it in enumerate(items)}
     no_stack = tuple(dict.fromkeys((idx[c.bottom], idx[c.top]) for c in scene.constraints.no_stack_on))
@@ -286,6 +273,37 @@ def build_problem(scene: Scene, containers: tuple[Container, ...] | None = None)
     )
     _check_fit(prob, conts)
     return prob
+
+
+def _grid_boxes(scene: Scene, conts: tuple[Container, ...]) -> tuple[GridBox, ...]:
+    """The containers on the grid, cheapest first, without those ``max_mass`` excludes."""
+    g, total_mass = scene.settings.grid, scene.total_mass
+    ordered = sorted(conts, key=lambda c: (c.effective_cost, c.volume, c.id))
+    ranks = {cost: r for r, cost in enumerate(sorted({c.effective_cost for c in ordered}))}
+    boxes = tuple(
+        GridBox(
+            c.id,
+            tuple(to_grid_down(v, g) for v in c.dims),  # type: ignore[arg-type]
+            c.effective_cost,
+            ranks[c.effective_cost],
+        )
+        for c in ordered
+        if c.max_mass is None or (total_mass is not None and total_mass <= c.max_mass + 1e-9)
+    )
+    if conts and not boxes:
+        raise SceneError(f"total item mass {total_mass:.3f} kg exceeds max_mass of every container")
+    return boxes
+
+
+def rebox(prob: Problem, scene: Scene) -> Problem:
+    """``prob`` in the containers of ``scene``, which differs from ``prob.scene`` only in its
+    containers (a search's next box): the items' reduction is reused, only the boxes are new.
+    Raises ItemFitError as ``build_problem`` does."""
+    for c in scene.containers:
+        _check_range(f"container '{c.id}'", c.dims, prob.grid)
+    out = dataclasses.replace(prob, scene=scene, boxes=_grid_boxes(scene, scene.containers))
+    _check_fit(out, scene.containers)
+    return out
 
 
 def _check_fit(prob: Problem, conts: tuple[Container, ...]) -> None:

@@ -14,7 +14,7 @@ from ipack.solve.bounds import heuristic_packing, infeasible_reason
 from ipack.solve.compact import compact
 from ipack.solve.cpsat import CheckModels, CpSatBackend
 from ipack.solve.portfolio import race
-from ipack.solve.problem import GridBox, Problem, build_problem
+from ipack.solve.problem import GridBox, Problem, build_problem, rebox
 from ipack.solve.registry import get_backend
 from ipack.typed import Vec3
 from ipack.verify import check as check_plan
@@ -114,7 +114,12 @@ def settle_box(
     t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
-        prob = build_problem(boxed)
+        if models is not None and models.problem is not None and models.problem_of is scene:
+            prob = rebox(models.problem, boxed)  # the items reduced once per search
+        else:
+            prob = build_problem(boxed)
+            if models is not None:
+                models.problem, models.problem_of = prob, scene
     except ItemFitError:
         return Status.INFEASIBLE, None, False, "largest-item"
     box = prob.boxes[0]
