@@ -84,7 +84,7 @@ def test_soft_preferences_follow_the_model():
 def test_soft_weights_grow_with_the_risk_that_people_reject_a_stacking():
     m = default_model()
     ws = [m.risk_weight(p) for p in (0.1, 0.3, 0.4, 0.5, 0.6, 0.99)]
-    assert ws == sorted(ws, reverse=True) and ws[-1] <= 1 and ws[2] == 50  # at P = THETA: 50 %
+    assert ws == sorted(ws, reverse=True) and ws[-1] == 0 and ws[2] == 10  # at P = THETA: 50 %
     normal = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=m.sigma)  # no tail
     wide = StackingModel(m.features, m.mean, m.scale, m.coef, sigma=2 * m.sigma)
     assert wide.risk_weight(0.7) > normal.risk_weight(0.7)  # a less certain model weighs more orders

@@ -44,11 +44,11 @@ THETA = 0.4
 DEFAULT_SIGMA = 0.15
 #: Soft weight per unit of risk: ``prefer_below`` weight round(RISK_WEIGHT x risk), where
 #: risk is the chance that people reject the stacking the preference penalises
-#: (``StackingModel.risk``); none under weight 1 (risk < 0.5 %). The weights sum to the
-#: expected number of rejected stackings (x 100), which the final layout minimises. 100 (was
-#: 20, none under 2.5 %), with the empirical ``tail``: the dev seed's both aC 0.20 -> 0.15
-#: (p0-3: the egg carton on the tomato soup can, P 0.8 by the model, got no weight before).
-RISK_WEIGHT = 100
+#: (``StackingModel.risk``); none under weight 1 (risk < 2.5 %). 100 (none under 0.5 %: a
+#: weight on nearly every pair) fixed the same dev-seed violation but cost the paper bench
+#: (``bench paper --trials 10 --deterministic``: density 0.417 -> 0.407, its candidate-box
+#: checks optimise every weighted pair); 20 with the empirical ``tail``: 0.422.
+RISK_WEIGHT = 20
 #: At most this many features are named in a learned constraint's reason.
 TOP_FEATURES = 2
 
