@@ -158,3 +158,34 @@ def test_a_reboxed_problem_is_the_problem_built_for_that_box():
         assert rebox(base, _boxed(sc, dims)) == build_problem(_boxed(sc, dims))
     with pytest.raises(ItemFitError):
         rebox(base, _boxed(sc, (0.03, 0.03, 0.03)))
+
+
+@pytest.mark.parametrize("deterministic", [False, True])
+def test_a_check_left_undecided_without_presolve_is_solved_with_it(monkeypatch, deterministic):
+    """A shared-model check stops without presolve after ``PRESOLVE_AFTER`` deterministic
+    seconds and, undecided, is solved again with presolve: with no work allowed before the
+    second stage, every check reaches it and still gets the verdict of its own model."""
+    from ipack.solve import cpsat
+
+    monkeypatch.setattr(cpsat, "PRESOLVE_AFTER", 0.0)
+    rng = np.random.default_rng(5)
+    items = _items(rng, 5)
+    backend, models = CpSatBackend(), CheckModels()
+    models.cover((200, 200, 200))
+    verdicts = []
+    for side in (0.2, 0.16, 0.13, 0.11, 0.09):
+        sc = _boxed(Scene(items=items, containers=[Container(id="c", dims=(1, 1, 1))]), (side, side, side))
+        sc = sc.with_settings(objective="none", support=True, deterministic=deterministic, threads=1)
+        try:
+            prob = build_problem(sc)
+        except ItemFitError:
+            continue
+        if not prob.plausible(prob.boxes[0]):
+            continue
+        fresh, _ = CpSatBackend().solve_box(prob, prob.boxes[0], 60)
+        shared, sol = backend.solve_box(prob, prob.boxes[0], 60, shared=models)
+        assert fresh.has_solution == shared.has_solution and shared is not Status.UNKNOWN
+        if sol is not None:
+            _validated_plan(sc, (side, side, side), prob, shared, sol)
+        verdicts.append(shared.has_solution)
+    assert backend.staged == len(verdicts) and True in verdicts and False in verdicts

@@ -42,6 +42,12 @@ def deterministic_safety_net(seconds: float) -> float:
 #: time (0.05-0.08 s of a 0.07-0.1 s check); the 229 CP-SAT calls of 40 searches (20 scenes,
 #: seed 0, ipack and vanilla) replayed took 18.5 -> 13.5 s CPU (median call 0.059 -> 0.021 s),
 #: the same verdict on every call; the slowest proof 0.86 -> 1.4 s.
+#: A shared-model check (``CheckModels``) that this much deterministic work without presolve
+#: leaves undecided is solved again with presolve (``CpSatBackend._run_staged``). On the 246
+#: CP-SAT calls of 40 bench-solvers searches (seed 7, ipack and vanilla) replayed: presolve
+#: off 21.9 s CPU (slowest call 2.0 s), on 25.0 s (1.0 s), off then on after 0.1: 19.9 s
+#: (1.15 s); after 0.02 or 0.05: 23.0 / 23.1 s.
+PRESOLVE_AFTER = 0.1
 FEASIBILITY_PARAMS = {
     "linearization_level": 0,
     "max_presolve_iterations": 1,
@@ -120,6 +126,8 @@ class CpSatBackend(SolverBackend):
     extra = "cpsat"
     #: the lighter ``FEASIBILITY_PARAMS`` for every solve, an objective's too (a short polish)
     light = False
+    #: checks solved again with presolve (``_run_staged``), per backend instance
+    staged = 0
 
     def _status_map(self, cp: Any) -> dict[int, Status]:
         return {
@@ -186,8 +194,36 @@ class CpSatBackend(SolverBackend):
             return Status.UNKNOWN, None
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
-        status, solver = self._run(cp, prob, b, seconds, t0)
+        if b.shared:
+            status, solver = self._run_staged(cp, prob, b, seconds, t0)
+        else:
+            status, solver = self._run(cp, prob, b, seconds, t0)
         return status, (b.solution(solver) if status.has_solution else None)
+
+    def _run_staged(
+        self, cp: Any, prob: Problem, b: CpSatModel, seconds: float, built_from: float
+    ) -> tuple[Status, Any]:
+        """A box check in two stages: without presolve for ``PRESOLVE_AFTER`` deterministic
+        seconds (most checks end there), then, if undecided, with presolve for what is left
+        (the hard infeasibility proofs, which presolve shortens)."""
+        first = min(seconds, PRESOLVE_AFTER)
+        det = prob.scene.settings.deterministic
+        t1 = time.perf_counter()
+        left = seconds if det else seconds - (t1 - built_from)
+        solver = self._solver(cp, prob, left)
+        solver.parameters.max_deterministic_time = first
+        code = self._solve(cp, prob, solver, b.m)
+        if code == cp.MODEL_INVALID:
+            raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
+        ran_out = solver.response_proto.deterministic_time >= first - 1e-9
+        left = seconds - first if det else left - (time.perf_counter() - t1)
+        if code != cp.UNKNOWN or not ran_out or left < 0.01:
+            return self._status_map(cp)[code], solver
+        self.staged += 1
+        second = self._solver(cp, prob, left)
+        second.parameters.cp_model_presolve = True
+        code = self._solve(cp, prob, second, b.m)
+        return self._status_map(cp)[code], second
 
     def _run(
         self, cp: Any, prob: Problem, b: CpSatModel, seconds: float, built_from: float
