@@ -400,6 +400,29 @@ def _band_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     return float(np.quantile(cKDTree(p[:, :2]).query(ring[:, :2])[0], 0.9)) < 0.025
 
 
+def _on_top(p: np.ndarray, support: np.ndarray, top: float) -> bool:
+    """The lowest points of ``p`` sit on the support's top: well above the table, at that top
+    (within 1.5 cm), touching its points (median 3D distance under 1 cm), and that top is seen
+    on more than half the angle around the item (10-degree sectors about its plan centre). A
+    support seen in part (the item on it hides the rest) has a short footprint; a taller item
+    beside a lower one it touches has that top on one side only (under 180 degrees)."""
+    from scipy.spatial import cKDTree
+
+    low = float(np.quantile(p[:, 2], 0.05))
+    base = p[p[:, 2] < low + 0.01]
+    ring = support[support[:, 2] > top - 0.01]
+    if len(base) < 10 or len(ring) < 20 or low < 0.03 or abs(low - top) > 0.015:
+        return False
+    if float(np.median(cKDTree(ring).query(base)[0])) >= 0.01:
+        return False
+    c = np.median(p[:, :2], axis=0)
+    sectors = np.unique(np.floor(np.degrees(np.arctan2(ring[:, 1] - c[1], ring[:, 0] - c[0])) / 10.0))
+    return 10 * len(sectors) > ON_TOP_ANGLE
+
+
+ON_TOP_ANGLE = 180.0  # degrees around an item that a support it sits on shows its top
+
+
 THIN = 0.04  # m: an item this low is seen from above: its pixels without depth lie on its top
 
 
@@ -482,7 +505,11 @@ def measure_instances(
             for b in below
             if b not in over
             and low12 > top_of[b] - 0.03
-            and (_in_round_support(pts[a], pts[b], top_of[b]) or _band_support(pts[a], pts[b], top_of[b]))
+            and (
+                _in_round_support(pts[a], pts[b], top_of[b])
+                or _band_support(pts[a], pts[b], top_of[b])
+                or (_over(pts[a][:, :2], out[b]) > 0.5 and _on_top(pts[a], pts[b], top_of[b]))  # type: ignore[arg-type]
+            )
         ]
         if prior and a in prior and out[prior[a][0]] is not None:
             b, tb = prior[a]  # (its top as first measured: the pixels handed over since lower it)
