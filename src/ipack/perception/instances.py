@@ -199,8 +199,9 @@ def join_same_solid(
 ) -> np.ndarray:
     """Join neighbouring segments that are pieces of one solid: the same colour (or the same
     hue, a lit and a shaded half of a shiny can), tops at the same height (within max(1 cm,
-    15 %)), no height step along their common boundary (median within 1.5 cm across it; a gap
-    of two pixels counts as a boundary, of five where it has no depth) and a compact union
+    10 %: a can standing on a tin beside a box of its colour rises 13 % above it), no height
+    step along their common boundary (median within 1.5 cm across it; a gap of two pixels
+    counts as a boundary, of five where it has no depth) and a compact union
     (``solidity`` of its convex hull, holes filled; 0.55 where they meet across the narrower
     one's whole width): a dark or shiny item that dropout cut in two, a lying can split along
     its length, an item bent in the middle (a banana)."""
@@ -239,7 +240,7 @@ def join_same_solid(
 
     for (a, b), d in sorted(steps.items(), key=lambda kv: -len(kv[1])):
         ta, tb = top[a - 1], top[b - 1]
-        if len(d) < 5 or not np.isfinite(ta + tb) or abs(ta - tb) > max(0.01, 0.15 * max(ta, tb)):
+        if len(d) < 5 or not np.isfinite(ta + tb) or abs(ta - tb) > max(0.01, 0.10 * max(ta, tb)):
             continue
         dc, ds = _colour_distance(col[a - 1], col[b - 1])
         if float(np.median(d)) > 0.015 or not (
