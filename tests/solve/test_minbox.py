@@ -266,3 +266,32 @@ def test_a_heuristic_only_backend_gets_the_longer_restart_search(monkeypatch):
         checks.settle_box(sc, (0.3, 0.1, 0.1), name, 5.0)
     assert seen == [checks.HEURISTIC_ONLY_TRIES, checks.LOCAL_SEARCH_TRIES]
     assert checks.HEURISTIC_ONLY_TRIES > checks.LOCAL_SEARCH_TRIES
+
+
+@pytest.mark.parametrize("protocol", ["ipack", "paper"])
+def test_a_candidate_is_decided_without_the_soft_objective_and_then_polished(protocol):
+    """A smaller candidate of the scene's own is decided as the search decides a box, so soft
+    preferences never change which box comes back; its plan then gets the scene's objective:
+    each preferred order is kept in a candidate that only holds the two items stacked."""
+    from ipack.model import Constraints, PreferBelow
+    from ipack.verify import validate
+
+    items = [Item(id="a", dims=(0.1, 0.1, 0.1), mass=0.3), Item(id="b", dims=(0.1, 0.1, 0.1), mass=0.3)]
+    tall = Container(id="tall", dims=(0.12, 0.12, 0.21))
+    boxes = set()
+    for lower, upper in (("a", "b"), ("b", "a")):
+        sc = Scene(
+            items=items,
+            containers=[tall],
+            constraints=Constraints(prefer_below=(PreferBelow(lower=lower, upper=upper, weight=5),)),
+        ).with_settings(time_limit=5, deterministic=True, threads=1)
+        res = minbox(sc, shape="cube", protocol=protocol)
+        assert res.plan is not None and res.dims == tall.dims and "candidate 'tall'" in res.message
+        assert res.plan.container_id == "tall" and {q.container_id for q in res.plan.placements} == {"tall"}
+        assert res.plan.validated and validate(sc, res.plan).ok
+        z = {q.item_id: q.position[2] for q in res.plan.placements}
+        assert z[lower] < z[upper]  # the polished plan keeps the preferred order
+        boxes.add(res.dims)
+        bare = minbox(sc.with_constraints(Constraints()), shape="cube", protocol=protocol)
+        assert bare.dims == res.dims
+    assert boxes == {tall.dims}

@@ -7,9 +7,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ipack.errors import ItemFitError, SceneError
+from ipack.errors import SceneError
 from ipack.model import Container, Plan, Scene, Status
-from ipack.solve.api import plan as plan_scene
 from ipack.solve.base import Solution
 from ipack.solve.cpsat import CheckModels
 from ipack.solve.minbox.checks import _as_hint, _plan_box, settle_box
@@ -26,6 +25,7 @@ from ipack.solve.minbox.result import (
 )
 from ipack.solve.problem import to_grid_down
 from ipack.typed import Vec3
+from ipack.verify import check as check_plan
 
 PAPER_DENSITY_STOP = 0.01
 #: seconds the paper protocol's final re-plan with the scene's objective may take (its checks
@@ -154,15 +154,19 @@ class _Search:
             else:
                 _shrink_sides(scene, res, name, clock, self.tol, self.max_calls, self.check, self.fast)
         if self.check is None and res.plan is not None and res.dims is not None:
-            if self.fast:
-                _polish(scene, res, name, clock)
-            else:
-                _polish(scene, res, name, clock, PAPER_POLISH_S, PAPER_POLISH_WORK)
+            self.polish()
             if volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
                 before = res.dims
                 _honour_preferences(scene, res, clock, prefer_growth, free)
                 if res.dims != before:
                     _polish(scene, res, name, clock)
+
+    def polish(self) -> None:
+        """Re-plan the box found with the scene's objective, as this protocol does it."""
+        if self.fast:
+            _polish(self.scene, self.res, self.name, self.clock)
+        else:
+            _polish(self.scene, self.res, self.name, self.clock, PAPER_POLISH_S, PAPER_POLISH_WORK)
 
     def summarise(self, t0: float) -> None:
         """Call counts, times, the proven infeasible box below and the gap to the lower bound."""
@@ -243,39 +247,59 @@ def minbox(
         _note(res, f"search budget of {budget:g} s spent")
     s.summarise(t0)
     if candidates and check is None:
-        against_candidates(scene, res, clock.limit())
+        against_candidates(scene, res, clock.limit(), s.polish)
     _carry_container(scene, res)
     return res
 
 
-def against_candidates(scene: Scene, res: MinBoxResult, time_limit: float | None = None) -> MinBoxResult:
+def against_candidates(
+    scene: Scene,
+    res: MinBoxResult,
+    time_limit: float | None = None,
+    polish: Callable[[], None] | None = None,
+) -> MinBoxResult:
     """Never worse than the scene's own boxes: the smallest candidate (by volume) that holds the
-    items and is smaller than the box found replaces it, and the message says so."""
+    items and is smaller than the box found replaces it, and the message says so. A candidate
+    is decided as the search decides a box (``settle_box``: cheap proofs, heuristics, one
+    feasibility solve), so soft preferences never change which box is returned; ``polish``
+    (the search's own final re-plan of ``res``) then gives the winner's plan the scene's
+    objective."""
     found = _volume(res.dims) if res.dims is not None else float("inf")
+    limit = time_limit if time_limit is not None else scene.settings.time_limit
     for c in sorted(scene.containers, key=lambda c: c.volume):
         if c.volume >= found:
             break
-        tc = time.perf_counter()
-        try:
-            p = plan_scene(scene.with_containers([c]), res.solver, time_limit, explain=False)
-        except ItemFitError:
+        if not _fits_alone(scene, c.dims):
             continue
+        tc = time.perf_counter()
+        status, p, solved, why = settle_box(scene, c.dims, res.solver, limit)
         dt = time.perf_counter() - tc
-        res.calls.append(MinBoxCall(dims=c.dims, status=p.status, seconds=dt, solved=True))
-        res.solver_calls += 1
+        res.calls.append(MinBoxCall(dims=c.dims, status=status, seconds=dt, solved=solved, decided_by=why))
+        res.solver_calls += solved
         res.total_s += dt
-        res.per_call_s = sum(k.seconds for k in res.calls if k.solved) / res.solver_calls
-        if p.status.has_solution:
-            mm = " x ".join(f"{v * 1000:.0f}" for v in c.dims)
-            was = f"{found * 1000:.1f} L" if res.dims is not None else "no box"
-            res.dims, res.plan, res.density = c.dims, p, scene.item_volume / c.volume
-            res.gap = c.volume / res.lower_bound_volume - 1
-            _note(
-                res,
-                f"the scene's own candidate '{c.id}' ({mm} mm, {c.volume * 1000:.1f} L) is smaller "
-                f"than the best box of the {FAMILIES[res.shape]} ({was}): returned it",
-            )
-            break
+        if res.solver_calls:
+            res.per_call_s = sum(k.seconds for k in res.calls if k.solved) / res.solver_calls
+        if p is None:
+            continue
+        mm = " x ".join(f"{v * 1000:.0f}" for v in c.dims)
+        was = f"{found * 1000:.1f} L" if res.dims is not None else "no box"
+        res.dims, res.plan, res.density = c.dims, p, scene.item_volume / c.volume
+        res.gap = c.volume / res.lower_bound_volume - 1
+        if polish is not None:
+            polish()
+        assert res.plan is not None
+        # the plan of the search's box, in the candidate itself (its id), checked again
+        moved = tuple(q.model_copy(update={"container_id": c.id}) for q in res.plan.placements)
+        own = res.plan.model_copy(
+            update={"container_id": c.id, "container_dims": c.dims, "container": None, "placements": moved}
+        )
+        res.plan = check_plan(scene.with_containers([c]), own)
+        _note(
+            res,
+            f"the scene's own candidate '{c.id}' ({mm} mm, {c.volume * 1000:.1f} L) is smaller "
+            f"than the best box of the {FAMILIES[res.shape]} ({was}): returned it",
+        )
+        break
     return res
 
 
