@@ -295,3 +295,18 @@ def test_a_candidate_is_decided_without_the_soft_objective_and_then_polished(pro
         bare = minbox(sc.with_constraints(Constraints()), shape="cube", protocol=protocol)
         assert bare.dims == res.dims
     assert boxes == {tall.dims}
+
+
+def test_preference_growth_is_the_ipack_protocols_the_paper_protocol_keeps_its_family():
+    """Under the paper protocol the box is one of the authors' family whatever the growth asked:
+    the growth step's min-volume solve would leave the family (a HOPE trial came back as a
+    208 x 203 x 125 mm box instead of a cube)."""
+    from ipack.bench.instances import paper_scenes
+    from ipack.pipeline import minbox as plan_minbox
+
+    sc = paper_scenes(10, 0)[3].with_settings(time_limit=5, threads=1, deterministic=True)
+    plain = plan_minbox(sc, "knowledge", protocol="paper", shape="paper")
+    grown = plan_minbox(sc, "knowledge", protocol="paper", shape="paper", prefer_growth=0.1)
+    assert grown.dims == plain.dims and grown.plan is not None and grown.plan.validated
+    a, b, c = sorted(grown.dims)
+    assert a == b or b == c  # (max(a, floor), a, a) or the same box standing on its end

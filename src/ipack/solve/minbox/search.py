@@ -155,7 +155,9 @@ class _Search:
                 _shrink_sides(scene, res, name, clock, self.tol, self.max_calls, self.check, self.fast)
         if self.check is None and res.plan is not None and res.dims is not None:
             self.polish()
-            if volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
+            # the ipack protocol's step only: its min-volume solve leaves the box family, so
+            # under the paper protocol it would return a box that is not the authors'
+            if self.fast and volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
                 before = res.dims
                 _honour_preferences(scene, res, clock, prefer_growth, free)
                 if res.dims != before:
