@@ -310,3 +310,4 @@ def test_preference_growth_is_the_ipack_protocols_the_paper_protocol_keeps_its_f
     assert grown.dims == plain.dims and grown.plan is not None and grown.plan.validated
     a, b, c = sorted(grown.dims)
     assert a == b or b == c  # (max(a, floor), a, a) or the same box standing on its end
+    assert "ipack protocol only" in grown.message and "ipack protocol only" not in plain.message

@@ -157,7 +157,13 @@ class _Search:
             self.polish()
             # the ipack protocol's step only: its min-volume solve leaves the box family, so
             # under the paper protocol it would return a box that is not the authors'
-            if self.fast and volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
+            if prefer_growth > 0 and not self.fast:
+                _note(
+                    res,
+                    "preference growth applies to the ipack protocol only: "
+                    "the paper protocol keeps its box family",
+                )
+            elif volume_solves and scene.constraints.prefer_below and prefer_growth > 0:
                 before = res.dims
                 _honour_preferences(scene, res, clock, prefer_growth, free)
                 if res.dims != before:
