@@ -8,7 +8,6 @@ from ipack.semantics.fit_preferences import (
     csv_table,
     dev_scenes,
     fit_model,
-    inner_sigma,
     inner_spread,
     main,
     pair_table,
@@ -63,11 +62,11 @@ def test_inner_sigma_reads_only_the_scenes_it_is_given():
     scenes = list(dev_scenes())
     odd = [s for s in scenes if s.participant % 4 == 1]
     rest = [s for s in scenes if s.participant % 4 != 1]
-    a = inner_sigma(odd, folds=2)
-    assert 0.05 < a < 0.5 and a == inner_sigma(odd, folds=2)  # deterministic
-    assert a != inner_sigma(rest, folds=2)
+    a = inner_spread(odd, folds=2)[0]
+    assert 0.05 < a < 0.5 and a == inner_spread(odd, folds=2)[0]  # deterministic
+    assert a != inner_spread(rest, folds=2)[0]
     # unseen classes too: leaves classes out of each inner fit and scores only their pairs
-    assert 0.05 < inner_sigma(odd, hold_classes=6, folds=2) < 0.5
+    assert 0.05 < inner_spread(odd, hold_classes=6, folds=2)[0] < 0.5
 
 
 def test_shipped_model_carries_its_inner_cv_sigma():
@@ -82,5 +81,5 @@ def test_residual_tail_is_the_symmetric_weighted_spread_of_held_out_residuals():
     assert tail == pytest.approx((-0.25, -1 / 15, 1 / 15, 0.25))
     odd = [s for s in dev_scenes() if s.participant % 4 == 1]
     sigma, inner = inner_spread(odd, folds=2)
-    assert sigma == inner_sigma(odd, folds=2) and len(inner) == 99
+    assert 0.05 < sigma < 0.5 and len(inner) == 99
     assert inner != inner_spread([s for s in dev_scenes() if s.participant % 4 != 1], folds=2)[1]

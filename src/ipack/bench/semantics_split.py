@@ -12,7 +12,7 @@ part; the bundled model is never used here).
 Methods: vanilla (no constraints), rules (``knowledge:rules``), learned and both
 (``knowledge:learned`` / ``knowledge`` with the fold's model). The model's ``sigma`` (how far
 unseen people's P spreads around the model's, which sets the soft weights) is chosen by
-cross-validation inside the fold's training part only (``fit_preferences.inner_sigma``).
+cross-validation inside the fold's training part only (``fit_preferences.inner_spread``).
 """
 
 from __future__ import annotations

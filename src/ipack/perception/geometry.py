@@ -382,6 +382,23 @@ def _in_round_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     return float(inside.mean()) > 0.75
 
 
+ON_TOP_ANGLE = 180.0  # degrees around an item that a support it sits on shows its top
+
+
+def _base_and_ring(
+    p: np.ndarray, support: np.ndarray, top: float
+) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """The lowest points of the item of points ``p`` (its 5 % height and what lies within 1 cm
+    of it) and the support's points at its top, or None where either is too few to judge or
+    the item's base is not well above the table (3 cm)."""
+    low = float(np.quantile(p[:, 2], 0.05))
+    base = p[p[:, 2] < low + 0.01]
+    ring = support[support[:, 2] > top - 0.01]
+    if len(base) < 10 or len(ring) < 20 or low < 0.03:
+        return None
+    return low, base, ring
+
+
 def _band_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     """The item of points ``p`` stands on a support seen only as a band around its base (a
     tin's ring in front of the can on it, the rest hidden by the can): the item's lowest points
@@ -391,10 +408,10 @@ def _band_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     an item whose feet it hides spreads over its whole depth, a gap away)."""
     from scipy.spatial import cKDTree
 
-    base = p[p[:, 2] < np.quantile(p[:, 2], 0.05) + 0.01]
-    ring = support[support[:, 2] > top - 0.01]
-    if len(base) < 10 or len(ring) < 20 or float(np.quantile(p[:, 2], 0.05)) < 0.03:
+    seen = _base_and_ring(p, support, top)
+    if seen is None:
         return False
+    _, base, ring = seen
     if float(np.median(cKDTree(ring).query(base)[0])) > 0.025:
         return False
     return float(np.quantile(cKDTree(p[:, :2]).query(ring[:, :2])[0], 0.9)) < 0.025
@@ -408,19 +425,15 @@ def _on_top(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     beside a lower one it touches has that top on one side only (under 180 degrees)."""
     from scipy.spatial import cKDTree
 
-    low = float(np.quantile(p[:, 2], 0.05))
-    base = p[p[:, 2] < low + 0.01]
-    ring = support[support[:, 2] > top - 0.01]
-    if len(base) < 10 or len(ring) < 20 or low < 0.03 or abs(low - top) > 0.015:
+    seen = _base_and_ring(p, support, top)
+    if seen is None or abs(seen[0] - top) > 0.015:
         return False
+    _, base, ring = seen
     if float(np.median(cKDTree(ring).query(base)[0])) >= 0.01:
         return False
     c = np.median(p[:, :2], axis=0)
     sectors = np.unique(np.floor(np.degrees(np.arctan2(ring[:, 1] - c[1], ring[:, 0] - c[0])) / 10.0))
     return 10 * len(sectors) > ON_TOP_ANGLE
-
-
-ON_TOP_ANGLE = 180.0  # degrees around an item that a support it sits on shows its top
 
 
 THIN = 0.04  # m: an item this low is seen from above: its pixels without depth lie on its top

@@ -28,7 +28,7 @@ import numpy as np
 from ipack.errors import MissingDependencyError
 from ipack.model import Item
 from ipack.semantics.features import FEATURES, item_features
-from ipack.semantics.learned import DEFAULT_SIGMA, MODEL_FILE, StackingModel
+from ipack.semantics.learned import DEFAULT_SIGMA, MODEL_FILE, StackingModel, tail_levels
 from ipack.semantics.profile import Profile, profile
 
 #: Names under which BoxED objects are matched into the knowledge base where the readable
@@ -184,19 +184,6 @@ def inner_residuals(
     return np.array(res), np.array(wts)
 
 
-def inner_sigma(
-    scenes: list[DevScene],
-    classes: set[str] | None = None,
-    hold_classes: int = 0,
-    folds: int = 3,
-    seed: int = 0,
-    c: float = DEFAULT_C,
-) -> float:
-    """The model's ``sigma`` by cross-validation inside ``scenes`` (``inner_residuals``): the
-    root mean square of P(model) - P(group), weighted by instance pairs."""
-    return inner_spread(scenes, classes, hold_classes, folds, seed, c)[0]
-
-
 def residual_tail(res: np.ndarray, wts: np.ndarray, k: int = TAIL_POINTS) -> tuple[float, ...]:
     """``k`` weighted quantiles (levels (i + 0.5) / k) of the residuals and their negatives
     (a pair's residual, seen from its other order): ``StackingModel.tail``."""
@@ -207,8 +194,7 @@ def residual_tail(res: np.ndarray, wts: np.ndarray, k: int = TAIL_POINTS) -> tup
     order = np.argsort(r)
     r, w = r[order], w[order]
     cum = (np.cumsum(w) - 0.5 * w) / w.sum()
-    levels = (np.arange(k) + 0.5) / k
-    return tuple(float(v) for v in np.interp(levels, cum, r))
+    return tuple(float(v) for v in np.interp(tail_levels(k), cum, r))
 
 
 def inner_spread(

@@ -46,11 +46,17 @@ DEFAULT_SIGMA = 0.15
 #: risk is the chance that people reject the stacking the preference penalises
 #: (``StackingModel.risk``); none under weight 1 (risk < 2.5 %). 100 (none under 0.5 %: a
 #: weight on nearly every pair) fixed the same dev-seed violation but cost the paper bench
-#: (``bench paper --trials 10 --deterministic``: density 0.417 -> 0.407, its candidate-box
-#: checks optimise every weighted pair); 20 with the empirical ``tail``: 0.422.
+#: (``bench paper --trials 10 --deterministic``: density 0.417 -> 0.407; measured while the
+#: preference-growth step still ran under the paper protocol, before 519e31a); 20 with the
+#: empirical ``tail``: 0.422 then.
 RISK_WEIGHT = 20
 #: At most this many features are named in a learned constraint's reason.
 TOP_FEATURES = 2
+
+
+def tail_levels(k: int) -> np.ndarray:
+    """The probability levels of a ``StackingModel.tail`` of ``k`` quantiles: (i + 0.5) / k."""
+    return (np.arange(k) + 0.5) / k
 
 
 @dataclass(frozen=True)
@@ -124,8 +130,7 @@ class StackingModel:
         ``HARD_RISK`` (1 - THETA + the HARD_RISK quantile of the spread: of ``tail``, or
         sigma * Phi^-1(HARD_RISK)), and never under HARD_P."""
         if self.tail:
-            k = len(self.tail)
-            q = float(np.interp(HARD_RISK, (np.arange(k) + 0.5) / k, self.tail))
+            q = float(np.interp(HARD_RISK, tail_levels(len(self.tail)), self.tail))
         else:
             q = self.sigma * NormalDist().inv_cdf(HARD_RISK)
         return min(0.999, max(HARD_P, 1.0 - THETA + q))
@@ -136,9 +141,7 @@ class StackingModel:
         around the model, heavier-tailed than a normal one) or, without it, a normal spread
         of ``sigma``."""
         if self.tail:
-            k = len(self.tail)
-            levels = (np.arange(k) + 0.5) / k
-            return float(np.interp(THETA - p, self.tail, levels, left=0.0, right=1.0))
+            return float(np.interp(THETA - p, self.tail, tail_levels(len(self.tail)), left=0.0, right=1.0))
         return 0.5 * (1.0 + math.erf((THETA - p) / (self.sigma * math.sqrt(2.0))))
 
     def risk_weight(self, p: float) -> int:
