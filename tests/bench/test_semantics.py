@@ -156,3 +156,27 @@ def test_a_deterministic_trial_gives_the_same_box_twice():
     a = trial(fold, sc, "both", "cpsat", "paper", 0.4)
     b = trial(fold, sc, "both", "cpsat", "paper", 0.4)
     assert a["box"] is not None and a["box"] == b["box"] and a["violations"] == b["violations"]
+
+
+def test_summary_gives_each_aC_and_density_loss_a_bootstrap_interval():
+    from ipack.bench.semantics_split import METHODS, _summary, bootstrap_interval
+
+    trials = []
+    for k in range(20):
+        for m in METHODS:
+            # one violation in 20 scenes for both; vanilla 0.6, both 0.57 (5 % loss) everywhere
+            c = {"vanilla": 2, "both": int(k == 0)}.get(m, 0)
+            d = 0.6 if m == "vanilla" else 0.57
+            trials.append(
+                {"fold": "f", "scene": f"s{k}", "method": m, "density": d, "C": c}
+                | {"constraints": 0, "no_contact": 0, "kept_upright": 0}
+            )
+    s = _summary(trials)
+    assert s["both"]["aC"] == pytest.approx(0.05)
+    assert (s["both"]["violations"], s["both"]["scored_scenes"]) == (1, 20)
+    lo, hi = s["both"]["aC_ci95"]
+    assert lo == 0.0 and 0.05 < hi <= 0.2  # one violation could as well have been none or three
+    assert s["vanilla"]["aC_ci95"] == (2.0, 2.0)  # no spread, no interval width
+    assert s["both"]["density_loss_ci95"] == pytest.approx((0.05, 0.05))
+    assert bootstrap_interval([]) is None
+    assert bootstrap_interval([0, 1] * 10) == bootstrap_interval([0, 1] * 10)  # fixed seed

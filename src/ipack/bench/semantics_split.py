@@ -265,6 +265,30 @@ def run_split_bench(
     }
 
 
+#: Bootstrap resamples of the scenes for the printed 95 % intervals (fixed seed: the same
+#: trials give the same interval).
+BOOTSTRAP = 2000
+
+
+def bootstrap_interval(
+    values: list[Any], stat: Callable[[np.ndarray], float] | None = None, level: float = 0.95
+) -> tuple[float, float] | None:
+    """Percentile bootstrap interval of ``stat`` (default: the mean) over the rows of
+    ``values`` (one per scene; a row may hold several numbers, e.g. vanilla's and a method's
+    density), resampled ``BOOTSTRAP`` times with a fixed seed. With one violation worth
+    1 / scenes of aC, this says how far a run's aC could move on other scenes of the same
+    kind."""
+    if not values:
+        return None
+    arr = np.asarray(values, dtype=float)
+    fn = stat or (lambda a: float(a.mean()))
+    rng = np.random.default_rng(0)
+    idx = rng.integers(0, len(arr), size=(BOOTSTRAP, len(arr)))
+    stats = np.sort([fn(arr[i]) for i in idx])
+    lo, hi = np.quantile(stats, [(1 - level) / 2, (1 + level) / 2])
+    return float(lo), float(hi)
+
+
 def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
     for m in METHODS:
@@ -273,6 +297,9 @@ def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
         cs = [t["C"] for t in rows if t["C"] is not None]
         out[m] = {
             "aC": statistics.mean(cs) if cs else None,
+            "aC_ci95": bootstrap_interval(cs),
+            "violations": sum(cs),
+            "scored_scenes": len(cs),
             "median_density": statistics.median(dens) if dens else None,
             "mean_density": statistics.mean(dens) if dens else None,
             "mean_constraints": statistics.mean(t["constraints"] for t in rows) if rows else None,
@@ -283,6 +310,7 @@ def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     apart = {(t["fold"], t["scene"]) for t in trials if t["no_contact"] or t["kept_upright"]}
     for m in METHODS:
         out[m]["density_loss"] = _loss(trials, m, set())
+        out[m]["density_loss_ci95"] = _loss_interval(trials, m)
         out[m]["density_loss_no_contact_free"] = _loss(trials, m, apart)
     out["vanilla"]["scenes_without_no_contact"] = len({(t["fold"], t["scene"]) for t in trials} - apart)
     return out
@@ -301,6 +329,17 @@ def _loss(trials: list[dict[str, Any]], method: str, skip: set[tuple[str, str]])
         return None
     v = statistics.mean(dens["vanilla"][k] for k in common)
     return 1 - statistics.mean(dens[method][k] for k in common) / v
+
+
+def _loss_interval(trials: list[dict[str, Any]], method: str) -> tuple[float, float] | None:
+    """Bootstrap interval of ``_loss`` (no scene skipped): the scenes resampled in pairs
+    (vanilla's density and the method's on the same scene)."""
+    dens: dict[str, dict[tuple[str, str], float]] = {"vanilla": {}, method: {}}
+    for t in trials:
+        if t["method"] in dens and t["density"] is not None:
+            dens[t["method"]][(t["fold"], t["scene"])] = t["density"]
+    pairs = [[dens["vanilla"][k], dens[method][k]] for k in sorted(set(dens["vanilla"]) & set(dens[method]))]
+    return bootstrap_interval(pairs, lambda a: float(1 - a[:, 1].mean() / a[:, 0].mean()))
 
 
 def _by_class(trials: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
@@ -334,22 +373,27 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
     for col in (
         "method",
         "aC",
+        "aC 95 % interval (violations / scenes)",
         "mean density",
         "median density",
         "density loss vs vanilla",
+        "loss 95 % interval",
         "... scenes without apart/upright",
         "mean #hard constraints",
         "failed",
     ):
         t.add_column(col)
     f = lambda v, fmt: "-" if v is None else format(v, fmt)
+    ci = lambda v, fmt: "-" if not v else f"{format(v[0], fmt)} - {format(v[1], fmt)}"
     for m, s in report["summary"].items():
         t.add_row(
             m,
             f(s["aC"], ".2f"),
+            ci(s.get("aC_ci95"), ".2f") + f" ({s.get('violations', '-')} / {s.get('scored_scenes', '-')})",
             f(s["mean_density"], ".3f"),
             f(s["median_density"], ".3f"),
             f(s["density_loss"], ".1%"),
+            ci(s.get("density_loss_ci95"), ".1%"),
             f(s["density_loss_no_contact_free"], ".1%"),
             f(s["mean_constraints"], ".1f"),
             str(s["failed"]),
@@ -358,7 +402,9 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
     n_free = report["summary"]["vanilla"]["scenes_without_no_contact"]
     console.print(
         f"density loss = 1 - mean density / vanilla's on the same scenes; '... without apart/upright': "
-        f"the {n_free} scenes where no method keeps items apart (chemical, wet, raw meat) or upright"
+        f"the {n_free} scenes where no method keeps items apart (chemical, wet, raw meat) or upright; "
+        f"intervals: percentile bootstrap over the scenes ({BOOTSTRAP} resamples; one violation is "
+        f"1 / scenes of aC)"
     )
     _breakdown(console, report["trials"])
     if report["by_class"]:
