@@ -9,7 +9,13 @@ boxes do not depend on the load). Prints one JSON line per (trial, variant), the
 
 Variants (join with '+'): all (nothing left out), vanilla (no constraint at all, the scene's
 own orientations), nostack (no ``no_stack_on``), nocontact (no ``no_contact``), nosoft (no
-``prefer_below``), noupright (the scene's own ``upright`` and allowed orientations back).
+``prefer_below``), noupright (the scene's own ``upright`` and allowed orientations back),
+nosupport (no support rule at all: items may float, as in the paper's MILP).
+
+Each row says whether the box just below the one found was proven infeasible (``proven``) and
+how many checks hit their limit undecided (``undecided``): with ``--protocol ipack``, a row
+proven with none undecided is the smallest box of the family under those rules, so its density
+bounds what any planner can reach there.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ import time
 from collections import defaultdict
 
 from ipack.bench.instances import paper_scenes
-from ipack.model import Constraints, Scene
+from ipack.model import Constraints, Scene, Status
 from ipack.pipeline import derive, minbox
 
 
@@ -38,6 +44,8 @@ def leave_out(part: str, scene: Scene, given: Scene) -> Scene:
         return scene.with_constraints(c.model_copy(update={"no_contact": ()}))
     if part == "nosoft":
         return scene.with_constraints(c.model_copy(update={"prefer_below": ()}))
+    if part == "nosupport":
+        return scene.with_settings(support=False)
     if part == "noupright":
         orig = {it.id: it for it in given.items}
         items = tuple(
@@ -76,7 +84,15 @@ def main() -> None:
             res = minbox(scene, None, solver="cpsat", protocol=args.protocol, shape=args.shape)
             dens = res.density or 0.0
             found[v].append(dens)
-            row = {"trial": given.name, "variant": v, "density": dens, "dims": res.dims}
+            undecided = sum(1 for c in res.calls if c.status is Status.UNKNOWN)
+            row = {
+                "trial": given.name,
+                "variant": v,
+                "density": dens,
+                "dims": res.dims,
+                "proven": res.infeasible_below_proven,
+                "undecided": undecided,
+            }
             print(json.dumps(row | {"seconds": round(time.perf_counter() - t0, 1)}), flush=True)
     for v, ds in found.items():
         print(f"{v}: mean {statistics.mean(ds):.3f}, median {statistics.median(ds):.3f} ({len(ds)} trials)")
