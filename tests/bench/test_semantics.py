@@ -125,7 +125,7 @@ def test_split_bench_hands_deterministic_budgets_and_prefer_growth_to_every_solv
 
     seen = []
 
-    def fake_trial(fold, sc, method, solver, protocol, theta, shape="paper", prefer_growth=0.0):
+    def fake_trial(fold, sc, method, solver, protocol, theta, shape="paper", prefer_growth=0.0, cut=0.5):
         seen.append((sc.settings, method, shape, prefer_growth))
         return {"fold": fold.name, "scene": sc.name, "method": method, "density": 0.5, "C": 0}
 
@@ -141,6 +141,9 @@ def test_split_bench_hands_deterministic_budgets_and_prefer_growth_to_every_solv
     seen.clear()
     split.run_split_bench("participants", n=1, folds=2, time_limit=3, progress=False)
     assert not any(s.deterministic for s, *_ in seen) and {g for *_, g in seen} == {0.0}
+    seen.clear()
+    rep = split.run_split_bench("participants", n=1, folds=2, progress=False, bound_cut=0.6)
+    assert [m for _, m, *_ in seen] == [*split.METHODS, split.BOUND] * 2 and rep["config"]["bound_cut"] == 0.6
 
 
 def test_split_bench_rejects_a_growth_outside_zero_to_one():
@@ -180,3 +183,28 @@ def test_summary_gives_each_aC_and_density_loss_a_bootstrap_interval():
     assert s["both"]["density_loss_ci95"] == pytest.approx((0.05, 0.05))
     assert bootstrap_interval([]) is None
     assert bootstrap_interval([0, 1] * 10) == bootstrap_interval([0, 1] * 10)  # fixed seed
+
+
+def test_the_training_table_bound_forbids_what_the_training_people_reject_and_scores_on_others():
+    from ipack.bench.semantics_split import BOUND, _runner
+
+    fold = participant_folds(4, 1, seed=1)[0]
+    assert fold.train is not None and fold.train.source == "fold 0 train"
+    # the training people's table, not the test people's: it counts the training instance pairs
+    assert sum(fold.train.n.values()) // 2 == fold.sizes["train instance pairs"]
+    sc = fold.scenes[0]
+    cat = {it.id: it.category for it in sc.items}
+    for cut in (0.4, 0.6):
+        got = {(cat[c.bottom], cat[c.top]) for c in _runner(BOUND, fold, cut)(sc).constraints.no_stack_on}
+        want = {
+            (a, b)
+            for a in cat.values()
+            for b in cat.values()
+            if a != b and (p := fold.train.below(a, b)) is not None and p < cut
+        }
+        assert got == want and want
+    assert fold.train.below("101_bread", "016_pear") != fold.test.below("101_bread", "016_pear")
+    with pytest.raises(IpackError, match="participants"):
+        run_split_bench("classes", bound_cut=0.5)
+    with pytest.raises(IpackError, match="participant fold"):
+        _runner(BOUND, class_folds(4, 1, seed=0)[0])

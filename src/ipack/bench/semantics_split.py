@@ -10,7 +10,11 @@ part; the bundled model is never used here).
   unseen classes). Its scenes hold every held-out class plus training classes.
 
 Methods: vanilla (no constraints), rules (``knowledge:rules``), learned and both
-(``knowledge:learned`` / ``knowledge`` with the fold's model). The model's ``sigma`` (how far
+(``knowledge:learned`` / ``knowledge`` with the fold's model). ``bound_cut`` (participants
+split) adds ``train-table``: hard ``no_stack_on`` for every stacking the fold's *training*
+people put the other way round (P_train(bottom below top) < cut), no rules, no upright: what
+perfect knowledge of the people the model is fitted on would give, a bound for any model of
+them (their disagreement with the test people is what no fit can learn). The model's ``sigma`` (how far
 unseen people's P spreads around the model's, which sets the soft weights) is chosen by
 cross-validation inside the fold's training part only (``fit_preferences.inner_spread``).
 """
@@ -28,7 +32,7 @@ from rich.progress import Progress
 from rich.table import Table
 
 from ipack.bench.instances import boxed_catalog, draw_scene
-from ipack.bench.semantics import solve_settings
+from ipack.bench.semantics import oracle_constraints, solve_settings
 from ipack.errors import IpackError
 from ipack.metrics import PreferenceTable, consistency
 from ipack.model import Scene
@@ -46,6 +50,8 @@ from ipack.solve.minbox import minbox
 
 SPLITS = ("participants", "classes")
 METHODS = ("vanilla", "rules", "learned", "both")
+#: the optional training-table bound (``run_split_bench(bound_cut=...)``)
+BOUND = "train-table"
 
 
 @dataclass
@@ -58,6 +64,7 @@ class Fold:
     scenes: list[Scene]
     held_out: frozenset[str]  # classes scored (empty: all pairs count)
     sizes: dict[str, Any]
+    train: PreferenceTable | None = None  # the training people's table (participant folds)
 
 
 def _table(t: PairTable, source: str) -> PreferenceTable:
@@ -95,9 +102,8 @@ def participant_folds(folds: int, n: int, seed: int) -> list[Fold]:
             "inner-CV sigma": round(model.sigma, 3),
         }
         planned = [draw_scene(_catalog(), 4, 5, rng, f"p{f}-{k}", constrained=False) for k in range(n)]
-        out.append(
-            Fold(f"participants {f}", model, _table(te_t, f"fold {f} test"), planned, frozenset(), sizes)
-        )
+        test_table, train_table = _table(te_t, f"fold {f} test"), _table(tr_t, f"fold {f} train")
+        out.append(Fold(f"participants {f}", model, test_table, planned, frozenset(), sizes, train_table))
     return out
 
 
@@ -150,10 +156,15 @@ def class_folds(k: int, n: int, seed: int) -> list[Fold]:
     return out
 
 
-def _runner(method: str, model: StackingModel) -> Callable[[Scene], Scene]:
+def _runner(method: str, fold: Fold, bound_cut: float = 0.5) -> Callable[[Scene], Scene]:
     if method == "vanilla":
         return lambda sc: sc
-    gen = KnowledgeGenerator(mode="rules" if method == "rules" else method, model=model)
+    if method == BOUND:
+        if fold.train is None:
+            raise IpackError(f"{BOUND} needs a participant fold (class folds never saw the held-out classes)")
+        train = fold.train
+        return lambda sc: sc.model_copy(update={"constraints": oracle_constraints(sc, train, bound_cut)})
+    gen = KnowledgeGenerator(mode="rules" if method == "rules" else method, model=fold.model)
     return lambda sc: apply_generator(sc, gen)[0]
 
 
@@ -166,11 +177,13 @@ def trial(
     theta: float,
     shape: str = "paper",
     prefer_growth: float = 0.0,
+    bound_cut: float = 0.5,
 ) -> dict[str, Any]:
     """Constraints of ``method`` (with the fold's model), min-box, density and the fold's C.
     ``prefer_growth``: the min-box search may grow the box by up to this share of its volume
-    where that honours more soft preferences (ipack protocol, CP-SAT)."""
-    run = _runner(method, fold.model)(sc)
+    where that honours more soft preferences (ipack protocol, CP-SAT). ``bound_cut``: the
+    training-table bound's cut (method ``BOUND``)."""
+    run = _runner(method, fold, bound_cut)(sc)
     res = minbox(run, solver=solver, protocol=protocol, shape=shape, prefer_growth=prefer_growth)
     row: dict[str, Any] = {
         "fold": fold.name,
@@ -221,27 +234,33 @@ def run_split_bench(
     shape: str = "paper",
     prefer_growth: float = 0.0,
     deterministic: bool = False,
+    bound_cut: float | None = None,
 ) -> dict[str, Any]:
     """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only.
     ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box).
     ``deterministic``: every CP-SAT solve stops on a work budget of ``time_limit``
     deterministic seconds on one worker (``Settings.deterministic``), so a run gives the same
-    boxes under any load. ``prefer_growth``: see ``trial``."""
+    boxes under any load. ``prefer_growth``: see ``trial``. ``bound_cut``: also run the
+    training-table bound ``BOUND`` with this cut (participants split only)."""
     if split not in SPLITS:
         raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
+    if bound_cut is not None and split != "participants":
+        raise IpackError(f"the {BOUND} bound needs --split participants (the fit never saw held-out classes)")
+    methods = METHODS if bound_cut is None else (*METHODS, BOUND)
     if not 0.0 <= prefer_growth <= 1.0:
         raise IpackError(f"prefer_growth {prefer_growth:g} must lie in [0, 1] (a share of the box volume)")
     settings = solve_settings(time_limit, deterministic)
     fs = participant_folds(folds, n, seed) if split == "participants" else class_folds(k, n, seed)
     trials = []
     with Progress(disable=not progress, transient=True) as bar:
-        task = bar.add_task("semantics", total=sum(len(f.scenes) for f in fs) * len(METHODS))
+        task = bar.add_task("semantics", total=sum(len(f.scenes) for f in fs) * len(methods))
         for fold in fs:
             for sc in fold.scenes:
                 sc = sc.with_settings(**settings)
-                for m in METHODS:
+                for m in methods:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
-                    trials.append(trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth))
+                    row = trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth, bound_cut or 0.5)
+                    trials.append(row)
                     bar.advance(task)
     return {
         "config": {
@@ -257,6 +276,7 @@ def run_split_bench(
             "prefer_growth": prefer_growth,
             "deterministic": deterministic,
             "theta": theta,
+            "bound_cut": bound_cut,
         },
         "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
         "trials": trials,
@@ -291,7 +311,8 @@ def bootstrap_interval(
 
 def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
-    for m in METHODS:
+    methods = [m for m in (*METHODS, BOUND) if m in METHODS or any(t["method"] == m for t in trials)]
+    for m in methods:
         rows = [t for t in trials if t["method"] == m]
         dens = [t["density"] for t in rows if t["density"] is not None]
         cs = [t["C"] for t in rows if t["C"] is not None]
@@ -308,7 +329,7 @@ def _summary(trials: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     # scenes where no method keeps items apart (chemical, wet) or upright (a tall bottle may not
     # lie down): what the stacking constraints alone cost
     apart = {(t["fold"], t["scene"]) for t in trials if t["no_contact"] or t["kept_upright"]}
-    for m in METHODS:
+    for m in methods:
         out[m]["density_loss"] = _loss(trials, m, set())
         out[m]["density_loss_ci95"] = _loss_interval(trials, m)
         out[m]["density_loss_no_contact_free"] = _loss(trials, m, apart)
