@@ -83,3 +83,17 @@ def test_residual_tail_is_the_symmetric_weighted_spread_of_held_out_residuals():
     sigma, inner = inner_spread(odd, folds=2)
     assert 0.05 < sigma < 0.5 and len(inner) == 99
     assert inner != inner_spread([s for s in dev_scenes() if s.participant % 4 != 1], folds=2)[1]
+
+
+def test_the_shipped_model_file_is_what_the_shipped_script_writes(tmp_path, capsys):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "fit_stacking_model.py"
+    spec = importlib.util.spec_from_file_location("fit_stacking_model", path)
+    assert spec and spec.loader
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.main(["--check"]) == 0  # a fresh fit gives the shipped file byte for byte
+    assert "identical to a fresh fit" in capsys.readouterr().out
+    assert script.main(["--check", "--c", "0.5"]) == 1  # ... and the check can fail
