@@ -3,7 +3,9 @@ it, centre and yaw (world frame: table plane z = 0, z up)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -37,27 +39,22 @@ def min_area_rect(xy: np.ndarray) -> tuple[float, float, float, tuple[float, flo
         hull = xy[ConvexHull(xy).vertices]
     except (QhullError, ValueError):
         hull = xy
-    best = None
-    for i in range(len(hull)):
-        e = hull[(i + 1) % len(hull)] - hull[i]
-        if np.linalg.norm(e) < 1e-12:
-            continue
-        a = np.arctan2(e[1], e[0])
-        c, s = np.cos(a), np.sin(a)
-        r = hull @ np.array([[c, -s], [s, c]])
-        lo, hi = r.min(axis=0), r.max(axis=0)
-        area = float(np.prod(hi - lo))
-        if best is None or area < best[0]:
-            mid = (lo + hi) / 2
-            centre = np.array([[c, -s], [s, c]]) @ mid
-            best = (area, hi - lo, a, centre)
-    if best is None:
+    e = np.roll(hull, -1, axis=0) - hull
+    ok = np.linalg.norm(e, axis=1) >= 1e-12
+    if not ok.any():
         return 0.0, 0.0, 0.0, (float(xy[:, 0].mean()), float(xy[:, 1].mean()))
-    _, ext, a, centre = best
+    a = np.arctan2(e[ok, 1], e[ok, 0])  # every hull edge's direction at once
+    c, s = np.cos(a), np.sin(a)
+    R = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (E, 2, 2)
+    r = hull[None] @ R
+    lo, hi = r.min(axis=1), r.max(axis=1)
+    k = int(np.argmin(np.prod(hi - lo, axis=1)))  # the first smallest area
+    centre = R[k] @ ((lo[k] + hi[k]) / 2)
+    ext, yaw = hi[k] - lo[k], float(a[k])
     if ext[1] > ext[0]:
-        ext, a = ext[::-1], a + np.pi / 2
-    a = (a + np.pi / 2) % np.pi - np.pi / 2
-    return float(ext[0]), float(ext[1]), float(a), (float(centre[0]), float(centre[1]))
+        ext, yaw = ext[::-1], yaw + np.pi / 2
+    yaw = (yaw + np.pi / 2) % np.pi - np.pi / 2
+    return float(ext[0]), float(ext[1]), float(yaw), (float(centre[0]), float(centre[1]))
 
 
 def main_blob(xy: np.ndarray, cell: float = 0.004) -> np.ndarray:
@@ -233,8 +230,13 @@ def _outline(xy: np.ndarray, step: float = 0.0015) -> np.ndarray | None:
         return None
     nxt = np.roll(hull, -1, axis=0)
     seg = np.linalg.norm(nxt - hull, axis=1)
-    parts = [a + np.outer(np.arange(0, s, step) / max(s, 1e-12), b - a) for a, b, s in zip(hull, nxt, seg)]
-    return np.concatenate(parts) if parts else None
+    n = np.where(seg > 0, np.ceil(seg / step), 0).astype(int)  # points per edge (np.arange's count)
+    if not n.sum():
+        return None
+    e = np.repeat(np.arange(len(hull)), n)  # all edges at once
+    i = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
+    t = (i * step) / np.maximum(seg, 1e-12)[e]
+    return hull[e] + t[:, None] * (nxt - hull)[e]
 
 
 def _circle(p: np.ndarray) -> tuple[np.ndarray, float] | None:
@@ -359,11 +361,26 @@ def _top_beside(p: np.ndarray, m: Measured) -> float:
     return top_height(p[out, 2] if out.sum() >= 30 else p[:, 2])
 
 
-def _above(p: np.ndarray, top: float, m: Measured) -> Measured:
+def _above(p: np.ndarray, top: float, m: Measured, memo: dict[bytes, Measured] | None = None) -> Measured:
     """``m`` measured from the points of ``p`` above ``top`` only (a support's ring taken
     into the mask of the item on it would widen it)."""
     own = p[p[:, 2] > top + 0.01]
-    return measure(own) if len(own) >= 10 else m
+    return measure_memo(own, memo) if len(own) >= 10 else m
+
+
+def measure_memo(points_w: np.ndarray, memo: dict[bytes, Measured] | None) -> Measured:
+    """``measure``, looked up in ``memo`` (keyed by a digest of the points) where given: the
+    second measurement of a frame's masks (after pixels moved between an item and its
+    support) meets the unchanged masks' points again."""
+    if memo is None:
+        return measure(points_w)
+    import hashlib
+
+    p = np.ascontiguousarray(points_w)
+    key = hashlib.blake2b(p.tobytes(), digest_size=16).digest() + str(p.shape).encode()
+    if key not in memo:
+        memo[key] = measure(p)
+    return memo[key]
 
 
 def _in_round_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
@@ -371,13 +388,19 @@ def _in_round_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     support's ring in the item's mask) lie within the circle of a round support seen in part
     (a tin seen only as a crescent or ring around the can on it: its footprint rectangle is the
     sliver, its outline still follows the circle)."""
+    return len(support) >= 30 and _in_circle(p, top, lambda: arc_fit(support[:, :2]))
+
+
+def _in_circle(p: np.ndarray, top: float, arc: Callable[[], tuple[float, float, float] | None]) -> bool:
+    """75 % of the points ``p`` above ``top`` + 1 cm lie within the circle ``arc()`` (+5 mm);
+    ``arc`` is called only where there are such points to judge (a fit that may be cached)."""
     own = p[p[:, 2] > top + 0.01, :2]
-    if len(support) < 30 or len(own) < 10:
+    if len(own) < 10:
         return False
-    arc = arc_fit(support[:, :2])
-    if arc is None:
+    fit = arc()
+    if fit is None:
         return False
-    cx, cy, r = arc
+    cx, cy, r = fit
     inside = np.linalg.norm(own - np.array([cx, cy]), axis=1) <= r + 0.005
     return float(inside.mean()) > 0.75
 
@@ -474,27 +497,41 @@ def measure_instances(
     camera: Camera,
     T_world_camera: np.ndarray,
     prior: dict[int, tuple[int, float]] | None = None,
+    memo: dict[bytes, Measured] | None = None,
 ) -> tuple[list[Measured | None], list[int | None]]:
     """Measure every mask; an item whose footprint lies over a lower item's footprint (or
     within the circle of a round one seen in part), and whose lowest points are not below that
     item's top measured beside the item, rests on it: its height is counted from that top.
     ``prior``: item -> (support, support's top) found before the masks were refined (pixels
     handed to the support can hide the signs); such a support is kept where it is still lower.
+    ``memo``: measurements of point sets already measured (shared by the calls of one frame).
     Returns the measurements and, per item, the index of the item it rests on."""
     cloud = camera.backproject(depth_m)
     R, t = T_world_camera[:3, :3], T_world_camera[:3, 3]
     edge = occluding_edges(depth_m)
     pts = [(lambda q: q[np.isfinite(q).all(axis=1)] @ R.T + t)(cloud[_core(m, edge)]) for m in masks]
-    out: list[Measured | None] = [measure(p) if len(p) >= 10 else None for p in pts]
+    out: list[Measured | None] = [measure_memo(p, memo) if len(p) >= 10 else None for p in pts]
     for k, m in enumerate(out):
         if m is not None and m.dims[2] < THIN:
             out[k] = _with_holes(m, masks[k], depth_m, camera, T_world_camera, pts[k])
     on: list[int | None] = [None] * len(masks)
     tops = [m.dims[2] if m is not None else 0.0 for m in out]
+    arcs: dict[int, tuple[float, float, float] | None] = {}  # a support's arc, fitted once
+
+    def arc_of(b: int) -> tuple[float, float, float] | None:
+        if b not in arcs:
+            arcs[b] = arc_fit(pts[b][:, :2])
+        return arcs[b]
+
     for a, ma in enumerate(list(out)):
         if ma is None:
             continue
-        top_of = {b: _top_beside(pts[b], ma) for b, mb in enumerate(out) if b != a and mb is not None}
+        # (only a lower item can be a support: the others' tops beside it are not needed)
+        top_of = {
+            b: _top_beside(pts[b], ma)
+            for b, mb in enumerate(out)
+            if b != a and mb is not None and tops[b] < tops[a]
+        }
         # a support's top beside the item is below the item's top and its base, and the support
         # as a whole is not taller than the item (a can whose mask took in some of the tin
         # under it rests on the tin, not the tin on the can)
@@ -509,7 +546,7 @@ def measure_instances(
             for b in below
             if low12 > top_of[b] - 0.03
             and _over(pts[a][:, :2], out[b]) > 0.75  # type: ignore[arg-type]
-            and _not_larger(_above(pts[a], top_of[b], ma), out[b])  # type: ignore[arg-type]
+            and _not_larger(_above(pts[a], top_of[b], ma, memo), out[b])  # type: ignore[arg-type]
         ]
         # within the circle of a round support: not larger than it by that test itself (its
         # footprint rectangle, the crescent seen, may be smaller than what stands on it)
@@ -519,7 +556,7 @@ def measure_instances(
             if b not in over
             and low12 > top_of[b] - 0.03
             and (
-                _in_round_support(pts[a], pts[b], top_of[b])
+                (len(pts[b]) >= 30 and _in_circle(pts[a], top_of[b], partial(arc_of, b)))
                 or _band_support(pts[a], pts[b], top_of[b])
                 or (_over(pts[a][:, :2], out[b]) > 0.5 and _on_top(pts[a], pts[b], top_of[b]))  # type: ignore[arg-type]
             )
@@ -532,7 +569,7 @@ def measure_instances(
             b = max(below, key=lambda k: top_of[k])
             tb = top_of[b]
             own = pts[a][pts[a][:, 2] > tb + 0.01]  # not the support's top around its base
-            mine = measure(own) if len(own) >= 10 else ma
+            mine = measure_memo(own, memo) if len(own) >= 10 else ma
             out[a] = Measured(
                 dims=(mine.dims[0], mine.dims[1], ma.dims[2] - tb),
                 centre=mine.centre,

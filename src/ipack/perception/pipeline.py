@@ -128,14 +128,15 @@ def _measured_items(
     """Measure the detections; drop those too small to measure, hanging above the table, thin
     upright faces or larger than any container (each with a warning). Returns the kept
     detections, measurements, supports, warnings."""
-    measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera)
+    memo: dict[bytes, Measured] = {}  # the second measurement meets the unchanged masks again
+    measured, on = measure_instances(depth_m, [d.mask for d in dets], camera, ws.T_world_camera, memo=memo)
     masks = support_pixels([d.mask for d in dets], measured, on, ws.height)
     if masks is not None:
         dets = [Detection(m, mask_box(m), d.score, d.label) for m, d in zip(masks, dets)]
         prior = {
             a: (b, mb.dims[2]) for a, b in enumerate(on) if b is not None and (mb := measured[b]) is not None
         }
-        measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera, prior)
+        measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera, prior, memo)
     keep, warnings = [], []
     for k, (d, m) in enumerate(zip(dets, measured)):
         if m is None:

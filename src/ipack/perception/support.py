@@ -249,6 +249,23 @@ def _items_on(pts: np.ndarray, plane: Plane, valid: np.ndarray, min_pixels: int)
     return score, eq
 
 
+def _best_support(pts: np.ndarray, valid: np.ndarray, cands: list[Plane], min_pixels: int) -> int:
+    """Index of the candidate with the most item-sized things on it (``_items_on``; ties: the
+    most inliers, then the last). A candidate whose pixels at item heights above it (a bound
+    on its score) are fewer than the best score found cannot win and is not scored: the
+    others' extents are not computed."""
+    bounds = []
+    for p in cands:
+        h = np.where(valid, np.nan_to_num(pts @ p.n + p.d), 0.0)
+        bounds.append(int((valid & (h > 0.015) & (h < ITEM_MAX_HEIGHT)).sum()))
+    best: tuple[int, int, int] | None = None
+    for k in sorted(range(len(cands)), key=lambda k: -bounds[k]):
+        if best is not None and bounds[k] < best[0]:
+            break
+        best = max(best or (-1, 0, 0), (_items_on(pts, cands[k], valid, min_pixels)[0], cands[k].inliers, k))
+    return best[2] if best is not None else 0
+
+
 def _up_in_camera(camera: Camera, planes: list[Plane]) -> np.ndarray:
     if camera.T_world_camera is not None:
         return camera.T_world_camera[2, :3].copy()  # world z in camera coordinates
@@ -294,8 +311,7 @@ def find_workspace(
         up = _up_in_camera(camera, planes)
         cands = [p for p in planes if abs(p.n @ up) > np.cos(np.radians(15))] or planes[:1]
         half, vhalf = pts[::2, ::2], valid[::2, ::2]
-        scored = [(_items_on(half, p, vhalf, min_pixels // 4)[0], p.inliers, k) for k, p in enumerate(cands)]
-        plane = cands[max(scored)[2]]
+        plane = cands[_best_support(half, vhalf, cands, min_pixels // 4)]
     h = np.where(valid, np.nan_to_num(pts @ plane.n + plane.d), np.nan)
     eq, main = _extent(pts, plane, np.nan_to_num(h), valid)
     T = _measuring_frame(camera, plane, main, pts)
@@ -336,8 +352,11 @@ def _median5(a: np.ndarray, where: np.ndarray) -> np.ndarray:
     if not len(ys):
         return out
     pad = np.pad(a, 2, mode="symmetric")
-    win = np.stack([pad[ys + 2 + dy, xs + 2 + dx] for dy in range(-2, 3) for dx in range(-2, 3)], axis=1)
-    out[ys, xs] = np.median(win, axis=1)
+    W = pad.shape[1]
+    offsets = np.array([dy * W + dx for dy in range(-2, 3) for dx in range(-2, 3)])
+    win = pad.ravel()[((ys + 2) * W + xs + 2)[:, None] + offsets[None]]  # (N, 25) in one gather
+    win.partition(12, axis=1)  # the 13th of 25 values: the median (4x faster than np.median)
+    out[ys, xs] = win[:, 12]
     return out
 
 
