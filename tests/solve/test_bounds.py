@@ -107,9 +107,10 @@ def test_settle_box_without_the_solver(side, status, by):
 
 
 def test_implied_constraints_never_change_the_verdict():
-    """Seeded scenes of boxes, cans and round items on square floors near the edge (support
-    and the load-path rule on): the CP-SAT model with its implied constraints and the swap
-    symmetry gives the verdict of the rules alone, and its packing is a valid plan."""
+    """Seeded scenes of boxes, cans and round items on square and oblong floors near the edge
+    (support and the load-path rule on): the CP-SAT model with its implied constraints, the
+    stack heights and the swap and mirror symmetries gives the verdict of the rules alone, and
+    its packing is a valid plan."""
     from ortools.sat.python import cp_model as cp
 
     from ipack.model import Shape
@@ -127,7 +128,8 @@ def test_implied_constraints_never_change_the_verdict():
             dims = (a, a, c) if shape is Shape.CYLINDER else (a, b, c)
             items.append(Item(id=f"i{k}", dims=dims, shape=shape))
         side = float(rng.uniform(0.11, 0.16))
-        box = (side, side, float(rng.uniform(0.1, 0.16)))
+        depth = side if trial % 2 == 0 else float(rng.uniform(0.09, 0.16))
+        box = (side, depth, float(rng.uniform(0.1, 0.16)))
         sc = Scene(items=items, containers=[Container(id="minbox", dims=box)])
         sc = sc.with_settings(objective="none", support=True)
         try:
@@ -167,14 +169,49 @@ def test_a_hint_is_turned_to_the_swap_symmetry():
     assert b.pivot == 0  # the largest item
     k_long = next(k for k, d in prob.items[0].orients if d == (120, 50, 40))
     k_cube = prob.items[1].orients[0][0]
-    # the long item along x at x = 60 > y = 10: the mirror the symmetry excludes
-    b.add_hint(Solution("b", {0: (k_long, (60.0, 10.0, 0.0)), 1: (k_cube, (0.0, 100.0, 0.0))}))
+    # the long item along x at x = 30 > y = 10 (its centre in the low half of x and y): the
+    # swap the symmetry excludes
+    b.add_hint(Solution("b", {0: (k_long, (30.0, 10.0, 0.0)), 1: (k_cube, (0.0, 100.0, 0.0))}))
     hint = b.m.Proto().solution_hint
     vals = dict(zip(hint.vars, hint.values))
-    assert (vals[b.x[0].Index()], vals[b.y[0].Index()]) == (10, 60)
+    assert (vals[b.x[0].Index()], vals[b.y[0].Index()]) == (10, 30)
     assert (vals[b.x[1].Index()], vals[b.y[1].Index()]) == (100, 0)
     solver = cp.CpSolver()
     solver.parameters.num_workers = 1
     assert solver.Solve(b.m) == cp.OPTIMAL
     sol = b.solution(solver)
     assert sol.layout[0][1][0] <= sol.layout[0][1][1]
+
+
+@pytest.mark.parametrize("floor", [(0.2, 0.2), (0.2, 0.15)])
+def test_a_hint_is_reflected_to_the_mirror_symmetry(floor):
+    """The largest item's footprint centre lies in the low half of x and y (reflecting a
+    packing keeps every rule); a hint with it in the high halves is given reflected along both
+    axes, so it stays a solution, on square floors (with the swap) and oblong ones."""
+    from ortools.sat.python import cp_model as cp
+
+    from ipack.solve.base import Solution
+    from ipack.solve.cpsat_model import CpSatModel
+
+    items = [Item(id="long", dims=(0.12, 0.05, 0.04)), Item(id="cube", dims=(0.04, 0.04, 0.04))]
+    sc = Scene(items=items, containers=[Container(id="b", dims=(*floor, 0.1))])
+    prob = build_problem(sc.with_settings(objective="none"))
+    b = CpSatModel(cp, prob, prob.boxes[0])
+    assert b.mirrored == 0  # the largest item
+    L, W = (round(v * 1000) for v in floor)
+    k_long = next(k for k, d in prob.items[0].orients if d == (120, 50, 40))
+    k_cube = prob.items[1].orients[0][0]
+    # centre (135, W - 30) > (L / 2, W / 2): reflected to x = L - 75 - 120 = 5, y = 5 (x <= y:
+    # no swap after it)
+    b.add_hint(Solution("b", {0: (k_long, (75.0, W - 55.0, 0.0)), 1: (k_cube, (0.0, 0.0, 0.0))}))
+    hint = b.m.Proto().solution_hint
+    vals = dict(zip(hint.vars, hint.values))
+    assert (vals[b.x[0].Index()], vals[b.y[0].Index()]) == (5, 5)
+    assert (vals[b.x[1].Index()], vals[b.y[1].Index()]) == (L - 40, W - 40)
+    solver = cp.CpSolver()
+    solver.parameters.num_workers = 1
+    assert solver.Solve(b.m) == cp.OPTIMAL
+    x, y, _ = b.solution(solver).layout[0][1]
+    k = b.solution(solver).layout[0][0]
+    d = dict(prob.items[0].orients)[k]
+    assert 2 * x + d[0] <= L and 2 * y + d[1] <= W

@@ -257,7 +257,8 @@ class CpSatBackend(SolverBackend):
         if not prob.plausible(box):
             return Status.INFEASIBLE, None, None
         t0 = time.perf_counter()
-        b = CpSatModel(cp, prob, box, objective="none")
+        # no mirror symmetry: the extents are measured from the low walls
+        b = CpSatModel(cp, prob, box, objective="none", mirror=False)
         if b.trivially_infeasible:
             return Status.INFEASIBLE, None, None
         m = b.m

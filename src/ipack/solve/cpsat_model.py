@@ -59,6 +59,7 @@ class CpSatModel:
         deadline: float | None = None,
         implied: bool = True,
         shared: bool = False,
+        mirror: bool = True,
     ):
         self.cp, self.prob, self.box, self.assume = cp, prob, box, assume
         #: one model for every box within ``box`` (a search's checks): the sides are variables
@@ -71,6 +72,10 @@ class CpSatModel:
         #: state the implied constraints and the swap symmetry (False: the rules alone, for
         #: tests that compare both)
         self.implied = implied
+        #: break the mirror symmetries in x and y (``_mirror_symmetry``); off for a min-volume
+        #: model, whose extents are measured from the low walls
+        self.mirror = mirror and implied
+        self.mirrored: int | None = None  # the item whose centre the mirror symmetry places
         self.m = cp.CpModel()
         self.trivially_infeasible = False  # an item fits the box in no orientation
         self.out_of_time = False  # building passed ``deadline`` (perf_counter): the model is unfinished
@@ -530,7 +535,28 @@ class CpSatModel:
         for members in groups.values():
             for a, b in zip(members, members[1:]):
                 self.m.Add(self.x[a] <= self.x[b])
-        self._swap_symmetry([i for ms in groups.values() if len(ms) > 1 for i in ms])
+        grouped = [i for ms in groups.values() if len(ms) > 1 for i in ms]
+        self._swap_symmetry(grouped)
+        self._mirror_symmetry(grouped)
+
+    def _mirror_symmetry(self, grouped: list[int]) -> None:
+        """Reflecting a packing along x (x -> L - x - dx) or y keeps every rule: the walls and
+        clearances, overlaps, support, the centre and load-path rules and the constraints are
+        all symmetric, and gravity is along z. So the largest item not ordered above
+        (``grouped``; the swap symmetry's pivot) has its footprint centre in the low half of
+        the box along x and along y. With the swap symmetry too: reflect until the centre lies
+        in the low quarter, then swap x and y if x > y, then reorder interchangeable items."""
+        if not self.mirror:
+            return
+        free = [i for i in range(self.prob.n) if i not in set(grouped)]
+        if not free:
+            return
+        p = max(free, key=lambda i: (self.prob.items[i].volume, -i))
+        assert self.pivot is None or self.pivot == p
+        self.mirrored = p
+        for a, pos in ((0, self.x), (1, self.y)):
+            side = self.sides[a] if self.sides is not None else self.box.dims[a]
+            self.m.Add(2 * pos[p] + self.d[p][a] <= side)
 
     def _swap_symmetry(self, grouped: list[int]) -> None:
         """On a square floor where every item may also stand turned a quarter (its footprint's
@@ -609,6 +635,8 @@ class CpSatModel:
         m = self.m
         now = self.fixed_dims
         square = not self.shared or (now is not None and now[0] == now[1])
+        if self.mirrored is not None:
+            sol = self._mirror(sol, now if now is not None else self.box.dims)
         if self.pivot is not None and square and sol.layout[self.pivot][1][0] > sol.layout[self.pivot][1][1]:
             sol = self._turn(sol)
         pos = {}
@@ -652,6 +680,26 @@ class CpSatModel:
                     and min(yi + ni[1], yj + nj[1]) - max(yi, yj) >= 1
                 )
                 m.AddHint(s, int(v))
+
+    def _mirror(self, sol: Solution, dims: tuple[int, int, int]) -> Solution:
+        """``sol`` reflected along x and / or y so that the mirrored item's centre lies in the
+        low half of ``dims`` (the reflections ``_mirror_symmetry`` excludes)."""
+        assert self.mirrored is not None
+        size = {}
+        for i, (k, _) in sol.layout.items():
+            d = dict(self.prob.items[i].orients).get(k)
+            if d is None:
+                return sol  # an orientation the item does not have: add_hint drops the hint
+            size[i] = d
+        p0 = sol.layout[self.mirrored][1]
+        flip = [2 * p0[a] + size[self.mirrored][a] > dims[a] for a in range(2)]
+        if not any(flip):
+            return sol
+        layout = {}
+        for i, (k, pos) in sol.layout.items():
+            q = [dims[a] - pos[a] - size[i][a] if a < 2 and flip[a] else pos[a] for a in range(3)]
+            layout[i] = (k, (q[0], q[1], q[2]))
+        return Solution(sol.box_id, layout)
 
     def _turn(self, sol: Solution) -> Solution:
         """``sol`` with x and y swapped (the mirror the swap symmetry excludes); an orientation
