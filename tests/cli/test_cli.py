@@ -83,6 +83,15 @@ def test_unknown_shape_or_protocol_is_one_clear_error(tmp_path):
         assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
 
 
+def test_bench_semantics_bound_needs_the_participants_split():
+    for args, msg in (
+        (("--bound", "0.3"), "--bound needs --split participants"),
+        (("--split", "classes", "--n", "1", "--bound", "0.3"), "needs --split participants"),
+    ):
+        r = run_cli("bench", "semantics", *args)
+        assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
+
+
 def test_schema_is_json_schema():
     r = run_cli("schema")
     assert r.returncode == 0

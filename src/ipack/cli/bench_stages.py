@@ -44,12 +44,21 @@ def bench_semantics(
     shape: str = typer.Option("paper", "--shape", help="paper (the authors' box family) or free (--split)."),
     deterministic: bool = DeterministicOpt,
     prefer_growth: float = PreferGrowthOpt,
+    bound: Optional[float] = typer.Option(
+        None,
+        "--bound",
+        help="Also run the training-table bound with this cut (--split participants): hard "
+        "no-stack for every stacking the fold's training people put the other way round "
+        "(P_train < cut).",
+    ),
     as_json: bool = JsonOpt,
 ) -> None:
     """Vanilla vs knowledge-base vs oracle constraints: median density and aC; with --split,
     vanilla vs rules vs learned vs both on held-out participants or classes."""
     from ipack.bench.semantics import print_semantics, run_semantics_bench
 
+    if bound is not None and split is None:
+        raise IpackError("--bound needs --split participants")
     if split is not None:
         from ipack.bench.semantics_split import print_split, run_split_bench
 
@@ -67,6 +76,7 @@ def bench_semantics(
             shape=shape,
             prefer_growth=prefer_growth,
             deterministic=deterministic,
+            bound_cut=bound,
         )
         if as_json:
             emit_json(rep)
