@@ -189,3 +189,44 @@ def test_a_check_left_undecided_without_presolve_is_solved_with_it(monkeypatch, 
             _validated_plan(sc, (side, side, side), prob, shared, sol)
         verdicts.append(shared.has_solution)
     assert backend.staged == len(verdicts) and True in verdicts and False in verdicts
+
+
+def test_the_final_polish_runs_on_the_search_model_and_leaves_it_for_checks():
+    """The paper protocol's final re-plan on the search's shared model: a hint with a cube
+    stacked where the floor has room comes back with every cube on the floor (the objective,
+    sum z), valid in the box; no model is built for it, and the model is a feasibility model
+    again afterwards (no objective, no hints)."""
+    from ipack.solve.minbox.refine import _polish_work
+    from ipack.solve.minbox.result import MinBoxResult
+
+    sc = cubes(4, 0.1, (1, 1, 1), objective="none")
+    models = CheckModels()
+    models.cover((300, 300, 300))
+    boxed = _boxed(sc, (0.2, 0.2, 0.2))
+    prob = build_problem(boxed)
+    models.problem, models.problem_of = prob, sc
+    assert CpSatBackend().solve_box(prob, prob.boxes[0], 30, shared=models)[0].has_solution
+    stacked = {
+        0: (0, (0.0, 0.0, 0.0)),
+        1: (0, (100.0, 0.0, 0.0)),
+        2: (0, (0.0, 100.0, 0.0)),
+        3: (0, (0.0, 0.0, 100.0)),
+    }
+    feasibility = _validated_plan(boxed, (0.2, 0.2, 0.2), prob, Status.FEASIBLE, Solution("minbox", stacked))
+    res = MinBoxResult(
+        shape="paper",
+        protocol="paper",
+        solver="cpsat",
+        lower_bound_dims=(0.2, 0.2, 0.2),
+        lower_bound_volume=0.008,
+    )
+    res.dims, res.plan = (0.2, 0.2, 0.2), feasibility
+    scene = sc.with_settings(objective="sum_z")
+    models.problem_of = scene
+    _polish_work(scene, res, Solution("minbox", stacked), 0.05, models)
+    assert models.builds == 1 and models.uses == 1 and models.polishes == 1
+    assert res.plan is not feasibility and res.plan.validated
+    assert all(q.position[2] == 0 for q in res.plan.placements)
+    assert independent_check(_boxed(scene, (0.2, 0.2, 0.2)), res.plan) == []
+    proto = models.model.m.Proto() if models.model is not None else None
+    assert proto is not None and not proto.has_objective() and not proto.has_solution_hint()

@@ -220,9 +220,9 @@ def test_paper_polish_is_stopped_by_work_and_keeps_the_items_low(monkeypatch: py
     seen: list[float] = []
     real = refine._polish_work
 
-    def spy(scene, res, hint, work):  # type: ignore[no-untyped-def]
+    def spy(scene, res, hint, work, models=None):  # type: ignore[no-untyped-def]
         seen.append(sum(p.position[2] for p in res.plan.placements))
-        real(scene, res, hint, work)
+        real(scene, res, hint, work, models)
 
     monkeypatch.setattr(refine, "_polish_work", spy)
     runs = [minbox(sc, shape="cube", protocol="paper") for _ in range(2)]

@@ -70,6 +70,7 @@ class CheckModels:
         self.key: tuple[Any, ...] | None = None
         self.builds = 0  # models built
         self.uses = 0  # checks solved with one of them
+        self.polishes = 0  # final re-plans solved with one of them (``polish``)
         #: the search's grid problem (``ipack.solve.minbox.checks``: each check re-boxes it,
         #: ``rebox``) and the scene it was reduced from
         self.problem: Problem | None = None
@@ -113,6 +114,35 @@ class CheckModels:
         b.fix(box.dims)
         self.uses += 1
         return b
+
+    def polish(
+        self, backend: CpSatBackend, prob: Problem, hint: Solution, work: float
+    ) -> tuple[Status, Solution | None] | None:
+        """The search's final re-plan on its shared model (no model built again): ``prob``'s
+        box (within the model's sides; deterministic settings) with the objective ``sum_z``,
+        seeded with ``hint``, stopped after ``work`` deterministic seconds; the objective and
+        the hints are cleared afterwards. None: no shared model holds this box."""
+        from ortools.sat.python import cp_model as cp
+
+        box = prob.boxes[0]
+        b = self.model
+        if b is None or self.key != self._key(prob) or any(box.dims[a] > b.box.dims[a] for a in range(3)):
+            return None
+        if b.trivially_infeasible:
+            return Status.INFEASIBLE, None
+        b.fix(box.dims)
+        self.polishes += 1
+        b._objective("sum_z")
+        b.add_hint(hint)
+        solver = backend._solver(cp, prob, work)
+        for k, v in FEASIBILITY_PARAMS.items():
+            setattr(solver.parameters, k, v)
+        code = backend._solve(cp, prob, solver, b.m)
+        status = backend._status_map(cp)[code] if code != cp.MODEL_INVALID else Status.UNKNOWN
+        sol = b.solution(solver) if status.has_solution else None
+        b.m.ClearObjective()
+        b.m.ClearHints()
+        return status, sol
 
 
 @register

@@ -6,12 +6,14 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from ipack.model import Plan, Scene, Status
+from ipack.errors import ItemFitError
+from ipack.model import Container, Plan, Scene, Status
 from ipack.solve.base import Solution
+from ipack.solve.cpsat import CheckModels
 from ipack.solve.minbox.checks import _as_hint, _grid_problem, _plan_box, _validated_plan
 from ipack.solve.minbox.family import _Budget, _fits_alone, _side_floor, _volume
 from ipack.solve.minbox.result import MinBoxCall, MinBoxResult, _note
-from ipack.solve.problem import to_grid_down
+from ipack.solve.problem import Problem, rebox, to_grid_down
 from ipack.typed import Vec3
 
 #: In one min-volume round every side of the box found may grow by this factor (the volume
@@ -157,23 +159,41 @@ def _honour_preferences(scene: Scene, res: MinBoxResult, budget: _Budget, growth
     _note(res, f"box changed to honour the soft stacking preferences ({change})")
 
 
-def _polish_work(scene: Scene, res: MinBoxResult, hint: Solution, work: float) -> None:
+def _polish_work(
+    scene: Scene, res: MinBoxResult, hint: Solution, work: float, models: CheckModels | None = None
+) -> None:
     """The final re-plan as one CP-SAT solve of ``work`` deterministic seconds (one worker,
-    one presolve pass, no LP: ``CpSatBackend.light``) seeded with the search's plan; its best
+    no presolve, no LP: ``CpSatBackend.light``) seeded with the search's plan; its best
     packing, validated, replaces that plan unless it is worse by the scene's objective (a
-    solve stopped early need not have reached the seed)."""
+    solve stopped early need not have reached the seed). With ``models`` (the search's shared
+    check model) the solve runs on that model, with the objective set for it, instead of a
+    model built for the box (bench-solvers seed 0: the build was about a quarter of the
+    polish's CPU)."""
     from ipack.solve.cpsat import CpSatBackend
 
     assert res.dims is not None and res.plan is not None
     det = scene.with_settings(deterministic=True, threads=1)
-    prob = _grid_problem(det, res.dims)
-    if prob is None:
-        return
     backend = CpSatBackend()
     backend.light = True
-    out = backend.solve(prob, work, hint)
-    if out.solution is not None:
-        p = _validated_plan(scene, res.dims, prob, out.status, out.solution)
+    out: tuple[Status, Solution | None] | None = None
+    if models is not None and models.problem is not None and models.problem_of is scene:
+        try:
+            prob: Problem | None = rebox(
+                models.problem, det.with_containers([Container(id="minbox", dims=res.dims)])
+            )
+        except ItemFitError:
+            return
+        assert prob is not None
+        out = models.polish(backend, prob, hint, work)
+    if out is None:
+        prob = _grid_problem(det, res.dims)
+        if prob is None:
+            return
+        got = backend.solve(prob, work, hint)
+        out = got.status, got.solution
+    if out[1] is not None:
+        assert prob is not None
+        p = _validated_plan(scene, res.dims, prob, out[0], out[1])
         if _plan_objective(scene, p) <= _plan_objective(scene, res.plan):
             res.plan = p
 
@@ -190,6 +210,7 @@ def _polish(
     budget: _Budget,
     cap: float | None = None,
     work: float | None = None,
+    models: CheckModels | None = None,
 ) -> None:
     """Re-plan the final box with the scene's own objective (items kept low), seeded with the
     layout found; the search's feasibility plan stays if this finds nothing better. With
@@ -205,7 +226,7 @@ def _polish(
         return  # every item on the floor, no preference reversed: no plan is better
     hint = _as_hint(scene, res.plan)
     if work is not None and name == "cpsat":
-        _polish_work(scene, res, hint, work)
+        _polish_work(scene, res, hint, work, models)
         return
     limit = budget.limit() if cap is None else min(cap, budget.limit())
     p = _plan_box(scene, res.dims, name, limit, hint, feasibility=False)

@@ -174,7 +174,15 @@ class _Search:
         if self.fast:
             _polish(self.scene, self.res, self.name, self.clock)
         else:
-            _polish(self.scene, self.res, self.name, self.clock, PAPER_POLISH_S, PAPER_POLISH_WORK)
+            _polish(
+                self.scene,
+                self.res,
+                self.name,
+                self.clock,
+                PAPER_POLISH_S,
+                PAPER_POLISH_WORK,
+                self.models if self.check is None else None,
+            )
 
     def summarise(self, t0: float) -> None:
         """Call counts, times, the proven infeasible box below and the gap to the lower bound."""
