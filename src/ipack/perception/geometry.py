@@ -190,20 +190,29 @@ def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
     return float(c[0]), float(c[1]), float(c[2]), r
 
 
+ROUND_FILL = 0.94  # a disc fills pi/4 of its smallest rectangle (0.77-0.92 seen), a box ~1 (0.96-0.99)
+
+
 def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
     """(cx, cy, r) of a circle through the footprint's outline (its convex hull, vertices and
     points along the edges) when the outline is round (median residual within 4 % of r, 80th
-    percentile within 8 %), else None."""
+    percentile within 8 %) and does not fill its smallest rectangle (the hull's area under
+    ``ROUND_FILL`` of it: a box whose far corners noise rounds off can pass the residual
+    test, 172 x 149 mm as a 204 mm disc), else None."""
     from scipy.spatial import ConvexHull, QhullError
 
     xy = main_blob(xy)
     if len(xy) < 30:
         return None
     try:
-        hull = xy[ConvexHull(xy).vertices]
+        ch = ConvexHull(xy)
     except (QhullError, ValueError):
         return None
+    hull = xy[ch.vertices]
     if len(hull) < 8:
+        return None
+    L, W, _, _ = min_area_rect(hull)
+    if ch.volume >= ROUND_FILL * L * W:  # (a 2D hull's volume is its area)
         return None
     nxt = np.roll(hull, -1, axis=0)  # points along the outline's edges too: a box's straight
     hull = np.concatenate([hull + t * (nxt - hull) for t in (0.0, 0.25, 0.5, 0.75)])  # sides fail
