@@ -265,9 +265,22 @@ class _Clusters:
         self.between[ra].pop(rb, None)
 
 
+ACHROMATIC = 10.0  # Lab chroma under which a colour has no hue to compare (greys, black, white)
+SHADE_RATIO = 0.25  # a shaded face keeps more of the lit one's lightness (0.52 seen; means mix in neighbours)
+
+
 def _colour_distance(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     """(Lab distance: chroma + a quarter of the lightness difference; shading-free distance:
-    chroma scaled to a common lightness, as a face in shadow has the same hue, less chroma)."""
+    chroma scaled to a common lightness, as a face in shadow has the same hue, less chroma).
+    Two greys have no hue to tell them apart, only their lightness: they are one colour
+    (under shading) only where the darker keeps ``SHADE_RATIO`` of the lighter one's
+    lightness (a grey tin, L 50, beside a black box, L 6, is not the box's lit side: a
+    quarter of their lightness difference is under ``COLOUR_CLOSE``); else both distances
+    are infinite."""
+    grey = max(float(np.hypot(*a[1:])), float(np.hypot(*b[1:]))) < ACHROMATIC
+    dark, light = sorted((max(float(a[0]), 5.0), max(float(b[0]), 5.0)))
+    if grey and dark < SHADE_RATIO * light:
+        return float("inf"), float("inf")
     dc = float(np.hypot(*(a[1:] - b[1:])) + 0.25 * abs(a[0] - b[0]))
     ds = float(np.hypot(*(a[1:] / max(a[0], 25.0) - b[1:] / max(b[0], 25.0))) * 50.0)
     return dc, ds
