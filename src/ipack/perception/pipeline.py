@@ -15,7 +15,7 @@ from ipack.perception.annotate import annotate
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection
 from ipack.perception.detectors import DepthDetector, get_detector
-from ipack.perception.geometry import Measured, measure_instances
+from ipack.perception.geometry import Measured, measure_instances, occluding_edges
 from ipack.perception.instances import mask_box
 from ipack.perception.naming import SKIP, parse_names, size_conflict
 from ipack.perception.rle import encode
@@ -76,19 +76,27 @@ def _snap(measured: tuple[float, float, float], standard: tuple[float, float, fl
     return all(abs(x - y) <= STANDARD_TOLERANCE * y for x, y in zip(a, b))
 
 
-def _floating(mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace) -> str | None:
+def _floating(
+    mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace, edge: np.ndarray | None = None
+) -> str | None:
     """Why the region is no item standing on the table, if it is none: its lowest points are
     well above the table and the table is seen right below them (nothing hides a support: it
     hangs above the table, e.g. an arm), or what is below them lies outside the image (a
-    structure rising beyond the image border, which cannot be measured)."""
-    from ipack.perception.geometry import world_points
+    structure rising beyond the image border, which cannot be measured). Pixels within 2 px
+    of a depth step are left out, as when measuring: mixed pixels at a box's far edge slide
+    along the ray towards the table behind it. The table is looked for through the points 3 cm
+    above it under the lowest points (they are 4 cm up or more), not through their feet: an
+    item flush with its support's front face has its feet on that face's bottom edge, which
+    is within the table's tolerance (a box on a box left out as an arm). ``edge``: the frame's
+    ``occluding_edges`` where already computed."""
+    from ipack.perception.geometry import _core, occluding_edges, world_points
 
     T = ws.T_world_camera
-    pw = world_points(depth_m, mask, camera, T)
+    pw = world_points(depth_m, _core(mask, occluding_edges(depth_m) if edge is None else edge), camera, T)
     if len(pw) < 10 or float(np.quantile(pw[:, 2], 0.03)) < 0.04:
         return None
     rim = pw[pw[:, 2] <= np.quantile(pw[:, 2], 0.03) + 0.01].copy()
-    rim[:, 2] = 0.0
+    rim[:, 2] = 0.03  # 3 cm up, not the foot itself: a support's face right under the rim
     cam = (rim - T[:3, 3]) @ T[:3, :3]  # world -> camera
     uv = np.floor(camera.project(cam[cam[:, 2] > 0])).astype(int)
     ok = (uv[:, 0] >= 0) & (uv[:, 0] < camera.width) & (uv[:, 1] >= 0) & (uv[:, 1] < camera.height)
@@ -138,10 +146,11 @@ def _measured_items(
         }
         measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera, prior, memo)
     keep, warnings = [], []
+    edge = occluding_edges(depth_m)  # once per frame
     for k, (d, m) in enumerate(zip(dets, measured)):
         if m is None:
             warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
-        elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws)):
+        elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws, edge)):
             warnings.append(f"a region at pixels {d.box} {why}: not an item, left out")
         elif m.dims[1] < 0.03 and m.dims[2] > max(0.04, 3 * m.dims[1]):
             dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
