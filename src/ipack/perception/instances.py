@@ -275,8 +275,10 @@ def _joined_across(a: np.ndarray, b: np.ndarray, share: float = 0.6) -> bool:
 
 def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray) -> np.ndarray:
     """Rejoin the pieces of one item's top that an item standing on it cuts apart: regions
-    that border the same higher region, lie at the same height (within 1.5 cm) and have the
-    same colour."""
+    that border the same higher region, lie at the same height (medians within 1.5 cm, upper
+    ends, their 90th percentiles, within max(2 cm, 20 %): a grey tin behind a grey box under
+    a box shares the median height of the box's front, not its top, 66 mm for 90) and have
+    the same colour."""
     from scipy import ndimage
 
     from ipack.perception.segment import COLOUR_CLOSE
@@ -286,6 +288,10 @@ def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray)
         return lab
     idx = np.arange(1, n + 1)
     top = np.asarray(ndimage.median(height, lab, idx))
+    # (a piece's median mixes its top with its side; its upper end is the top itself)
+    upper = np.asarray(
+        ndimage.labeled_comprehension(height, lab, idx, lambda v: np.quantile(v, 0.9), float, 0.0)
+    )
     col = np.stack([np.asarray(ndimage.mean(colour[..., k], lab, idx)) for k in range(3)], 1)
     parent = list(range(n + 1))
 
@@ -303,7 +309,12 @@ def join_split_supports(lab: np.ndarray, height: np.ndarray, colour: np.ndarray)
         nbs = [int(j) for j in np.unique(ring) if j > 0 and j != k and top[j - 1] < top[k - 1] - 0.015]
         for a in nbs:
             for b in nbs:
-                if a < b and abs(top[a - 1] - top[b - 1]) < 0.015:
+                hi = max(upper[a - 1], upper[b - 1])
+                if (
+                    a < b
+                    and abs(top[a - 1] - top[b - 1]) < 0.015
+                    and abs(upper[a - 1] - upper[b - 1]) <= max(0.02, 0.2 * hi)
+                ):
                     ca, cb = col[a - 1], col[b - 1]
                     if np.hypot(*(ca[1:] - cb[1:])) + 0.25 * abs(ca[0] - cb[0]) < COLOUR_CLOSE:
                         parent[root(b)] = root(a)
