@@ -9,6 +9,7 @@ from ipack.bench.semantics_split import (
     trial,
 )
 from ipack.errors import IpackError
+from ipack.model import Constraints, Container, Item, NoStackOn, Scene
 from ipack.semantics.fit_preferences import dev_scenes
 from tests.conftest import run_cli
 
@@ -208,3 +209,100 @@ def test_the_training_table_bound_forbids_what_the_training_people_reject_and_sc
         run_split_bench("classes", bound_cut=0.5)
     with pytest.raises(IpackError, match="participant fold"):
         _runner(BOUND, class_folds(4, 1, seed=0)[0])
+
+
+def _cubes(n: int, box: tuple[float, float, float], forbid: bool, upright: tuple[float, ...] = ()) -> Scene:
+    """``n`` 0.1 m cubes (and upright items of the heights ``upright``), every stacking among
+    the cubes forbidden where ``forbid``, planned deterministically."""
+    items = [Item(id=f"c{k}", dims=(0.1, 0.1, 0.1)) for k in range(n)]
+    items += [Item(id=f"u{k}", dims=(0.05, 0.05, h), upright=True) for k, h in enumerate(upright)]
+    stacks = (
+        tuple(
+            NoStackOn(bottom=a.id, top=b.id, reason="no", source="knowledge", rule="poor_base")
+            for a in items[:n]
+            for b in items[:n]
+            if a.id != b.id
+        )
+        if forbid
+        else ()
+    )
+    return Scene(
+        name="cubes",
+        items=tuple(items),
+        containers=(Container(id="c", dims=box),),
+        constraints=Constraints(no_stack_on=stacks),
+        settings={"time_limit": 5, "deterministic": True, "threads": 1},
+    )
+
+
+def test_box_cost_names_what_cannot_hold_in_vanillas_box():
+    from ipack.bench.semantics_split import NO_FIT, SEARCH_MISSED, box_cost
+
+    cube = (0.21, 0.21, 0.21)
+    # five cubes in a box with room for four on the floor: the fifth must stack
+    assert box_cost(_cubes(5, cube, forbid=True), cube) == ["poor_base"]
+    assert box_cost(_cubes(5, cube, forbid=False), cube) == [SEARCH_MISSED]
+    # two cubes that may not stack fit side by side once the tall box is turned
+    assert box_cost(_cubes(2, (0.11, 0.11, 0.21), forbid=True), (0.11, 0.11, 0.21)) == [SEARCH_MISSED]
+    # an upright item taller than the box either way up
+    assert box_cost(_cubes(1, cube, forbid=False, upright=(0.3,)), (0.25, 0.2, 0.2)) == [NO_FIT]
+
+
+def test_forced_violations_tells_layout_from_box():
+    from ipack.bench.semantics_split import FORCED, LAYOUT, TURNED, forced_violations
+
+    tall = (0.11, 0.11, 0.21)
+    free = _cubes(2, tall, forbid=False)
+    # c1 on c0 rejected: c0 on c1 is left in the same box
+    assert forced_violations(free, tall, [("c0", "c1")]) == LAYOUT
+    one_way = free.with_constraints(
+        Constraints(no_stack_on=(NoStackOn(bottom="c1", top="c0", reason="no", source="knowledge"),))
+    )
+    # neither order may stack: only the box turned on its side holds them
+    assert forced_violations(one_way, tall, [("c0", "c1")]) == TURNED
+    five = _cubes(5, (0.21, 0.21, 0.21), forbid=False)
+    pairs = [(f"c{a}", f"c{b}") for a in range(5) for b in range(5) if a != b]
+    assert forced_violations(five, (0.21, 0.21, 0.21), pairs) == FORCED
+
+
+def test_explain_counts_why_knowledge_needs_a_larger_box(monkeypatch):
+    import ipack.bench.semantics_split as split
+
+    def fake_trial(fold, sc, method, solver, protocol, theta, shape="paper", prefer_growth=0.0, cut=0.5):
+        worse = method == "both" and sc.name.endswith("0")
+        cats = [it.category for it in sc.items]
+        return {
+            "fold": fold.name,
+            "scene": sc.name,
+            "method": method,
+            "density": 0.4 if worse else 0.5,
+            "box": [0.3, 0.2, 0.2],
+            "C": int(worse),
+            "violations": [[cats[0], cats[1]]] if worse else [],
+            "by_class": {},
+            "kept_upright": 0,
+            "no_contact": 0,
+        }
+
+    asked = []
+    monkeypatch.setattr(split, "trial", fake_trial)
+    monkeypatch.setattr(split, "_summary", lambda trials: {})
+    monkeypatch.setattr(split, "box_cost", lambda run, box: asked.append(tuple(box)) or ["heavy_on_fragile"])
+    monkeypatch.setattr(split, "forced_violations", lambda run, box, pairs: split.TURNED)
+    rep = split.run_split_bench("participants", n=2, folds=2, progress=False, explain=True)
+    both = [t for t in rep["trials"] if t["method"] == "both"]
+    # scene 0 of each fold is less dense than vanilla and violated; scene 1 is neither
+    assert [("box_cost" in t, t.get("forced")) for t in both] == [(True, "turned"), (False, None)] * 2
+    assert asked == [(0.3, 0.2, 0.2)] * 2
+    assert rep["explained"] == {
+        "larger_box_scenes": 2,
+        "box_cost": {"heavy_on_fragile": 2},
+        "violated_scenes": {"turned": 2},
+    }
+    assert "explained" not in split.run_split_bench("participants", n=1, folds=2, progress=False)
+    from rich.console import Console
+
+    console = Console(record=True, width=250)
+    split._breakdown(console, rep["trials"])
+    out = console.export_text()
+    assert "fails in vanilla's box" in out and "heavy_on_fragile" in out and "turned" in out

@@ -33,9 +33,9 @@ from rich.table import Table
 
 from ipack.bench.instances import boxed_catalog, draw_scene
 from ipack.bench.semantics import oracle_constraints, solve_settings
-from ipack.errors import IpackError
+from ipack.errors import IpackError, ItemFitError
 from ipack.metrics import PreferenceTable, consistency
-from ipack.model import Scene
+from ipack.model import Container, NoStackOn, Plan, Scene
 from ipack.semantics import KnowledgeGenerator, apply_generator
 from ipack.semantics.fit_preferences import (
     BOXED_NAMES,
@@ -46,6 +46,7 @@ from ipack.semantics.fit_preferences import (
     pair_table,
 )
 from ipack.semantics.learned import StackingModel
+from ipack.solve.api import plan
 from ipack.solve.minbox import minbox
 
 SPLITS = ("participants", "classes")
@@ -220,6 +221,111 @@ def scored_violations(
     return viol, {c: sum(c in v for v in viol) for c in fold.held_out}
 
 
+#: ``box_cost``: the knowledge scene fits vanilla's box after all (the search missed it)
+SEARCH_MISSED = "search"
+#: ``box_cost``: its items do not fit vanilla's box either way up even without constraints
+#: (items kept upright, e.g. a standing bleach bottle taller than vanilla's box)
+NO_FIT = "upright"
+#: ``box_cost``: a solve in vanilla's box ended undecided
+UNDECIDED = "undecided"
+#: ``forced_violations``: the box, as returned, holds the plan without the violated stackings
+LAYOUT = "layout"
+#: ``forced_violations``: only the same box turned on another face does
+TURNED = "turned"
+#: ``forced_violations``: neither way up does
+FORCED = "forced"
+
+
+def turned(dims: tuple[float, ...]) -> tuple[float, float, float]:
+    """The same box turned on another face: its first side becomes its height."""
+    return (dims[1], dims[2], dims[0])
+
+
+def _plan_in(scene: Scene, dims: tuple[float, ...]) -> Plan | None:
+    """``scene`` planned in one box of ``dims``; None where an item fits it in no allowed
+    orientation."""
+    try:
+        return plan(scene.with_containers([Container(id="box", dims=(dims[0], dims[1], dims[2]))]))
+    except ItemFitError:
+        return None
+
+
+def box_cost(run: Scene, box: tuple[float, ...]) -> list[str]:
+    """Why ``run`` (a scene with a method's constraints) needs a larger box than ``box``
+    (vanilla's), either way up (``turned``): ``SEARCH_MISSED`` where it fits after all, else the
+    rules of the constraints that cannot all hold in it (CP-SAT's conflict core, per way up it
+    fits), ``NO_FIT`` where its items do not fit even without constraints (kept upright),
+    ``UNDECIDED`` where a solve ended without a verdict."""
+    cons = run.constraints.expanded()
+    rule_of = {c.describe(): c.rule or c.source for c in cons.no_stack_on}
+    rule_of |= {c.describe(): c.rule or c.source for c in cons.no_contact}
+    causes: set[str] = set()
+    for dims in dict.fromkeys((tuple(box), turned(box))):
+        p = _plan_in(run, dims)
+        if p is None:
+            continue
+        if p.status.has_solution:
+            return [SEARCH_MISSED]
+        if p.status.value != "infeasible":
+            causes.add(UNDECIDED)
+            continue
+        causes |= {rule_of.get(c, "?") for c in p.conflict} or {NO_FIT}
+    return sorted(causes or {NO_FIT})
+
+
+def forced_violations(run: Scene, box: tuple[float, ...], violations: list[tuple[str, str]]) -> str:
+    """Whether ``box`` forces the stackings people reject (``violations``: (lower, upper)
+    item ids): ``LAYOUT`` where it holds ``run`` with each of them forbidden, ``TURNED`` where
+    only the same box turned (same volume) does, ``FORCED`` where neither does."""
+    extra = tuple(
+        NoStackOn(bottom=lo, top=up, reason="a stacking the test people reject", source="bench")
+        for lo, up in violations
+    )
+    cons = run.constraints.expanded()
+    strict = run.with_constraints(cons.model_copy(update={"no_stack_on": (*cons.no_stack_on, *extra)}))
+    for dims, verdict in ((tuple(box), LAYOUT), (turned(box), TURNED)):
+        p = _plan_in(strict, dims)
+        if p is not None and p.status.has_solution:
+            return verdict
+    return FORCED
+
+
+def explain_scene(fold: Fold, sc: Scene, rows: dict[str, dict[str, Any]]) -> None:
+    """Adds to ``both``'s row of ``sc`` why it needs a larger box than vanilla (``box_cost``)
+    and whether its violations are forced by its box (``forced_violations``)."""
+    van, both = rows.get("vanilla"), rows.get("both")
+    if van is None or both is None or both["density"] is None or van["density"] is None:
+        return
+    run = _runner("both", fold)(sc)
+    if both["density"] < van["density"] - 1e-9:
+        both["box_cost"] = box_cost(run, tuple(van["box"]))
+    if both["C"]:
+        ids: dict[str, list[str]] = {}
+        for it in sc.items:
+            ids.setdefault(it.category or "", []).append(it.id)
+        pairs = [(a, b) for lo, up in both["violations"] for a in ids[lo] for b in ids[up]]
+        both["forced"] = forced_violations(run, tuple(both["box"]), pairs)
+
+
+def _explained(trials: list[dict[str, Any]]) -> dict[str, Any]:
+    """``explain``'s counts: per cause, the scenes where it makes ``both``'s box larger than
+    vanilla's; per verdict, the scenes whose violations it describes."""
+    rows = [t for t in trials if t["method"] == "both"]
+    causes: dict[str, int] = {}
+    for t in rows:
+        for c in t.get("box_cost", ()):
+            causes[c] = causes.get(c, 0) + 1
+    verdicts: dict[str, int] = {}
+    for t in rows:
+        if "forced" in t:
+            verdicts[t["forced"]] = verdicts.get(t["forced"], 0) + 1
+    return {
+        "larger_box_scenes": sum("box_cost" in t for t in rows),
+        "box_cost": dict(sorted(causes.items(), key=lambda kv: -kv[1])),
+        "violated_scenes": verdicts,
+    }
+
+
 def run_split_bench(
     split: str,
     n: int = 3,
@@ -235,13 +341,17 @@ def run_split_bench(
     prefer_growth: float = 0.0,
     deterministic: bool = False,
     bound_cut: float | None = None,
+    explain: bool = False,
 ) -> dict[str, Any]:
     """Min-box ``n`` scenes per fold under each method; aC and density on unseen data only.
     ``shape`` is the box search (``paper``: the authors' box family; ``free``: any box).
     ``deterministic``: every CP-SAT solve stops on a work budget of ``time_limit``
     deterministic seconds on one worker (``Settings.deterministic``), so a run gives the same
     boxes under any load. ``prefer_growth``: see ``trial``. ``bound_cut``: also run the
-    training-table bound ``BOUND`` with this cut (participants split only)."""
+    training-table bound ``BOUND`` with this cut (participants split only). ``explain``: for
+    each scene where ``both`` needs a larger box than vanilla, the rules that cannot hold in
+    vanilla's box (``box_cost``), and for each scene it violates, whether its box forces the
+    violations (``forced_violations``); counted in the report's ``explained``."""
     if split not in SPLITS:
         raise IpackError(f"unknown split '{split}'; choose one of {list(SPLITS)}")
     if bound_cut is not None and split != "participants":
@@ -257,11 +367,15 @@ def run_split_bench(
         for fold in fs:
             for sc in fold.scenes:
                 sc = sc.with_settings(**settings)
+                rows = {}
                 for m in methods:
                     bar.update(task, description=f"{fold.name} / {sc.name} / {m}")
                     row = trial(fold, sc, m, solver, protocol, theta, shape, prefer_growth, bound_cut or 0.5)
                     trials.append(row)
+                    rows[m] = row
                     bar.advance(task)
+                if explain:
+                    explain_scene(fold, sc, rows)
     return {
         "config": {
             "split": split,
@@ -277,11 +391,13 @@ def run_split_bench(
             "deterministic": deterministic,
             "theta": theta,
             "bound_cut": bound_cut,
+            "explain": explain,
         },
         "folds": [{"name": f.name, "sizes": f.sizes, "scenes": len(f.scenes)} for f in fs],
         "trials": trials,
         "summary": _summary(trials),
         "by_class": _by_class(trials) if split == "classes" else {},
+        **({"explained": _explained(trials)} if explain else {}),
     }
 
 
@@ -428,6 +544,17 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
         f"1 / scenes of aC)"
     )
     _breakdown(console, report["trials"])
+    if "explained" in report:
+        ex = report["explained"]
+        causes = ", ".join(f"{c} {k}" for c, k in ex["box_cost"].items()) or "-"
+        verdicts = ", ".join(f"{v} {k}" for v, k in ex["violated_scenes"].items()) or "-"
+        console.print(
+            f"knowledge's box larger than vanilla's on {ex['larger_box_scenes']} scenes; what cannot hold "
+            f"in vanilla's box (scenes): {causes}. Scenes with violations, by what their box allows "
+            f"({LAYOUT}: the box holds the plan without them; {TURNED}: only the box turned does; "
+            f"{FORCED}: neither): {verdicts}",
+            highlight=False,
+        )
     if report["by_class"]:
         bc = Table(title="per held-out class: violations involving it per scene", title_justify="left")
         for col in ("class", *METHODS, "worse than vanilla"):
@@ -440,8 +567,10 @@ def print_split(console: Console, report: dict[str, Any]) -> None:
 
 def _breakdown(console: Console, trials: list[dict[str, Any]]) -> None:
     """The scenes where ``both`` (knowledge) is violated or needs a larger box than vanilla:
-    both boxes, what it keeps upright or apart, and the pairs people reject (lower, upper)."""
+    both boxes, what it keeps upright or apart, and the pairs people reject (lower, upper);
+    with ``explain``, what cannot hold in vanilla's box and whether the box forces the violations."""
     rows = {(t["fold"], t["scene"], t["method"]): t for t in trials}
+    explained = any("box_cost" in t or "forced" in t for t in trials)
     t = Table(title="scenes where knowledge (both) costs density or is violated", title_justify="left")
     for col in (
         "scene",
@@ -449,6 +578,7 @@ def _breakdown(console: Console, trials: list[dict[str, Any]]) -> None:
         "both box / density",
         "upright, apart",
         "violated (lower < upper)",
+        *(("fails in vanilla's box", "violations") if explained else ()),
     ):
         t.add_column(col)
     box = lambda r: (
@@ -461,6 +591,7 @@ def _breakdown(console: Console, trials: list[dict[str, Any]]) -> None:
         if not b["C"] and b["density"] >= v["density"] - 1e-9:
             continue
         viol = ", ".join(f"{lo} < {up}" for lo, up in b["violations"]) or "-"
-        t.add_row(scene, box(v), box(b), f"{b['kept_upright']}, {b['no_contact']}", viol)
+        why = (", ".join(b.get("box_cost", ())) or "-", b.get("forced", "-")) if explained else ()
+        t.add_row(scene, box(v), box(b), f"{b['kept_upright']}, {b['no_contact']}", viol, *why)
     if t.row_count:
         console.print(t)
