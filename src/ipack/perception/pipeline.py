@@ -107,6 +107,58 @@ def _floating(
     return "hangs above the table (an arm?)" if float((table & ~mask[v, u]).mean()) > 0.5 else None
 
 
+def _thin_face(m: Measured) -> bool:
+    """Under 3 cm deep and over 4 cm and three times as tall: a side of something (it could
+    not stand on its own)."""
+    return m.dims[1] < 0.03 and m.dims[2] > max(0.04, 3 * m.dims[1])
+
+
+def _points(
+    mask: np.ndarray, depth_m: np.ndarray, camera: Camera, ws: Workspace, edge: np.ndarray
+) -> np.ndarray:
+    from ipack.perception.geometry import _core, world_points
+
+    return world_points(depth_m, _core(mask, edge), camera, ws.T_world_camera)
+
+
+def on_hidden_support(
+    p: np.ndarray, faces: list[np.ndarray], m: Measured, near: float = 0.03
+) -> Measured | None:
+    """``m`` measured from the top of a support seen only as a thin upright face (the strip of
+    a box or a tin that the item in front hides; the strip itself is left out as a side of
+    something): the face's top is well above the table (3 cm) and not above the item's lowest
+    points (1 cm), the item's lowest points are well above the table too (its feet hidden),
+    and the face lies under the item in plan (80 % of its points within ``near`` of the item's
+    footprint rectangle): an item on a support hidden behind a taller one is otherwise
+    measured from the table (a box on a box: 261 mm for 71). None where no face supports it."""
+    from ipack.perception.geometry import measure, top_height
+
+    if len(p) < 30:
+        return None
+    low = float(np.quantile(p[:, 2], 0.05))
+    if low < 0.03:
+        return None
+    c, s = np.cos(m.yaw), np.sin(m.yaw)
+    best: float | None = None
+    for q in faces:
+        if len(q) < 10:
+            continue
+        tf = top_height(q[:, 2])
+        if tf < 0.03 or tf > low + 0.01 or tf > m.dims[2] - 0.02:
+            continue
+        loc = (q[:, :2] - np.array(m.centre)) @ np.array([[c, -s], [s, c]])
+        under = (np.abs(loc[:, 0]) <= m.dims[0] / 2 + near) & (np.abs(loc[:, 1]) <= m.dims[1] / 2 + near)
+        if float(under.mean()) >= 0.8 and (best is None or tf > best):
+            best = tf
+    if best is None:
+        return None
+    own = p[p[:, 2] > best + 0.01]
+    mine = measure(own) if len(own) >= 10 else m
+    return Measured(
+        dims=(mine.dims[0], mine.dims[1], m.dims[2] - best), centre=mine.centre, yaw=mine.yaw, points=m.points
+    )
+
+
 def _fits_some(dims: tuple[float, float, float], containers: list[Container]) -> bool:
     a = sorted(dims)
     return any(all(x <= y + 0.01 for x, y in zip(a, sorted(c.dims))) for c in containers)
@@ -147,12 +199,27 @@ def _measured_items(
         measured, on = measure_instances(depth_m, masks, camera, ws.T_world_camera, prior, memo)
     keep, warnings = [], []
     edge = occluding_edges(depth_m)  # once per frame
+    faces = [k for k, m in enumerate(measured) if m is not None and _thin_face(m)]
     for k, (d, m) in enumerate(zip(dets, measured)):
+        why = _floating(d.mask, depth_m, camera, ws, edge) if m is not None and on[k] is None else None
+        if m is not None and on[k] is None and not why and k not in faces and faces:
+            lifted = on_hidden_support(
+                _points(d.mask, depth_m, camera, ws, edge),
+                [_points(dets[f].mask, depth_m, camera, ws, edge) for f in faces],
+                m,
+            )
+            if lifted is not None:  # on something seen only as a thin face: measured from there
+                warnings.append(
+                    f"a region at pixels {d.box} stands on a support seen only as a thin upright face: "
+                    f"its height ({lifted.dims[2] * 1000:.0f} mm) counts from that face's top"
+                )
+                measured[k], m = lifted, lifted
+                on[k] = -1
         if m is None:
             warnings.append(f"a region at pixels {d.box}: too few depth points to measure; left out")
-        elif on[k] is None and (why := _floating(d.mask, depth_m, camera, ws, edge)):
+        elif why:
             warnings.append(f"a region at pixels {d.box} {why}: not an item, left out")
-        elif m.dims[1] < 0.03 and m.dims[2] > max(0.04, 3 * m.dims[1]):
+        elif _thin_face(m):
             dims = " x ".join(f"{v * 1000:.0f}" for v in m.dims)
             warnings.append(
                 f"a region at pixels {d.box} ({dims} mm) is a thin upright face (under 3 cm deep, over "
@@ -166,7 +233,7 @@ def _measured_items(
         else:
             keep.append(k)
     index = {k: i for i, k in enumerate(keep)}
-    sup = [index.get(on[k]) if on[k] is not None else None for k in keep]  # type: ignore[arg-type]
+    sup = [index.get(on[k]) if on[k] is not None and on[k] >= 0 else None for k in keep]  # type: ignore[arg-type,operator]
     return [dets[k] for k in keep], [measured[k] for k in keep], sup, warnings  # type: ignore[misc]
 
 
