@@ -20,7 +20,8 @@ class _Family:
     ``(a, a, max(a, floor))``, where an item does not fit it lying but fits it standing: an item
     that must stay upright and is taller than ``a`` (an egg carton, a bleach bottle). The box is
     the same, turned up, with the same volume; lying is kept wherever both fit (the paper's
-    orientation), so scenes whose items may all lie down search exactly the paper's boxes."""
+    orientation), and the search tries the box turned up (``turned``) only where lying holds no
+    packing: under gravity a packing can need the height that only the turned box has."""
 
     def __init__(self, scene: Scene, shape: BoxShape, ref: Vec3 | None):
         self.scene = scene
@@ -41,6 +42,15 @@ class _Family:
             return (a, a, a)
         assert self.ref is not None
         return (a, a * self.ref[1] / self.ref[0], a * self.ref[2] / self.ref[0])
+
+    def turned(self, a: float, d: Vec3) -> Vec3 | None:
+        """The paper-family box ``d`` at ``a`` stood on its end, ``(a, a, floor)``, where ``d``
+        lies and every item fits the standing box alone (None otherwise): the same box turned up,
+        the same volume. Packings with upright items can fit one way up and not the other."""
+        if self.shape is not BoxShape.PAPER or a >= self.floor or d[2] == self.floor:
+            return None
+        standing = (a, a, self.floor)
+        return standing if _fits_alone(self.scene, standing) else None
 
     def start(self) -> float:
         return self.ref[0] if self.shape is BoxShape.PROPORTIONAL and self.ref else PAPER_START

@@ -133,6 +133,14 @@ class _Search:
             status, p, solved, why = self.settle(d)
             dt = time.perf_counter() - tc
             res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+            up = None if status.has_solution else self.fam.turned(a, d)
+            if up is not None and len(res.calls) < self.max_calls and not self.clock.spent:
+                tc = time.perf_counter()
+                s2, p2, solved2, why2 = self.settle(up)
+                dt = time.perf_counter() - tc
+                res.calls.append(MinBoxCall(dims=up, status=s2, seconds=dt, solved=solved2, decided_by=why2))
+                if s2.has_solution or s2 is not Status.INFEASIBLE:
+                    d, status, p = up, s2, p2
             if self.record(a, d, status, p):
                 return
             nxt = self.next_a(a)
