@@ -204,6 +204,7 @@ def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order
     import ipack.semantics.learned as learned
 
     m = default_model()
+    monkeypatch.setattr(learned, "HARD_RISK", 0.5)
     assert m.hard_p == pytest.approx(HARD_P)  # HARD_RISK 0.5: P >= 0.6 whatever sigma
     monkeypatch.setattr(learned, "HARD_RISK", 0.8)
     HARD_RISK = learned.HARD_RISK
@@ -225,3 +226,17 @@ def test_hard_constraints_only_where_unseen_people_likely_reject_the_other_order
     assert all(m.p_below(by_id[c.top], by_id[c.bottom]) >= m.hard_p for c in hard_default)
     moved = {(c.top, c.bottom) for c in hard_low} - {(c.top, c.bottom) for c in hard_default}
     assert moved and moved <= {(c.lower, c.upper) for c in soft_default}  # still weighed against
+
+
+def test_a_verdict_people_may_well_reverse_is_a_soft_weight_not_a_hard_constraint():
+    # the bundled model puts the soup can below the coffee can with P 0.63: unseen people
+    # reject the coffee can below with a chance under HARD_RISK 0.65, so no hard constraint,
+    # only a weight against it (HARD_RISK 0.5 made it hard: P >= 0.6)
+    soup = Item(id="soup", name="can of tomato soup", dims=(0.1, 0.08, 0.06))
+    coffee = Item(id="coffee", name="coffee can", dims=(0.1, 0.08, 0.06))
+    m = default_model()
+    a, b = (profile(it) for it in (soup, coffee))
+    q = max(m.p_below(a, b), 1 - m.p_below(a, b))
+    assert HARD_P <= q < m.hard_p
+    hard, soft = derive_learned([a, b], m)
+    assert not hard and soft

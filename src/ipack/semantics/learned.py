@@ -35,8 +35,12 @@ HARD_P = 0.6
 #: gives HARD_P for any sigma or symmetric tail). 0.8 (P >= 0.78 with the bundled sigma 0.214) won on the
 #: development seed (``bench semantics --split participants --n 5 --seed 1 --deterministic``:
 #: both aC 0.20 -> 0.15, density loss 8.3 -> 8.1 %) but lost on the checks (seed 2 aC 0.10 ->
-#: 0.15, seed 7 0.05 -> 0.15, densities +0.4-0.5 %): 0.5 stays (README, Benchmarks).
-HARD_RISK = 0.5
+#: 0.15, seed 7 0.05 -> 0.15, densities +0.4-0.5 %). 0.65 (P >= 0.648 for the bundled model)
+#: against 0.5 (session 12, 40-scene runs, --time-limit 10 --deterministic): dev splits the same
+#: violations, loss 5.69 -> 5.63 % (participants seed 1), 2.26 -> 2.16 % (classes seed 0 --n 8);
+#: then once on the check seeds 2, 7, 11, 13, 17 (200 scenes): the same violations on every seed
+#: (aC 0.045), loss 5.43 -> 5.25 %; classes seed 17 --n 4: 9.00 -> 8.64 %, aC 0.083 both.
+HARD_RISK = 0.65
 #: Metric C's threshold: a stacking people accept with P below it counts as rejected.
 THETA = 0.4
 #: Spread of a group of people's P around the model's, when the model was fitted without
