@@ -632,54 +632,66 @@ class CpSatModel:
         return e
 
     def add_hint(self, sol: Solution) -> None:
-        m = self.m
+        """Hint ``sol`` (mirrored and turned into the half the symmetry breaking keeps): every
+        position, orientation, extent, relation and support literal. A layout with an
+        orientation this box excludes gives no hint at all. The values are collected first
+        and written into the model's hint in one go: ``CpModel.add_hint`` appends to the
+        protocol buffer one value at a time (about 15 us each, 370 values per 9-item hint)."""
         now = self.fixed_dims
         square = not self.shared or (now is not None and now[0] == now[1])
         if self.mirrored is not None:
             sol = self._mirror(sol, now if now is not None else self.box.dims)
         if self.pivot is not None and square and sol.layout[self.pivot][1][0] > sol.layout[self.pivot][1][1]:
             sol = self._turn(sol)
+        keys: list[Any] = []  # variables (none negated: every hinted one is made here)
+        vals: list[int] = []
         pos = {}
         for i, (bools, ors) in enumerate(self.obool):
             k, (xi, yi, zi) = sol.layout[i]
             if k not in dict(ors):
                 return  # the hint uses an orientation this box excludes: no hint
             pos[i] = (int(xi), int(yi), int(zi), dict(ors)[k], self.prob.items[i].down_of(k))
-            m.AddHint(self.x[i], int(xi))
-            m.AddHint(self.y[i], int(yi))
-            m.AddHint(self.z[i], int(zi))
+            keys += (self.x[i], self.y[i], self.z[i])
+            vals += (int(xi), int(yi), int(zi))
             for kk, b in bools:
                 if b is not None:
-                    m.AddHint(b, int(kk == k))
+                    keys.append(b)
+                    vals.append(int(kk == k))
         for i, v, val in self.valued:
-            m.AddHint(v, val[sol.layout[i][0]])
+            keys.append(v)
+            vals.append(val[sol.layout[i][0]])
         p2 = 2 * self.prob.pad
         for (i, j), lits in self.rel.items():
             xi, yi, zi, di, _ = pos[i]
             xj, yj, zj, dj, _ = pos[j]
-            vals = (
-                xi + di[0] + p2 <= xj,
-                xj + dj[0] + p2 <= xi,
-                yi + di[1] + p2 <= yj,
-                yj + dj[1] + p2 <= yi,
-                zi + di[2] <= zj,
-                zj + dj[2] <= zi,
+            keys += lits
+            vals += (
+                int(xi + di[0] + p2 <= xj),
+                int(xj + dj[0] + p2 <= xi),
+                int(yi + di[1] + p2 <= yj),
+                int(yj + dj[1] + p2 <= yi),
+                int(zi + di[2] <= zj),
+                int(zj + dj[2] <= zi),
             )
-            for lit, v in zip(lits, vals):
-                m.AddHint(lit, int(v))
         if self.prob.support:
             for i, fl in enumerate(self.floor):
-                m.AddHint(fl, int(pos[i][2] == 0))
+                keys.append(fl)
+                vals.append(int(pos[i][2] == 0))
             for (i, j), s in self.sup.items():
                 xi, yi, zi, di, ni = pos[i]
                 xj, yj, zj, dj, nj = pos[j]
-                v = (
-                    zi == zj + dj[2]
-                    and self.prob.items[j].flat_of(sol.layout[j][0])
-                    and min(xi + ni[0], xj + nj[0]) - max(xi, xj) >= 1
-                    and min(yi + ni[1], yj + nj[1]) - max(yi, yj) >= 1
+                keys.append(s)
+                vals.append(
+                    int(
+                        zi == zj + dj[2]
+                        and self.prob.items[j].flat_of(sol.layout[j][0])
+                        and min(xi + ni[0], xj + nj[0]) - max(xi, xj) >= 1
+                        and min(yi + ni[1], yj + nj[1]) - max(yi, yj) >= 1
+                    )
                 )
-                m.AddHint(s, int(v))
+        hint = self.m.Proto().solution_hint
+        hint.vars.extend([v.Index() for v in keys])
+        hint.values.extend(vals)
 
     def _mirror(self, sol: Solution, dims: tuple[int, int, int]) -> Solution:
         """``sol`` reflected along x and / or y so that the mirrored item's centre lies in the
