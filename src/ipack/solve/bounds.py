@@ -119,17 +119,21 @@ def _floor_bound(prob: Problem, box: GridBox, mins: np.ndarray) -> bool:
     return area > L * W
 
 
+#: the fields of ``GridItem`` that may hold one value per orientation (``_shuffled``)
+_TUPLE_FIELDS = tuple(f.name for f in dataclasses.fields(GridItem) if f.name not in ("id", "mass", "volume"))
+
+
 def _shuffled(it: GridItem, rng: np.random.Generator) -> GridItem:
     """``it`` with its orientations (and every tuple aligned with them) in a random order."""
     n = len(it.orients)
     if n < 2:
         return it
-    perm = rng.permutation(n)
+    perm = rng.permutation(n).tolist()
     changes: dict[str, Any] = {}
-    for f in dataclasses.fields(it):
-        v = getattr(it, f.name)
-        if isinstance(v, tuple) and len(v) == n and f.name != "id":
-            changes[f.name] = tuple(v[k] for k in perm)
+    for name in _TUPLE_FIELDS:
+        v = getattr(it, name)
+        if isinstance(v, tuple) and len(v) == n:
+            changes[name] = tuple(v[k] for k in perm)
     return dataclasses.replace(it, **changes)
 
 
