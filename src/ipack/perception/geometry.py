@@ -111,7 +111,18 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
         d = 2 * ball[3]  # a ball resting on the table: its visible cap under-measures every side
         return Measured(dims=(d, d, d), centre=(ball[0], ball[1]), yaw=0.0, points=len(points_w))
     disc = circle_fit(points_w[:, :2])
-    if disc is not None and L < 1.25 * W and 2 * disc[2] < 1.3 * L:
+    # (or seen in part, its footprint oblong: the circle spans its length, as the chord of
+    # more than half a disc does, the footprint is at least half as deep as long (deeper
+    # than the radius: more than half a disc; an arc-shaped item follows a circle too) and
+    # the outline fills at most PART_FILL of its rectangle: a tin beside the can on it,
+    # 106 x 65 mm on a 98 mm circle, fills 0.76)
+    part = (
+        disc is not None
+        and 0.5 * L <= W < 0.8 * L
+        and 2 * disc[2] >= 0.85 * L
+        and circle_fit(points_w[:, :2], PART_FILL) is not None
+    )
+    if disc is not None and (L < 1.25 * W or part) and 2 * disc[2] < 1.3 * L:
         d = max(2 * disc[2], L)  # an upright round item: the arc seen gives the radius
         return Measured(dims=(d, d, height), centre=(disc[0], disc[1]), yaw=0.0, points=len(points_w))
     arc = arc_fit(points_w[:, :2]) if L <= 0.34 else None
@@ -191,14 +202,15 @@ def sphere_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
 
 
 ROUND_FILL = 0.94  # a disc fills pi/4 of its smallest rectangle (0.77-0.92 seen), a box ~1 (0.96-0.99)
+PART_FILL = 0.88  # more than half a disc seen: 0.76-0.82 on the dev frames, a small noisy box 0.93
 
 
-def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
+def circle_fit(xy: np.ndarray, max_fill: float | None = None) -> tuple[float, float, float] | None:
     """(cx, cy, r) of a circle through the footprint's outline (its convex hull, vertices and
     points along the edges) when the outline is round (median residual within 4 % of r, 80th
     percentile within 8 %) and does not fill its smallest rectangle (the hull's area under
-    ``ROUND_FILL`` of it: a box whose far corners noise rounds off can pass the residual
-    test, 172 x 149 mm as a 204 mm disc), else None."""
+    ``max_fill``, default ``ROUND_FILL``, of it: a box whose far corners noise rounds off can
+    pass the residual test, 172 x 149 mm as a 204 mm disc), else None."""
     from scipy.spatial import ConvexHull, QhullError
 
     xy = main_blob(xy)
@@ -212,7 +224,7 @@ def circle_fit(xy: np.ndarray) -> tuple[float, float, float] | None:
     if len(hull) < 8:
         return None
     L, W, _, _ = min_area_rect(hull)
-    if ch.volume >= ROUND_FILL * L * W:  # (a 2D hull's volume is its area)
+    if ch.volume >= (ROUND_FILL if max_fill is None else max_fill) * L * W:  # (a 2D hull's volume: its area)
         return None
     nxt = np.roll(hull, -1, axis=0)  # points along the outline's edges too: a box's straight
     hull = np.concatenate([hull + t * (nxt - hull) for t in (0.0, 0.25, 0.5, 0.75)])  # sides fail
