@@ -246,6 +246,19 @@ def test_box_cost_names_what_cannot_hold_in_vanillas_box():
     assert box_cost(_cubes(2, (0.11, 0.11, 0.21), forbid=True), (0.11, 0.11, 0.21)) == [SEARCH_MISSED]
     # an upright item taller than the box either way up
     assert box_cost(_cubes(1, cube, forbid=False, upright=(0.3,)), (0.25, 0.2, 0.2)) == [NO_FIT]
+    # a way up that holds no packing even without constraints names no cause: eight upright
+    # 0.15 m items fit the 0.31 m high box only two high, which the rule forbids; turned
+    # (0.21 m high) they cannot stack at all and its floor holds six
+    tall = _cubes(1, (0.21, 0.21, 0.31), forbid=False)
+    items = tuple(Item(id=f"u{k}", dims=(0.1, 0.1, 0.15), upright=True) for k in range(8))
+    stacks = tuple(
+        NoStackOn(bottom=a.id, top=b.id, reason="no", source="knowledge", rule="poor_base")
+        for a in items
+        for b in items
+        if a.id != b.id
+    )
+    tall = tall.model_copy(update={"items": items}).with_constraints(Constraints(no_stack_on=stacks))
+    assert box_cost(tall, (0.21, 0.21, 0.31)) == ["poor_base"]
 
 
 def test_forced_violations_tells_layout_from_box():

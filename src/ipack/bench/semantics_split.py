@@ -254,8 +254,9 @@ def box_cost(run: Scene, box: tuple[float, ...]) -> list[str]:
     """Why ``run`` (a scene with a method's constraints) needs a larger box than ``box``
     (vanilla's), either way up (``turned``): ``SEARCH_MISSED`` where it fits after all, else the
     rules of the constraints that cannot all hold in it (CP-SAT's conflict core, per way up it
-    fits), ``NO_FIT`` where its items do not fit even without constraints (kept upright),
-    ``UNDECIDED`` where a solve ended without a verdict."""
+    fits; a way up that holds no packing even without constraints names none), ``NO_FIT`` where
+    neither way up names any (its items, kept upright, do not fit), ``UNDECIDED`` where a solve
+    or the conflict analysis ended without a verdict."""
     cons = run.constraints.expanded()
     rule_of = {c.describe(): c.rule or c.source for c in cons.no_stack_on}
     rule_of |= {c.describe(): c.rule or c.source for c in cons.no_contact}
@@ -266,10 +267,10 @@ def box_cost(run: Scene, box: tuple[float, ...]) -> list[str]:
             continue
         if p.status.has_solution:
             return [SEARCH_MISSED]
-        if p.status.value != "infeasible":
+        if p.status.value != "infeasible" or "did not finish" in p.message:
             causes.add(UNDECIDED)
             continue
-        causes |= {rule_of.get(c, "?") for c in p.conflict} or {NO_FIT}
+        causes |= {rule_of.get(c, "?") for c in p.conflict}
     return sorted(causes or {NO_FIT})
 
 
