@@ -92,6 +92,19 @@ def test_bench_semantics_bound_needs_the_participants_split():
         assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
 
 
+def test_bench_semantics_explain_says_why_knowledge_needs_a_larger_box():
+    r = run_cli("bench", "semantics", "--explain")
+    assert r.returncode == 2 and "--explain needs --split" in r.stderr and "Traceback" not in r.stderr
+    args = ("--split", "participants", "--folds", "2", "--n", "1", "--time-limit", "1", "--deterministic")
+    r = run_cli("bench", "semantics", *args, "--explain", "--json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    dens = {(t["fold"], t["scene"], t["method"]): t["density"] for t in rep["trials"]}
+    larger = [k for k in dens if k[2] == "both" and dens[k] < dens[(k[0], k[1], "vanilla")] - 1e-9]
+    assert rep["explained"]["larger_box_scenes"] == len(larger)
+    assert all(0 < v <= len(larger) for v in rep["explained"]["box_cost"].values())
+
+
 def test_schema_is_json_schema():
     r = run_cli("schema")
     assert r.returncode == 0

@@ -51,6 +51,13 @@ def bench_semantics(
         "no-stack for every stacking the fold's training people put the other way round "
         "(P_train < cut).",
     ),
+    explain: bool = typer.Option(
+        False,
+        "--explain",
+        help="With --split: for each scene where knowledge needs a larger box than vanilla, the "
+        "rules that cannot hold in vanilla's box (either way up), and whether each violated "
+        "scene's box forces its violations.",
+    ),
     as_json: bool = JsonOpt,
 ) -> None:
     """Vanilla vs knowledge-base vs oracle constraints: median density and aC; with --split,
@@ -59,6 +66,8 @@ def bench_semantics(
 
     if bound is not None and split is None:
         raise IpackError("--bound needs --split participants")
+    if explain and split is None:
+        raise IpackError("--explain needs --split participants or --split classes")
     if split is not None:
         from ipack.bench.semantics_split import print_split, run_split_bench
 
@@ -77,6 +86,7 @@ def bench_semantics(
             prefer_growth=prefer_growth,
             deterministic=deterministic,
             bound_cut=bound,
+            explain=explain,
         )
         if as_json:
             emit_json(rep)
