@@ -5,23 +5,13 @@ one was left out as "hangs above the table")."""
 
 from __future__ import annotations
 
-import numpy as np
-
-from ipack.perception.camera import Camera
-from ipack.perception.pipeline import perceive
-from ipack.perception.room import realistic_frame
-from ipack.perception.sensor import NOISE_LEVELS, apply_noise
 from ipack.perception.tracking import mask_iou
+from tests.perception.frames import perceived
 
 
 def test_a_box_on_a_box_is_kept() -> None:
     fs = 22004
-    fr = realistic_frame(fs, 45.0, True)
-    rng = np.random.default_rng(fs)  # the bench's own noise for this frame
-    depth = apply_noise(fr.depth, NOISE_LEVELS["realistic"], rng, fr.dark, fr.shiny)
-    rgb = np.clip(fr.rgb + rng.normal(0, 3.0, fr.rgb.shape), 0, 255).astype(np.uint8)
-    cam = Camera(K=fr.camera.K, width=fr.camera.width, height=fr.camera.height, depth_scale=0.001)
-    res = perceive(rgb, depth, cam)
+    fr, res = perceived(fs)  # the bench's own noisy frame
     top = 3  # the 158 x 41 x 78 mm box on item 2
     assert fr.items[top].on == 2
     assert max(mask_iou(d.mask, fr.seg == top) for d in res.detections) > 0.7

@@ -11,21 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ipack.perception.camera import Camera
 from ipack.perception.geometry import measure
-from ipack.perception.pipeline import perceive
 from ipack.perception.room import realistic_frame
-from ipack.perception.sensor import NOISE_LEVELS, apply_noise
 from ipack.perception.tracking import mask_iou
+from tests.perception.frames import perceived
 
 
 def _measured(fs: int, k: int) -> tuple[float, float, float]:
-    fr = realistic_frame(fs, 45.0, True)
-    rng = np.random.default_rng(fs)  # the bench's own noise for this frame
-    depth = apply_noise(fr.depth, NOISE_LEVELS["realistic"], rng, fr.dark, fr.shiny)
-    rgb = np.clip(fr.rgb + rng.normal(0, 3.0, fr.rgb.shape), 0, 255).astype(np.uint8)
-    cam = Camera(K=fr.camera.K, width=fr.camera.width, height=fr.camera.height, depth_scale=0.001)
-    res = perceive(rgb, depth, cam)
+    fr, res = perceived(fs)  # the bench's own noisy frame
     iou, j = max((mask_iou(d.mask, fr.seg == k), j) for j, d in enumerate(res.detections))
     assert iou >= 0.5
     return res.scene.items[j].dims

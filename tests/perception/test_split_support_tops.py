@@ -8,22 +8,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ipack.perception.camera import Camera
 from ipack.perception.instances import join_split_supports
-from ipack.perception.pipeline import perceive
-from ipack.perception.room import realistic_frame
-from ipack.perception.sensor import NOISE_LEVELS, apply_noise
 from ipack.perception.tracking import mask_iou
+from tests.perception.frames import perceived
 
 
 def test_tin_behind_a_box_of_its_colour_stays_apart() -> None:
     fs = 20002
-    fr = realistic_frame(fs, 45.0, True)
-    rng = np.random.default_rng(fs)  # the bench's own noise for this frame
-    depth = apply_noise(fr.depth, NOISE_LEVELS["realistic"], rng, fr.dark, fr.shiny)
-    rgb = np.clip(fr.rgb + rng.normal(0, 3.0, fr.rgb.shape), 0, 255).astype(np.uint8)
-    cam = Camera(K=fr.camera.K, width=fr.camera.width, height=fr.camera.height, depth_scale=0.001)
-    res = perceive(rgb, depth, cam)
+    fr, res = perceived(fs)  # the bench's own noisy frame
     box, tin = 2, 4
     assert fr.items[tin].kind == "cylinder" and fr.items[3].on == box
     iou, k = max((mask_iou(d.mask, fr.seg == box), k) for k, d in enumerate(res.detections))

@@ -178,13 +178,9 @@ REALISTIC_TILTS = (0.0, 15.0, 30.0, 45.0, 60.0)
 REALISTIC_NOISES = ("clean", "low", "realistic", "high")
 
 
-def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
-    """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
-    frame with sensor noise; match detections to the true items by mask IoU >= 0.5."""
-    import time
-
-    from ipack.errors import IpackError
-    from ipack.perception.pipeline import perceive
+def noisy_frame(frame: Any, noise: str, seed: int) -> tuple[np.ndarray, np.ndarray, Camera]:
+    """The RGB image, depth image (metres) and camera a sensor with noise level ``noise`` gives
+    of a realistic frame, as the bench sees it (the same ``seed``, the same pixels)."""
     from ipack.perception.sensor import NOISE_LEVELS, apply_noise
 
     rng = np.random.default_rng(seed)
@@ -194,6 +190,18 @@ def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
     if level.k > 0:
         rgb = np.clip(rgb + rng.normal(0, 3.0, rgb.shape), 0, 255).astype(np.uint8)
     cam = Camera(K=frame.camera.K, width=frame.camera.width, height=frame.camera.height, depth_scale=0.001)
+    return rgb, depth, cam
+
+
+def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
+    """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
+    frame with sensor noise; match detections to the true items by mask IoU >= 0.5."""
+    import time
+
+    from ipack.errors import IpackError
+    from ipack.perception.pipeline import perceive
+
+    rgb, depth, cam = noisy_frame(frame, noise, seed)
     t0, c0 = time.perf_counter(), time.process_time()
     try:
         res = perceive(rgb, depth, cam)
