@@ -7,8 +7,8 @@ from collections.abc import Callable, Iterator
 
 from ipack.errors import ItemFitError, PlanInvalidError
 from ipack.model import Container, Plan, Scene, Status
+from ipack.solve.api import EXACT_MAX_ITEMS, solution_to_plan
 from ipack.solve.api import plan as plan_scene
-from ipack.solve.api import solution_to_plan
 from ipack.solve.base import Solution, SolveResult
 from ipack.solve.bounds import heuristic_packing, infeasible_reason
 from ipack.solve.compact import compact
@@ -127,12 +127,17 @@ def settle_box(
     if why is not None:
         return Status.INFEASIBLE, None, False, why
     backend = get_backend(name)
-    tries = LOCAL_SEARCH_TRIES if backend.capabilities.proves_infeasibility else HEURISTIC_ONLY_TRIES
+    # beyond EXACT_MAX_ITEMS the exact solve is skipped, as ``plan`` skips it: the heuristics
+    # decide (with the restarts of a heuristic-only search) or the box stays undecided
+    exact = backend.capabilities.proves_infeasibility and prob.n <= EXACT_MAX_ITEMS
+    tries = LOCAL_SEARCH_TRIES if exact else HEURISTIC_ONLY_TRIES
     for sol, how in _heuristics(prob, box, hint, scene.settings.seed, tries):
         try:
             return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
         except PlanInvalidError:
             pass  # a heuristic that breaks a rule proves nothing: the exact solver decides
+    if backend.capabilities.proves_infeasibility and not exact:
+        return Status.UNKNOWN, None, False, "too-large"
     if not scene.settings.deterministic:
         time_limit = max(0.01, time_limit - (time.perf_counter() - t0))
     if isinstance(backend, CpSatBackend) and scene.settings.threads != 1 and not scene.settings.deterministic:

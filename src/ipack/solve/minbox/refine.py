@@ -8,6 +8,7 @@ from collections.abc import Callable
 
 from ipack.errors import ItemFitError
 from ipack.model import Container, Plan, Scene, Status
+from ipack.solve.api import EXACT_MAX_ITEMS
 from ipack.solve.base import Solution
 from ipack.solve.cpsat import CheckModels
 from ipack.solve.minbox.checks import _as_hint, _grid_problem, _plan_box, _validated_plan
@@ -226,7 +227,9 @@ def _polish(
         return  # every item on the floor, no preference reversed: no plan is better
     hint = _as_hint(scene, res.plan)
     if work is not None and name == "cpsat":
-        _polish_work(scene, res, hint, work, models)
+        # beyond EXACT_MAX_ITEMS the checks ran no CP-SAT (``settle_box``): neither does this
+        if len(scene.items) <= EXACT_MAX_ITEMS:
+            _polish_work(scene, res, hint, work, models)
         return
     limit = budget.limit() if cap is None else min(cap, budget.limit())
     p = _plan_box(scene, res.dims, name, limit, hint, feasibility=False)
