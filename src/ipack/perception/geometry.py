@@ -110,6 +110,13 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
     if ball is not None and abs(ball[2] - ball[3]) < 0.25 * ball[3] and max(L, W) < 2.6 * ball[3]:
         d = 2 * ball[3]  # a ball resting on the table: its visible cap under-measures every side
         return Measured(dims=(d, d, d), centre=(ball[0], ball[1]), yaw=0.0, points=len(points_w))
+    # (a can on its side: no wider than its diameter, about its height, and longer)
+    side = W <= 1.25 * height + 0.005 <= L + 0.005
+    lying = lying_cylinder_fit(points_w, L, W, yaw, centre) if side else None
+    if lying is not None:  # a can or bottle on its side: the arc seen gives the diameter
+        off, r = lying
+        cx, cy = centre[0] - np.sin(yaw) * off, centre[1] + np.cos(yaw) * off
+        return Measured(dims=(L, 2 * r, 2 * r), centre=(float(cx), float(cy)), yaw=yaw, points=len(points_w))
     disc = circle_fit(points_w[:, :2])
     # (or seen in part, its footprint oblong: the circle spans its length, as the chord of
     # more than half a disc does, the footprint is at least half as deep as long (deeper
@@ -130,6 +137,68 @@ def measure(points_w: np.ndarray, top_window: float = 0.015) -> Measured:
         d = 2 * arc[2]  # a round item seen in part: the visible arc gives the whole circle
         return Measured(dims=(d, d, height), centre=(arc[0], arc[1]), yaw=0.0, points=len(points_w))
     return Measured(dims=(L, W, height), centre=centre, yaw=yaw, points=len(points_w))
+
+
+def lying_cylinder_fit(
+    p: np.ndarray, L: float, W: float, yaw: float, centre: tuple[float, float]
+) -> tuple[float, float] | None:
+    """(offset across the footprint's length axis, radius) of a cylinder lying on the table
+    along that axis (its axis r above the table; robust least squares on the cross-section
+    of the points away from its ends, which are flat discs) when the points lie on it: a can
+    or bottle on its side. Its visible points cover only the side facing the camera and the
+    top, so its footprint is short of the diameter (0.5-0.8 of it on the bench's cans) and
+    its top, the crown, is often lost to dropout. Accepted where the median residual is
+    within max(3 mm, 8 % of r) and the 90th percentile within 25 % of r, the points that close
+    to the circle span 70 degrees of it or more (a box's flat top on a circle through its
+    crown spans under 50), those near the axis reach 2 r (within max(5 mm, 10 %)) and those
+    0.55-0.8 r from it lie 0.12 r lower (a cap falls away; a flat top does not), the footprint
+    is no wider than the diameter (+ max(5 mm, 10 % of r); an upright tin's is wider than
+    twice its fitted radius) and at least as long. Else None."""
+    from scipy.optimize import least_squares
+
+    if len(p) < 50:
+        return None
+    c, s = np.cos(yaw), np.sin(yaw)
+    rel = p[:, :2] - np.array(centre)
+    u, v, z = rel @ np.array([c, s]), rel @ np.array([-s, c]), p[:, 2]
+    mid = np.abs(u) < L / 2 - 0.01  # not its end faces
+    if mid.sum() < 50:
+        return None
+    v, z = v[mid], z[mid]
+    if len(v) > 800:
+        pick = np.random.default_rng(0).choice(len(v), 800, replace=False)
+        v, z = v[pick], z[pick]
+    top = float(np.quantile(z, 0.95))
+
+    def res(x: np.ndarray) -> np.ndarray:
+        return np.hypot(v - x[0], z - x[1]) - x[1]
+
+    start = [float(np.median(v[z > top - 0.005])), max(top / 2, 0.01)]
+    try:
+        sol = least_squares(res, start, loss="soft_l1", f_scale=0.003, max_nfev=50)
+    except ValueError:
+        return None
+    v0, r = float(sol.x[0]), float(sol.x[1])
+    if not 0.015 <= r <= 0.08 or L < 2 * r or W > 2 * r + max(0.005, 0.1 * r):
+        return None
+    e = np.abs(res(sol.x))
+    if np.median(e) > max(0.003, 0.08 * r) or np.quantile(e, 0.9) > 0.25 * r:
+        return None
+    if np.ptp(z) < 0.8 * r or float(np.quantile(z, 0.9) - np.quantile(z, 0.1)) < 0.4 * r:
+        return None
+    rho = np.abs(v - v0)
+    crown, ring = z[rho < 0.4 * r], z[(rho > 0.55 * r) & (rho < 0.8 * r) & (z > r)]
+    if len(crown) < 0.05 * len(z) or float(np.median(crown)) < 2 * r - max(0.005, 0.1 * r):
+        return None
+    if len(ring) < 10 or float(np.median(crown) - np.median(ring)) < 0.12 * r:
+        return None
+    on = e < max(0.003, 0.08 * r)
+    if on.sum() < 10:
+        return None
+    ang = np.degrees(np.arctan2(v[on] - v0, z[on] - r))  # 0 at the crown
+    if float(np.quantile(ang, 0.95) - np.quantile(ang, 0.05)) < 70:
+        return None
+    return v0, r
 
 
 def resting_ball_fit(p: np.ndarray) -> tuple[float, float, float, float] | None:
