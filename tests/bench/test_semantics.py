@@ -9,7 +9,7 @@ from ipack.bench.semantics_split import (
     trial,
 )
 from ipack.errors import IpackError
-from ipack.model import Constraints, Container, Item, NoStackOn, Scene
+from ipack.model import Constraints, Container, Item, NoContact, NoStackOn, Scene
 from ipack.semantics.fit_preferences import dev_scenes
 from tests.conftest import run_cli
 
@@ -261,6 +261,26 @@ def test_box_cost_names_what_cannot_hold_in_vanillas_box():
     assert box_cost(tall, (0.21, 0.21, 0.31)) == ["poor_base"]
 
 
+def test_box_cost_names_the_class_kept_upright_that_does_not_fit():
+    from ipack.bench.semantics_split import NO_FIT, box_cost
+
+    box = (0.25, 0.21, 0.21)  # turned: (0.21, 0.21, 0.25)
+    # a 0.24 m bottle the method stands up fits only the turned box; a tray the scene itself
+    # keeps lying along its 0.24 m length fits only the box lying: neither way up holds both
+    own = _cubes(1, box, forbid=False)
+    bottle = Item(id="b", dims=(0.05, 0.05, 0.24), category="bottle")
+    tray = Item(id="t", dims=(0.24, 0.05, 0.05), upright=True, category="tray")
+    scene = own.model_copy(update={"items": (bottle, tray)})
+    run = scene.model_copy(update={"items": (bottle.model_copy(update={"upright": True}), tray)})
+    assert box_cost(run, box, scene) == [f"{NO_FIT}:bottle"]
+    # set free, the bottle lies beside the tray, which a rule then forbids
+    apart = NoContact(a="b", b="t", gap=0.2, reason="no", source="knowledge", rule="chemical_near_food")
+    fenced = run.with_constraints(Constraints(no_contact=(apart,)))
+    assert box_cost(fenced, box, scene) == ["chemical_near_food", f"{NO_FIT}:bottle"]
+    assert box_cost(run, box) == [NO_FIT]  # without the scene: which class is not known
+    assert box_cost(run, box, run) == [NO_FIT]  # the scene's own uprights name no class
+
+
 def test_forced_violations_tells_layout_from_box():
     from ipack.bench.semantics_split import FORCED, LAYOUT, TURNED, forced_violations
 
@@ -300,7 +320,9 @@ def test_explain_counts_why_knowledge_needs_a_larger_box(monkeypatch):
     asked = []
     monkeypatch.setattr(split, "trial", fake_trial)
     monkeypatch.setattr(split, "_summary", lambda trials: {})
-    monkeypatch.setattr(split, "box_cost", lambda run, box: asked.append(tuple(box)) or ["heavy_on_fragile"])
+    monkeypatch.setattr(
+        split, "box_cost", lambda run, box, scene=None: asked.append(tuple(box)) or ["heavy_on_fragile"]
+    )
     monkeypatch.setattr(split, "forced_violations", lambda run, box, pairs: split.TURNED)
     rep = split.run_split_bench("participants", n=2, folds=2, progress=False, explain=True)
     both = [t for t in rep["trials"] if t["method"] == "both"]

@@ -250,13 +250,24 @@ def _plan_in(scene: Scene, dims: tuple[float, ...]) -> Plan | None:
         return None
 
 
-def box_cost(run: Scene, box: tuple[float, ...]) -> list[str]:
+def box_cost(run: Scene, box: tuple[float, ...], scene: Scene | None = None) -> list[str]:
     """Why ``run`` (a scene with a method's constraints) needs a larger box than ``box``
     (vanilla's), either way up (``turned``): ``SEARCH_MISSED`` where it fits after all, else the
     rules of the constraints that cannot all hold in it (CP-SAT's conflict core, per way up it
     fits; a way up that holds no packing even without constraints names none), ``NO_FIT`` where
     neither way up names any (its items, kept upright, do not fit), ``UNDECIDED`` where a solve
-    or the conflict analysis ended without a verdict."""
+    or the conflict analysis ended without a verdict. With ``scene`` (the scene before the
+    method, whose items ``run`` may keep upright), a ``NO_FIT`` says which class it keeps
+    upright does not fit (``upright_cause``)."""
+    causes = _in_box(run, box)
+    if not causes and scene is not None:
+        return upright_cause(run, box, scene)
+    return sorted(causes or {NO_FIT})
+
+
+def _in_box(run: Scene, box: tuple[float, ...]) -> set[str]:
+    """``box_cost``'s verdict before ``NO_FIT``: {``SEARCH_MISSED``}, the rules of the conflict
+    cores (and ``UNDECIDED``), or nothing where no way up holds the items even unconstrained."""
     cons = run.constraints.expanded()
     rule_of = {c.describe(): c.rule or c.source for c in cons.no_stack_on}
     rule_of |= {c.describe(): c.rule or c.source for c in cons.no_contact}
@@ -266,12 +277,33 @@ def box_cost(run: Scene, box: tuple[float, ...]) -> list[str]:
         if p is None:
             continue
         if p.status.has_solution:
-            return [SEARCH_MISSED]
+            return {SEARCH_MISSED}
         if p.status.value != "infeasible" or "did not finish" in p.message:
             causes.add(UNDECIDED)
             continue
         causes |= {rule_of.get(c, "?") for c in p.conflict}
-    return sorted(causes or {NO_FIT})
+    return causes
+
+
+def upright_cause(run: Scene, box: tuple[float, ...], scene: Scene) -> list[str]:
+    """Which class ``run`` keeps upright (and ``scene`` does not) keeps its items out of
+    ``box`` either way up: for each class whose items, set free again as in ``scene`` (the
+    others kept upright), let them fit, ``NO_FIT:<class>``, with the rules that then still
+    cannot all hold (``_in_box``: none where they fit with every constraint); ``NO_FIT`` where
+    no single class does (several together, or only the uprights the scene asks for)."""
+    kept: dict[str, list[int]] = {}
+    for k, (it, own) in enumerate(zip(run.items, scene.items, strict=True)):
+        if it.upright and not own.upright:
+            kept.setdefault(it.category or it.id, []).append(k)
+    out: set[str] = set()
+    for cls, idx in kept.items():
+        freed = run.model_copy(
+            update={"items": tuple(scene.items[k] if k in idx else it for k, it in enumerate(run.items))}
+        )
+        causes = _in_box(freed, box)
+        if causes:
+            out |= {f"{NO_FIT}:{cls}"} | (causes - {SEARCH_MISSED})
+    return sorted(out) or [NO_FIT]
 
 
 def forced_violations(run: Scene, box: tuple[float, ...], violations: list[tuple[str, str]]) -> str:
@@ -299,7 +331,7 @@ def explain_scene(fold: Fold, sc: Scene, rows: dict[str, dict[str, Any]]) -> Non
         return
     run = _runner("both", fold)(sc)
     if both["density"] < van["density"] - 1e-9:
-        both["box_cost"] = box_cost(run, tuple(van["box"]))
+        both["box_cost"] = box_cost(run, tuple(van["box"]), sc)
     if both["C"]:
         ids: dict[str, list[str]] = {}
         for it in sc.items:
