@@ -77,7 +77,9 @@ def test_a_deterministic_search_budget_counts_work_not_seconds():
     runs = [minbox(sc, shape="free", protocol="ipack", budget=0.2) for _ in range(2)]
     for r in runs:
         assert "search budget of 0.2 s spent" in r.message
-        assert r.solver_calls <= 4  # each call is charged its full 0.05 s
+        # each call is charged the work it is granted (its share of the budget, at least
+        # 0.01 s and at most its 0.05 s limit), and the grants add up to the budget
+        assert 4 <= r.solver_calls <= 20
     assert [(c.dims, c.status) for c in runs[0].calls] == [(c.dims, c.status) for c in runs[1].calls]
     assert runs[0].dims == runs[1].dims
 

@@ -189,7 +189,10 @@ def test_search_budget_bounds_the_whole_search():
     assert res.plan is not None and res.plan.validated
     assert took < 3.0 + 1.5  # the last call may overrun by its model building and validation
     assert all(c.seconds <= 3.0 + 1.0 for c in res.calls)
-    assert "search budget of 3 s spent" in res.message  # the full search takes ~30 s here
+    # unbudgeted, the search takes ~30 s here; with the budget shared out over the checks to
+    # come (each undecided one gets its share), it may converge before the budget is spent
+    assert "search budget of 3 s spent" in res.message or res.infeasible_below is not None
+    assert len(res.calls) > 1
 
 
 def test_every_check_says_what_decided_it():

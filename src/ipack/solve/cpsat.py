@@ -75,6 +75,10 @@ class CheckModels:
         #: ``rebox``) and the scene it was reduced from
         self.problem: Problem | None = None
         self.problem_of: object = None
+        #: the end of the search's budget (``time.perf_counter``; None: none): a model built for
+        #: a check may take until then, and the build is charged to the budget, not to the
+        #: check's own limit (a share of the budget, ``ipack.solve.minbox.family._Budget``)
+        self.build_by: float | None = None
 
     def cover(self, dims: tuple[int, int, int]) -> None:
         """The search asks about a box of ``dims`` (grid units, decided by a solve or not): a
@@ -213,9 +217,12 @@ class CpSatBackend(SolverBackend):
         t0 = time.perf_counter()
         deadline = None if prob.scene.settings.deterministic else t0 + seconds
         if shared is not None and prob.scene.settings.objective == "none":
-            b = shared.get(cp, prob, box, deadline)
+            builds, by = shared.builds, shared.build_by
+            b = shared.get(cp, prob, box, deadline if deadline is None or by is None else max(deadline, by))
             if b is None:
                 return Status.UNKNOWN, None
+            if by is not None and shared.builds > builds:
+                t0 = time.perf_counter()  # the search's budget paid for the build
         else:
             b = CpSatModel(cp, prob, box, deadline=deadline)
         if b.trivially_infeasible:

@@ -112,16 +112,20 @@ class _Budget:
         self.granted = 0.0
         self.deadline = time.perf_counter() + total if total and not self.work else None
 
-    def limit(self) -> float:
-        """The limit of the next solver call (granting it, in deterministic mode)."""
+    def limit(self, share: int = 1) -> float:
+        """The limit of the next solver call (granting it, in deterministic mode): at most
+        ``1 / share`` of what is left of the budget, where ``share`` is the number of calls the
+        rest of the budget is still to pay for (``_Search.calls_left``): a call that cannot
+        decide its box then leaves time for the others instead of spending the whole budget."""
         if self.total is None:
             return self.base
+        share = max(1, share)
         if self.work:
-            give = max(0.01, min(self.base, self.total - self.granted))
+            give = max(0.01, min(self.base, (self.total - self.granted) / share))
             self.granted += give
             return give
         assert self.deadline is not None
-        return max(0.01, min(self.base, self.deadline - time.perf_counter()))
+        return max(0.01, min(self.base, (self.deadline - time.perf_counter()) / share))
 
     @property
     def spent(self) -> bool:

@@ -3,6 +3,7 @@ found, and never return a box larger than the scene's own candidates."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -67,8 +68,21 @@ class _Search:
         """Feasibility-only checks, then one polishing solve (the ipack protocol)."""
         return self.protocol is Protocol.IPACK
 
-    def settle(self, d: Vec3) -> tuple[Status, Plan | None, bool, str]:
-        """Does every item fit a box of ``d``? (status, plan, whether a solver ran, what decided)."""
+    def calls_left(self, a: float) -> int:
+        """About how many box checks the search still makes from ``a``: each check halves the
+        bracket on ``a`` until its boxes differ by ``tol`` (before there is a bracket: as
+        many as bisecting from nothing to the box at ``a``). A search budget is shared out
+        over them (``_Budget.limit``)."""
+        if self.hi is not None and self.lo is not None:
+            dh, dl = sorted(self.fam.dims(self.hi)), sorted(self.fam.dims(self.lo))
+            span = max(dh[k] - dl[k] for k in range(3))
+        else:
+            span = max(self.fam.dims(a))
+        return max(1, math.ceil(math.log2(max(span, self.tol) / self.tol)))
+
+    def settle(self, d: Vec3, share: int = 1) -> tuple[Status, Plan | None, bool, str]:
+        """Does every item fit a box of ``d``? (status, plan, whether a solver ran, what
+        decided). ``share``: the calls left to pay for from a search budget (``calls_left``)."""
         if not _fits_alone(self.scene, d):
             return Status.INFEASIBLE, None, False, "largest-item"
         if self.check is None:
@@ -76,12 +90,13 @@ class _Search:
             self.models.cover((to_grid_down(d[0], g), to_grid_down(d[1], g), to_grid_down(d[2], g)))
             hint = self.hint if self.hints else None
             status, p, solved, why = settle_box(
-                self.scene, d, self.name, self.clock.limit(), hint, self.models
+                self.scene, d, self.name, self.clock.limit(share), hint, self.models
             )
             if p is not None:
                 self.hint = _as_hint(self.scene, p)
             return status, p, solved, why
-        p = _plan_box(self.scene, d, self.name, self.clock.limit(), None, self.check, feasibility=self.fast)
+        limit = self.clock.limit(share)
+        p = _plan_box(self.scene, d, self.name, limit, None, self.check, feasibility=self.fast)
         return p.status, p, True, "check"
 
     def record(self, a: float, d: Vec3, status: Status, p: Plan | None) -> bool:
@@ -129,14 +144,15 @@ class _Search:
                     f"shape would be {side} m)"
                 )
                 return
+            share = self.calls_left(a) if self.clock.total is not None else 1
             tc = time.perf_counter()
-            status, p, solved, why = self.settle(d)
+            status, p, solved, why = self.settle(d, share)
             dt = time.perf_counter() - tc
             res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
             up = None if status.has_solution else self.fam.turned(a, d)
             if up is not None and len(res.calls) < self.max_calls and not self.clock.spent:
                 tc = time.perf_counter()
-                s2, p2, solved2, why2 = self.settle(up)
+                s2, p2, solved2, why2 = self.settle(up, share)
                 dt = time.perf_counter() - tc
                 res.calls.append(MinBoxCall(dims=up, status=s2, seconds=dt, solved=solved2, decided_by=why2))
                 if s2.has_solution or s2 is not Status.INFEASIBLE:
@@ -262,6 +278,7 @@ def minbox(
         lower_bound_volume=_volume(lb_dims),
     )
     s = _Search(scene, res, fam, name, clock, protocol, tol, max_calls, check, hints)
+    s.models.build_by = clock.deadline
     if protocol is Protocol.IPACK:
         s.lo, s.lo_proven = lb * (1 - 1e-9), True
     a = fam.start() if s.lo is None else max(fam.start(), 2 * lb) if lb >= fam.start() else fam.start()
