@@ -329,7 +329,9 @@ def find_workspace(
     above = ndimage.binary_opening(above, iterations=1)
     inside = np.zeros_like(above)
     inside[above] = inside_extent(pts[above] @ _basis(plane.n), eq) | _foot_unseen(pts[above], plane, camera)
-    fg = above & inside & (np.nan_to_num(h) <= max_height)
+    low = above & (np.nan_to_num(h) <= max_height)
+    inside |= hidden_table(low, inside, pts, plane, eq, depth_m)
+    fg = low & inside
     warnings = _left_out(above & ~fg, pts, T, inside, min_pixels)
     border = border_edges(eq, pts[main] @ _basis(plane.n), plane, camera)
     return Workspace(
@@ -342,6 +344,49 @@ def find_workspace(
         noise=raw,
         border=border,
     )
+
+
+HIDDEN_REACH = 0.1  # m: how far beyond the visible table an item standing on it may hide it
+
+
+def hidden_table(
+    low: np.ndarray, inside: np.ndarray, pts: np.ndarray, plane: Plane, eq: np.ndarray, depth_m: np.ndarray
+) -> np.ndarray:
+    """Pixels of ``low`` (above the plane, item height) outside the extent that belong to a
+    surface mostly inside it: an item standing near where the visible table ends hides the
+    table under and beside itself, so the extent (the hull of the table seen) cuts it (a box
+    by the table's corner lost half its top). Surfaces are the connected pieces of ``low``
+    without the pixels at depth steps (``geometry.occluding_edges``: something behind the
+    table, seen past an item, is apart from it); a piece more than half inside the extent
+    takes in its pixels whose feet lie within ``HIDDEN_REACH`` of it and that are no higher
+    than its pixels inside (1 cm over their 95th percentile), unless it reaches the image
+    border (a robot base or a cabinet just behind the table rises beyond it and above the item
+    it touches in the image). The checks on whole
+    regions (standing mostly outside the table, along its edge line, below it) still apply."""
+    from scipy import ndimage
+
+    from ipack.perception.geometry import occluding_edges
+
+    out = low & ~inside
+    if not out.any() or len(eq) == 0:
+        return np.zeros_like(low)
+    lab, n = ndimage.label(low & ~occluding_edges(depth_m))
+    n_in = np.bincount(lab[inside & (lab > 0)], minlength=n + 1)
+    n_out = np.bincount(lab[out & (lab > 0)], minlength=n + 1)
+    mostly = (n_in > n_out) & (n_out > 0)
+    rim = np.unique(np.r_[lab[0], lab[-1], lab[:, 0], lab[:, -1]])
+    mostly[rim] = False  # (a structure rising beyond the image border: its rest is unseen)
+    mostly[0] = False
+    add = np.zeros_like(low)
+    h = np.nan_to_num(pts @ plane.n + plane.d)
+    for k in np.nonzero(mostly)[0]:
+        piece = lab == k
+        cand = piece & out
+        top = float(np.quantile(h[piece & inside], 0.95))  # no higher outside than inside
+        uv = pts[cand] @ _basis(plane.n)
+        near = (uv @ eq[:, :2].T + eq[:, 2]).max(axis=1) <= HIDDEN_REACH  # (unit normals: distances)
+        add[cand] = near & (h[cand] <= top + 0.01)
+    return add
 
 
 def _median5(a: np.ndarray, where: np.ndarray) -> np.ndarray:
