@@ -191,6 +191,49 @@ def test_a_check_left_undecided_without_presolve_is_solved_with_it(monkeypatch, 
     assert backend.staged == len(verdicts) and True in verdicts and False in verdicts
 
 
+def test_after_a_check_that_needed_presolve_the_search_checks_with_presolve_at_once(monkeypatch):
+    """Once a check of a search needed the presolve stage, its later checks skip the stage
+    without presolve (they are near that box, where the proofs are hard): the first check
+    (forced there with no work allowed before presolve) solves without, then with presolve;
+    the next ones, easy as they are, solve with presolve only, with the verdicts of a model
+    built for each box. A second search (its own ``CheckModels``) starts without presolve."""
+    from ipack.solve import cpsat
+
+    presolve: list[bool] = []
+    real = CpSatBackend._solve
+
+    def spy(self, cp, prob, solver, model):  # type: ignore[no-untyped-def]
+        presolve.append(bool(solver.parameters.cp_model_presolve))
+        return real(self, cp, prob, solver, model)
+
+    items = cubes(4, 0.05, (1, 1, 1)).items
+    backend, models = CpSatBackend(), CheckModels()
+    models.cover((200, 200, 200))
+
+    def check(side: float, shared: CheckModels) -> Status:
+        sc = _boxed(Scene(items=items, containers=[Container(id="c", dims=(1, 1, 1))]), (side, side, side))
+        prob = build_problem(sc.with_settings(objective="none", support=True, deterministic=True, threads=1))
+        fresh, _ = CpSatBackend().solve_box(prob, prob.boxes[0], 60)
+        monkeypatch.setattr(CpSatBackend, "_solve", spy)
+        status, sol = backend.solve_box(prob, prob.boxes[0], 60, shared=shared)
+        monkeypatch.setattr(CpSatBackend, "_solve", real)
+        assert status.has_solution == fresh.has_solution and status is not Status.UNKNOWN
+        if sol is not None:
+            _validated_plan(sc, (side, side, side), prob, status, sol)
+        return status
+
+    monkeypatch.setattr(cpsat, "PRESOLVE_AFTER", 0.0)
+    check(0.2, models)
+    assert presolve == [False, True]
+    monkeypatch.setattr(cpsat, "PRESOLVE_AFTER", 0.1)
+    verdicts = [check(side, models).has_solution for side in (0.12, 0.09, 0.15, 0.104)]
+    assert verdicts == [True, False, True, True]
+    assert presolve == [False, True, True, True, True, True]
+    check(0.15, CheckModels())
+    assert presolve[-1:] == [False]
+    assert backend.staged == 5
+
+
 def test_the_final_polish_runs_on_the_search_model_and_leaves_it_for_checks():
     """The paper protocol's final re-plan on the search's shared model: a hint with a cube
     stacked where the floor has room comes back with every cube on the floor (the objective,

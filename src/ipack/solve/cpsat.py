@@ -46,7 +46,9 @@ def deterministic_safety_net(seconds: float) -> float:
 #: leaves undecided is solved again with presolve (``CpSatBackend._run_staged``). On the 246
 #: CP-SAT calls of 40 bench-solvers searches (seed 7, ipack and vanilla) replayed: presolve
 #: off 21.9 s CPU (slowest call 2.0 s), on 25.0 s (1.0 s), off then on after 0.1: 19.9 s
-#: (1.15 s); after 0.02 or 0.05: 23.0 / 23.1 s.
+#: (1.15 s); after 0.02 or 0.05: 23.0 / 23.1 s. Once a check of a search needed presolve, the
+#: search's later checks (near that box) start with it (``CheckModels.hard``): bench-solvers
+#: vanilla seed 0, CP-SAT deterministic time 3.25 -> 2.90 s, slowest search 0.98 -> 0.71 s.
 PRESOLVE_AFTER = 0.1
 FEASIBILITY_PARAMS = {
     "linearization_level": 0,
@@ -79,6 +81,9 @@ class CheckModels:
         #: a check may take until then, and the build is charged to the budget, not to the
         #: check's own limit (a share of the budget, ``ipack.solve.minbox.family._Budget``)
         self.build_by: float | None = None
+        #: a check of this search needed the presolve stage (``CpSatBackend._run_staged``): the
+        #: later checks, all near that box, start with presolve
+        self.hard = False
 
     def cover(self, dims: tuple[int, int, int]) -> None:
         """The search asks about a box of ``dims`` (grid units, decided by a solve or not): a
@@ -232,31 +237,42 @@ class CpSatBackend(SolverBackend):
         if hint is not None and hint.box_id == box.id:
             b.add_hint(hint)
         if b.shared:
-            status, solver = self._run_staged(cp, prob, b, seconds, t0)
+            status, solver = self._run_staged(cp, prob, b, seconds, t0, shared)
         else:
             status, solver = self._run(cp, prob, b, seconds, t0)
         return status, (b.solution(solver) if status.has_solution else None)
 
     def _run_staged(
-        self, cp: Any, prob: Problem, b: CpSatModel, seconds: float, built_from: float
+        self,
+        cp: Any,
+        prob: Problem,
+        b: CpSatModel,
+        seconds: float,
+        built_from: float,
+        shared: CheckModels | None = None,
     ) -> tuple[Status, Any]:
         """A box check in two stages: without presolve for ``PRESOLVE_AFTER`` deterministic
         seconds (most checks end there), then, if undecided, with presolve for what is left
-        (the hard infeasibility proofs, which presolve shortens)."""
-        first = min(seconds, PRESOLVE_AFTER)
+        (the hard infeasibility proofs, which presolve shortens). Once a check of the search
+        (``shared``) needed the second stage, its later checks, all in boxes near that one,
+        skip the first (``CheckModels.hard``)."""
         det = prob.scene.settings.deterministic
         t1 = time.perf_counter()
         left = seconds if det else seconds - (t1 - built_from)
-        solver = self._solver(cp, prob, left)
-        solver.parameters.max_deterministic_time = first
-        code = self._solve(cp, prob, solver, b.m)
-        if code == cp.MODEL_INVALID:
-            raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
-        ran_out = solver.response_proto.deterministic_time >= first - 1e-9
-        left = seconds - first if det else left - (time.perf_counter() - t1)
-        if code != cp.UNKNOWN or not ran_out or left < 0.01:
-            return self._status_map(cp)[code], solver
+        if shared is None or not shared.hard:
+            first = min(seconds, PRESOLVE_AFTER)
+            solver = self._solver(cp, prob, left)
+            solver.parameters.max_deterministic_time = first
+            code = self._solve(cp, prob, solver, b.m)
+            if code == cp.MODEL_INVALID:
+                raise SolverError(f"CP-SAT rejected the model: {b.m.Validate()}")
+            ran_out = solver.response_proto.deterministic_time >= first - 1e-9
+            left = seconds - first if det else left - (time.perf_counter() - t1)
+            if code != cp.UNKNOWN or not ran_out or left < 0.01:
+                return self._status_map(cp)[code], solver
         self.staged += 1
+        if shared is not None:
+            shared.hard = True
         second = self._solver(cp, prob, left)
         second.parameters.cp_model_presolve = True
         code = self._solve(cp, prob, second, b.m)
