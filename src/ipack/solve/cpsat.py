@@ -81,6 +81,9 @@ class CheckModels:
         #: a check may take until then, and the build is charged to the budget, not to the
         #: check's own limit (a share of the budget, ``ipack.solve.minbox.family._Budget``)
         self.build_by: float | None = None
+        #: grid boxes of this search's problem proven to hold no packing (a cheap proof or a
+        #: solve): a box inside one of them holds none either (``ipack.solve.minbox.checks``)
+        self.empty: list[tuple[int, int, int]] = []
         #: a check of this search needed the presolve stage (``CpSatBackend._run_staged``): the
         #: later checks, all near that box, start with presolve
         self.hard = False

@@ -110,7 +110,10 @@ def settle_box(
     solve of backend ``name`` seeded with ``hint``. Returns (status, validated plan or None,
     whether the solver ran, what decided). The time the cheap steps take counts against
     ``time_limit`` (unless solves are deterministic). ``models``: the search's one CP-SAT
-    model for its checks (``CheckModels``), built on the first CP-SAT check."""
+    model for its checks (``CheckModels``), built on the first CP-SAT check; it also keeps the
+    boxes the search proved empty, and a box inside one of them (no side longer) is empty
+    without any proof of its own (``inside-empty``: a paper-family box that lies, after a
+    larger lying one held nothing and its turned twin settled the bracket)."""
     t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
@@ -119,12 +122,16 @@ def settle_box(
         else:
             prob = build_problem(boxed)
             if models is not None:
-                models.problem, models.problem_of = prob, scene
+                models.problem, models.problem_of, models.empty = prob, scene, []
     except ItemFitError:
         return Status.INFEASIBLE, None, False, "largest-item"
     box = prob.boxes[0]
+    if models is not None and any(all(box.dims[a] <= e[a] for a in range(3)) for e in models.empty):
+        return Status.INFEASIBLE, None, False, "inside-empty"
     why = infeasible_reason(prob, box)
     if why is not None:
+        if models is not None:
+            models.empty.append(box.dims)
         return Status.INFEASIBLE, None, False, why
     backend = get_backend(name)
     # beyond EXACT_MAX_ITEMS the exact solve is skipped, as ``plan`` skips it: the heuristics
@@ -154,5 +161,7 @@ def settle_box(
     else:
         out = backend.solve(prob, time_limit, hint)
     if out.solution is None:
+        if out.status is Status.INFEASIBLE and models is not None:
+            models.empty.append(box.dims)
         return out.status, None, True, name
     return out.status, _validated_plan(scene, dims, prob, out.status, out.solution, name), True, name
