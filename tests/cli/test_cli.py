@@ -220,3 +220,31 @@ def test_exit_codes_follow_the_error_hierarchy():
 
     assert [exit_code(e("x")) for e in (SceneError, SolverError)] == [2, 2]  # the input's fault
     assert [exit_code(e("x")) for e in (InfeasibleError, SimulationError, PlanInvalidError)] == [1, 1, 1]
+
+
+def test_bench_perception_seeds_per_item_agrees_with_its_rows():
+    for args, msg in (
+        (("--seeds", "7"), "apply to --realistic only"),
+        (("--realistic", "--per-item"), "--per-item needs --seeds"),
+        (("--realistic", "--seeds", "7,x"), "is not a comma-separated list of integers"),
+    ):
+        r = run_cli("bench", "perception", *args)
+        assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
+    r = run_cli("bench", "perception", "--realistic", "--seeds", "7,8", "--frames", "1", "--per-item", "--json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert [row["row"] for row in rep["rows"]] == ["seed 7", "seed 8", "all seeds"]
+    assert [f["frame_seed"] for f in rep["frames_detail"]] == [7000, 8000]
+    for row, frame in zip(rep["rows"], rep["frames_detail"]):
+        kinds = [o["outcome"] for o in frame["outcomes"]]
+        found = [o for o in frame["outcomes"] if o["outcome"] == "found"]
+        assert row["items"] == frame["required"] == len(found) + kinds.count("missed") > 0
+        assert row["recall"] == pytest.approx(len(found) / row["items"])
+        assert kinds.count("phantom") == frame["phantoms"]
+        # every found item's error is its largest dims error, and they are the row's errors
+        for o in found:
+            err = max(abs(a - b) for a, b in zip(o["measured_dims_m"], o["true_dims_m"]))
+            assert o["error_m"] == pytest.approx(err) and o["mask_iou"] >= 0.5
+        assert sorted(o["error_m"] for o in found) == pytest.approx(sorted(frame["errors"]))
+    both = rep["rows"][2]
+    assert both["frames"] == 2 and both["items"] == rep["rows"][0]["items"] + rep["rows"][1]["items"]

@@ -33,6 +33,24 @@ class SyntheticReport(BaseModel):
     rows: list[SyntheticRow]
 
 
+class ItemOutcome(BaseModel):
+    """One true item or phantom of a realistic frame (``--per-item``); dims in metres,
+    footprint length >= width, then height."""
+
+    frame_seed: int
+    outcome: str  # "found", "missed", "not required" (cut by the image border or < 200 px), "phantom"
+    kind: str | None = None
+    item: int | None = None  # index of the true item in the frame
+    detection: int | None = None  # index of the detection
+    rests_on: int | None = None  # true support item, if stacked
+    visible: float | None = None  # share of the item's silhouette seen
+    true_dims_m: tuple[float, float, float] | None = None
+    measured_dims_m: tuple[float, float, float] | None = None
+    error_m: float | None = None  # largest of the three dims' errors
+    mask_iou: float | None = None
+    overlaps: dict[int, float] = {}  # phantom: share of its mask on each true item (>= 5 %)
+
+
 class FrameResult(BaseModel):
     """One realistic frame against its ground truth."""
 
@@ -45,6 +63,8 @@ class FrameResult(BaseModel):
     errors_visible: list[float]
     seconds: float
     cpu_seconds: float
+    frame_seed: int | None = None
+    outcomes: list[ItemOutcome] = []
 
 
 class RealisticRow(BaseModel):
@@ -69,6 +89,7 @@ class RealisticRow(BaseModel):
 class RealisticReport(BaseModel):
     config: dict[str, Any]
     rows: list[RealisticRow]
+    frames_detail: list[FrameResult] = []
 
 
 def random_tabletop(n: int, rng: np.random.Generator, region: float = 0.26, gap: float = 0.03) -> list[Solid]:
@@ -193,9 +214,10 @@ def noisy_frame(frame: Any, noise: str, seed: int) -> tuple[np.ndarray, np.ndarr
     return rgb, depth, cam
 
 
-def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
+def evaluate_realistic(frame: Any, noise: str, seed: int, per_item: bool = False) -> FrameResult:
     """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
-    frame with sensor noise; match detections to the true items by mask IoU >= 0.5."""
+    frame with sensor noise; match detections to the true items by mask IoU >= 0.5.
+    ``per_item`` also lists each true item's and each phantom's outcome."""
     import time
 
     from ipack.errors import IpackError
@@ -224,18 +246,21 @@ def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
     )
     used_d: set[int] = set()
     used_t: set[int] = set()
+    matched: dict[int, tuple[int, float]] = {}
     ious, errors, errors_visible = [], [], []
     for iou, i, k in pairs:
         if iou < 0.5 or i in used_d or k in used_t:
             continue
         used_d.add(i)
         used_t.add(k)
+        matched[k] = (i, iou)
         if k in required:
             ious.append(iou)
             got, true = items[i].dims, frame.items[k].dims
             errors.append(max(abs(got[0] - true[0]), abs(got[1] - true[1]), abs(got[2] - true[2])))
             if seen[k] >= 0.9:
                 errors_visible.append(errors[-1])
+    outcomes = _outcomes(frame, seed, dets, items, truth, seen, required, matched) if per_item else []
     return FrameResult(
         tp=len(used_t & required),
         required=len(required),
@@ -246,7 +271,63 @@ def evaluate_realistic(frame: Any, noise: str, seed: int) -> FrameResult:
         errors_visible=errors_visible,
         seconds=seconds,
         cpu_seconds=cpu,
+        frame_seed=seed,
+        outcomes=outcomes,
     )
+
+
+def _outcomes(
+    frame: Any,
+    seed: int,
+    dets: Any,
+    items: Any,
+    truth: list[np.ndarray],
+    seen: list[Any],
+    required: set[int],
+    matched: dict[int, tuple[int, float]],
+) -> list[ItemOutcome]:
+    """Each true item's outcome (found with its measured dims, missed, not required) and
+    each detection matched to no true item (a phantom, with what it overlaps)."""
+    out = []
+    for k, t in enumerate(frame.items):
+        o = ItemOutcome(
+            frame_seed=seed,
+            outcome="not required" if k not in required else ("found" if k in matched else "missed"),
+            kind=t.kind,
+            item=k,
+            rests_on=t.on,
+            visible=round(float(seen[k]), 3),
+            true_dims_m=tuple(float(v) for v in t.dims),
+        )
+        if k in matched:
+            i, iou = matched[k]
+            got = items[i].dims
+            o.detection = i
+            o.mask_iou = round(float(iou), 3)
+            o.measured_dims_m = (float(got[0]), float(got[1]), float(got[2]))
+            o.error_m = float(max(abs(g - v) for g, v in zip(got, t.dims)))
+        out.append(o)
+    hit = {i for i, _ in matched.values()}
+    for i, d in enumerate(dets):
+        if i in hit:
+            continue
+        area = max(int(d.mask.sum()), 1)
+        overlaps = {
+            k: round(float((d.mask & m).sum()) / area, 3)
+            for k, m in enumerate(truth)
+            if (d.mask & m).sum() > 0.05 * area
+        }
+        got = items[i].dims
+        out.append(
+            ItemOutcome(
+                frame_seed=seed,
+                outcome="phantom",
+                detection=i,
+                measured_dims_m=(float(got[0]), float(got[1]), float(got[2])),
+                overlaps=overlaps,
+            )
+        )
+    return out
 
 
 def _row(label: str, results: list[FrameResult]) -> RealisticRow:
@@ -308,6 +389,60 @@ def run_realistic_bench(frames: int = 10, seed: int = 0) -> RealisticReport:
     return RealisticReport(config=config, rows=rows)
 
 
+def run_realistic_seeds(frames: int, seeds: list[int], per_item: bool = False) -> RealisticReport:
+    """The default cell only (45 degrees, realistic noise, cluttered), a row per bench seed
+    (frame seeds ``seed * 1000 ...``) and one over all of them; ``per_item`` keeps every
+    frame's item outcomes in ``frames_detail``."""
+    from ipack.perception.room import realistic_frame
+
+    per_seed: list[tuple[int, list[FrameResult]]] = []
+    for seed in seeds:
+        results = []
+        for i in range(frames):
+            fs = seed * 1000 + i
+            results.append(evaluate_realistic(realistic_frame(fs, 45.0, True), "realistic", fs, per_item))
+        per_seed.append((seed, results))
+    rows = [_row(f"seed {seed}", results) for seed, results in per_seed]
+    if len(per_seed) > 1:
+        rows.append(_row("all seeds", [r for _, results in per_seed for r in results]))
+    config = {
+        "frames": frames,
+        "seeds": seeds,
+        "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
+        "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
+    }
+    detail = [r for _, results in per_seed for r in results] if per_item else []
+    return RealisticReport(config=config, rows=rows, frames_detail=detail)
+
+
+def outcomes_markdown(rep: RealisticReport) -> str:
+    """Every found item's error, every miss and every phantom of a ``--per-item`` run (mm),
+    worst errors first."""
+
+    def mm(d: tuple[float, float, float] | None) -> str:
+        return "-" if d is None else " x ".join(f"{1000 * v:.0f}" for v in d)
+
+    rows = [o for r in rep.frames_detail for o in r.outcomes if o.outcome != "not required"]
+    rows.sort(key=lambda o: (o.outcome != "phantom", o.outcome != "missed", -(o.error_m or 0.0)))
+    lines = [
+        "| frame | outcome | item | kind | visible | true dims [mm] | measured [mm] | error [mm] | "
+        "on / overlaps |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for o in rows:
+        where = (
+            ", ".join(f"item {k}: {v:.0%}" for k, v in o.overlaps.items())
+            if o.outcome == "phantom"
+            else ("-" if o.rests_on is None else f"on item {o.rests_on}")
+        )
+        lines.append(
+            f"| {o.frame_seed} | {o.outcome} | {'-' if o.item is None else o.item} | {o.kind or '-'} | "
+            f"{'-' if o.visible is None else f'{o.visible:.0%}'} | {mm(o.true_dims_m)} | "
+            f"{mm(o.measured_dims_m)} | {'-' if o.error_m is None else f'{1000 * o.error_m:.1f}'} | {where} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def realistic_markdown(rep: RealisticReport) -> str:
     """The realistic bench as a markdown table (dims error and times in mm and s)."""
 
@@ -329,4 +464,9 @@ def realistic_markdown(rep: RealisticReport) -> str:
             f"({r.visible_items}) | {f(r.median_seconds, d=2)} | {f(r.median_cpu_seconds, d=2)} |"
         )
     c = rep.config
-    return f"{c['camera']}; rows vary one factor around: {c['default']}\n" + "\n".join(lines) + "\n"
+    head = (
+        f"{c['camera']}; {c['default']} only, a row per seed"
+        if "seeds" in c
+        else f"{c['camera']}; rows vary one factor around: {c['default']}"
+    )
+    return head + "\n" + "\n".join(lines) + "\n"

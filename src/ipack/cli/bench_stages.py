@@ -157,18 +157,45 @@ def bench_perception(
         False, "--realistic", help="PyBullet-rendered rooms with sensor noise, by tilt, noise and clutter."
     ),
     frames: int = typer.Option(10, "--frames", min=1, help="--realistic: frames per row."),
+    seeds: str | None = typer.Option(
+        None,
+        "--seeds",
+        help="--realistic: comma-separated bench seeds (frame seeds seed*1000...); only the "
+        "45-degree / realistic noise / cluttered cell, a row per seed and one over all.",
+    ),
+    per_item: bool = typer.Option(
+        False,
+        "--per-item",
+        help="--realistic --seeds: also list every found item's true and measured dims, every "
+        "miss and every phantom (with the true items it overlaps), worst first.",
+    ),
 ) -> None:
     """Recall, precision and dims error of the depth detector against depth noise."""
     from ipack.bench.perception import perception_markdown, realistic_markdown, run_perception_bench
 
+    if (seeds is not None or per_item) and not realistic:
+        raise IpackError("--seeds and --per-item apply to --realistic only")
+    if per_item and seeds is None:
+        raise IpackError("--per-item needs --seeds (the per-item list is of the default cell's frames)")
     if realistic:
-        from ipack.bench.perception import run_realistic_bench
+        from ipack.bench.perception import outcomes_markdown, run_realistic_bench, run_realistic_seeds
 
-        real = run_realistic_bench(frames, seed)
+        if seeds is not None:
+            try:
+                seed_list = [int(v) for v in seeds.split(",") if v.strip()]
+            except ValueError:
+                raise IpackError(f"--seeds: {seeds!r} is not a comma-separated list of integers") from None
+            if not seed_list:
+                raise IpackError("--seeds: no seed given")
+            real = run_realistic_seeds(frames, seed_list, per_item)
+        else:
+            real = run_realistic_bench(frames, seed)
         if as_json:
             emit_json(real.model_dump(mode="json"))
         else:
             sys.stdout.write(realistic_markdown(real))
+            if per_item:
+                sys.stdout.write("\n" + outcomes_markdown(real))
         return
     levels = tuple(float(v) for v in noise.split(","))
     rep = run_perception_bench(scenes, items, levels, seed)
