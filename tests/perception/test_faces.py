@@ -121,3 +121,26 @@ def test_pixels_below_the_support_top_go_to_the_support():
     assert out[1].sum() == 15 * 20 and out[1][5:20, 10:30].all()  # the can keeps only its own
     assert out[0][20:30, 5:10].all() and not out[0][5:8, 30:34].any()  # the tin gets its side
     assert support_pixels([tin, can], [sup, top], [None, None], height) is None  # nothing on a support
+
+
+def test_upper_piece_of_a_side_joins_the_larger_lower_piece_but_a_can_on_a_support_does_not():
+    # a dark can whose side dropout cut in two: the upper piece (top, upper side) is the
+    # smaller one, the band between them (7.5 to 12 cm) has no depth (frame 8006)
+    upper = (_mask(10, 25, 20, 40), *_arc(0.03, 0.12, 0.15, 150, 5, r_top=0.025))
+    lower = (_mask(25, 50, 20, 40), *_arc(0.03, 0.0, 0.075, 600, 6))
+    assert len(join_side_faces([upper, lower])) == 1
+    can = (_mask(10, 25, 20, 40), *_arc(0.03, 0.05, 0.16, 300, 7, r_top=0.025))  # a can on a tin
+    tin = (_mask(25, 50, 20, 40), *_arc(0.038, 0.0, 0.045, 600, 8))  # the tin's side: 8 mm out
+    assert len(join_side_faces([can, tin])) == 2
+    rng = np.random.default_rng(9)  # a can on a box: the box's top around it and its front face
+    top = np.c_[rng.uniform(-0.1, 0.1, 900), rng.uniform(-0.05, 0.05, 900)]
+    top = top[np.hypot(*top.T) > 0.03]
+    front = np.c_[rng.uniform(-0.1, 0.1, 300), np.full(300, -0.05)]
+    box = (_mask(25, 60, 0, 60), np.r_[top, front], np.r_[np.full(len(top), 0.05), rng.uniform(0, 0.05, 300)])
+    can_on_box = (_mask(10, 25, 20, 40), *_arc(0.03, 0.05, 0.16, 300, 10))  # its top lost to dropout
+    assert len(join_side_faces([can_on_box, box])) == 2
+    # a box on a box of its size, front faces flush (frame 202002): no band between them
+    x = rng.uniform(-0.028, 0.028, 1200)
+    support = (_mask(25, 60, 20, 40), np.c_[x[:600], np.full(600, -0.03)], rng.uniform(0.0, 0.18, 600))
+    on_it = (_mask(5, 25, 20, 40), np.c_[x[600:], np.full(600, -0.03)], rng.uniform(0.181, 0.3, 600))
+    assert len(join_side_faces([on_it, support])) == 2

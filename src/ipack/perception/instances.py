@@ -115,7 +115,12 @@ def join_side_faces(
     rectangle, ``geometry.footprint``) and whose top is the larger one's (within max(2 cm, 15 %)), is a
     side face or a strip of it (a support's side beside what stands on it, a shaded side of a
     dark box that a colour edge cut off): an item on it has a higher top, its support a larger
-    footprint, an item beside it a footprint of its own. Returns the masks."""
+    footprint, an item beside it a footprint of its own. So does a piece of one upright side
+    that shading or a dropout band cut off, lower or higher: its points lie on the other piece's
+    in plan (``_same_wall``; for a higher, smaller piece the larger lower one's points lie on
+    its own, a wall under it, not the top face of a support around it, and a band of 1.5-6 cm
+    without points lies between them: an item on a support starts where the support's top
+    ends). Returns the masks."""
     from scipy import ndimage
 
     from ipack.perception.geometry import footprint
@@ -125,6 +130,7 @@ def join_side_faces(
     rects: list[tuple[float, float, float, tuple[float, float]] | None] = []
     tops: list[float] = []
     lows: list[float] = []
+    ends: list[tuple[float, float]] = []  # lowest and highest points (2nd, 98th percentiles)
     plan: list[np.ndarray] = []
     for _, uv, h in regions:
         q = uv if len(uv) <= 1500 else uv[np.random.default_rng(0).choice(len(uv), 1500, replace=False)]
@@ -132,6 +138,7 @@ def join_side_faces(
         rects.append(footprint(q) if len(q) >= 10 else None)
         tops.append(float(np.quantile(h, 0.9)) if len(h) else 0.0)
         lows.append(float(np.quantile(h, 0.05)) if len(h) else 0.0)
+        ends.append((float(np.quantile(h, 0.02)), float(np.quantile(h, 0.98))) if len(h) else (0.0, 0.0))
     masks = [r[0].copy() for r in regions]
     size = [int(m.sum()) for m in masks]
     alive = [True] * len(masks)
@@ -147,11 +154,23 @@ def join_side_faces(
             # lower down b's own side (split off by shading or dropout): its top lower, b's
             # surface reaching down to it (across a dropout band), seen in plan on b's outline
             lower = tops[a] < tops[b] and lows[b] <= tops[a] + 0.04
-            if touch < 5 or not (same_top or (lower and _same_wall(plan[a], plan[b]))):
+            # or the upper piece of that side (the larger piece the lower one) across a band
+            # without points (1.5-6 cm: an item standing on b starts where b's top ends), b's
+            # points under a's own in plan (a wall, not a top face around a, a can on a box,
+            # or a wider side, a can on a tin)
+            band = ends[a][0] - ends[b][1]
+            upper = tops[a] > tops[b] and 0.015 <= band <= 0.06 and rects[a] is not None
+            if touch < 5:
                 continue
-            L, W, yaw, (cx, cy) = rect
+            if same_top or (lower and _same_wall(plan[a], plan[b])):
+                inner, outer = a, b
+            elif upper and _same_wall(plan[b], plan[a]):
+                inner, outer = b, a  # the lower piece lies over the upper one's footprint
+            else:
+                continue
+            L, W, yaw, (cx, cy) = rects[outer] or rect
             c, s = np.cos(yaw), np.sin(yaw)
-            loc = (regions[a][1] - np.array([cx, cy])) @ np.array([[c, -s], [s, c]])
+            loc = (regions[inner][1] - np.array([cx, cy])) @ np.array([[c, -s], [s, c]])
             over = (np.abs(loc[:, 0]) <= L / 2 + margin) & (np.abs(loc[:, 1]) <= W / 2 + margin)
             if len(loc) and float(over.mean()) >= 0.9 and touch > contact:
                 best, contact = b, touch
