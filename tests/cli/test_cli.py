@@ -230,7 +230,9 @@ def test_bench_perception_seeds_per_item_agrees_with_its_rows():
     ):
         r = run_cli("bench", "perception", *args)
         assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
-    r = run_cli("bench", "perception", "--realistic", "--seeds", "7,8", "--frames", "1", "--per-item", "--json")
+    r = run_cli(
+        "bench", "perception", "--realistic", "--seeds", "7,8", "--frames", "1", "--per-item", "--json"
+    )
     assert r.returncode == 0, r.stderr
     rep = json.loads(r.stdout)
     assert [row["row"] for row in rep["rows"]] == ["seed 7", "seed 8", "all seeds"]
