@@ -214,6 +214,18 @@ def noisy_frame(frame: Any, noise: str, seed: int) -> tuple[np.ndarray, np.ndarr
     return rgb, depth, cam
 
 
+#: what every realistic frame shares (the reports' config)
+_REALISTIC_SETUP = {
+    "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
+    "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
+}
+
+
+def _dims_error(got: tuple[float, ...], true: tuple[float, ...]) -> float:
+    """The largest of the three side errors of a matched item (metres)."""
+    return float(max(abs(g - t) for g, t in zip(got, true, strict=True)))
+
+
 def evaluate_realistic(frame: Any, noise: str, seed: int, per_item: bool = False) -> FrameResult:
     """Run ``perceive`` (no camera pose given: it must find the table itself) on one realistic
     frame with sensor noise; match detections to the true items by mask IoU >= 0.5.
@@ -257,7 +269,7 @@ def evaluate_realistic(frame: Any, noise: str, seed: int, per_item: bool = False
         if k in required:
             ious.append(iou)
             got, true = items[i].dims, frame.items[k].dims
-            errors.append(max(abs(got[0] - true[0]), abs(got[1] - true[1]), abs(got[2] - true[2])))
+            errors.append(_dims_error(got, true))
             if seen[k] >= 0.9:
                 errors_visible.append(errors[-1])
     outcomes = _outcomes(frame, seed, dets, items, truth, seen, required, matched) if per_item else []
@@ -305,7 +317,7 @@ def _outcomes(
             o.detection = i
             o.mask_iou = round(float(iou), 3)
             o.measured_dims_m = (float(got[0]), float(got[1]), float(got[2]))
-            o.error_m = float(max(abs(g - v) for g, v in zip(got, t.dims)))
+            o.error_m = _dims_error(got, t.dims)
         out.append(o)
     hit = {i for i, _ in matched.values()}
     for i, d in enumerate(dets):
@@ -383,8 +395,7 @@ def run_realistic_bench(frames: int = 10, seed: int = 0) -> RealisticReport:
         "frames": frames,
         "seed": seed,
         "frame_seeds": f"{seed * 1000}..{seed * 1000 + frames - 1}",
-        "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
-        "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
+        **_REALISTIC_SETUP,
     }
     return RealisticReport(config=config, rows=rows)
 
@@ -408,8 +419,7 @@ def run_realistic_seeds(frames: int, seeds: list[int], per_item: bool = False) -
     config = {
         "frames": frames,
         "seeds": seeds,
-        "camera": "640x480, f = 615 px, 0.8-1.0 m from the table centre, no pose given",
-        "default": "tilt 45 deg, realistic noise, cluttered (8-12 items, a touching pair, stacks)",
+        **_REALISTIC_SETUP,
     }
     detail = [r for _, results in per_seed for r in results] if per_item else []
     return RealisticReport(config=config, rows=rows, frames_detail=detail)
