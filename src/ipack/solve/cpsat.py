@@ -84,6 +84,9 @@ class CheckModels:
         #: grid boxes of this search's problem proven to hold no packing (a cheap proof or a
         #: solve): a box inside one of them holds none either (``ipack.solve.minbox.checks``)
         self.empty: list[tuple[int, int, int]] = []
+        #: grid boxes of this search's problem where the greedy packing and its restarts found
+        #: nothing: in a box inside one of them they are not tried again (``ipack.solve.minbox.checks``)
+        self.unpacked: list[tuple[int, int, int]] = []
         #: a check of this search needed the presolve stage (``CpSatBackend._run_staged``): the
         #: later checks, all near that box, start with presolve
         self.hard = False

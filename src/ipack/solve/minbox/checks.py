@@ -84,17 +84,36 @@ RACE_ROUNDS = 64
 
 
 def _heuristics(
-    prob: Problem, box: GridBox, hint: Solution | None, seed: int, tries: int = LOCAL_SEARCH_TRIES
+    prob: Problem,
+    box: GridBox,
+    hint: Solution | None,
+    seed: int,
+    tries: int = LOCAL_SEARCH_TRIES,
+    models: CheckModels | None = None,
+    exact: bool = False,
 ) -> Iterator[tuple[Solution, str]]:
     """Candidate packings, cheapest first: the last layout slid towards the walls
-    (``compaction``), the greedy packing, then ``tries`` randomised restarts."""
+    (``compaction``), the greedy packing, then ``tries`` randomised restarts. With ``models``
+    and an ``exact`` solver to decide after them, the greedy packing and the restarts are
+    skipped in a box inside one where they found nothing before in this search
+    (``CheckModels.unpacked``): on the 40 vanilla bench-solvers searches of seeds 0 and 11
+    they packed none of the 164 such boxes, and cost 0.8 s of CPU there."""
     if hint is not None:
         sol = compact(prob, box, hint)
         if sol is not None:
             yield sol, "compaction"
+    if exact and models is not None and _inside(box.dims, models.unpacked):
+        return
     sol, how = heuristic_packing(prob, box, tries, seed)
     if sol is not None:
         yield sol, how
+    elif models is not None:
+        models.unpacked.append(box.dims)
+
+
+def _inside(dims: tuple[int, int, int], boxes: list[tuple[int, int, int]]) -> bool:
+    """Whether a box of ``dims`` is no longer along any axis than one of ``boxes``."""
+    return any(all(dims[a] <= e[a] for a in range(3)) for e in boxes)
 
 
 def settle_box(
@@ -113,7 +132,9 @@ def settle_box(
     model for its checks (``CheckModels``), built on the first CP-SAT check; it also keeps the
     boxes the search proved empty, and a box inside one of them (no side longer) is empty
     without any proof of its own (``inside-empty``: a paper-family box that lies, after a
-    larger lying one held nothing and its turned twin settled the bracket)."""
+    larger lying one held nothing and its turned twin settled the bracket); and the boxes where
+    the greedy packing and its restarts found nothing, which are not tried again in a box
+    inside one of them when an exact solve decides (``_heuristics``)."""
     t0 = time.perf_counter()
     boxed = scene.with_containers([Container(id="minbox", dims=dims)]).with_settings(objective="none")
     try:
@@ -122,11 +143,11 @@ def settle_box(
         else:
             prob = build_problem(boxed)
             if models is not None:
-                models.problem, models.problem_of, models.empty = prob, scene, []
+                models.problem, models.problem_of, models.empty, models.unpacked = prob, scene, [], []
     except ItemFitError:
         return Status.INFEASIBLE, None, False, "largest-item"
     box = prob.boxes[0]
-    if models is not None and any(all(box.dims[a] <= e[a] for a in range(3)) for e in models.empty):
+    if models is not None and _inside(box.dims, models.empty):
         return Status.INFEASIBLE, None, False, "inside-empty"
     why = infeasible_reason(prob, box)
     if why is not None:
@@ -138,7 +159,7 @@ def settle_box(
     # decide (with the restarts of a heuristic-only search) or the box stays undecided
     exact = backend.capabilities.proves_infeasibility and prob.n <= EXACT_MAX_ITEMS
     tries = LOCAL_SEARCH_TRIES if exact else HEURISTIC_ONLY_TRIES
-    for sol, how in _heuristics(prob, box, hint, scene.settings.seed, tries):
+    for sol, how in _heuristics(prob, box, hint, scene.settings.seed, tries, models, exact):
         try:
             return Status.FEASIBLE, _validated_plan(scene, dims, prob, Status.FEASIBLE, sol, how), False, how
         except PlanInvalidError:
