@@ -7,11 +7,20 @@ import numpy as np
 
 from ipack.perception.camera import Camera
 from ipack.perception.depth_backend import Detection, Plane
-from ipack.perception.segment import _fill, _skimage, cues, isolated_pixels, merge, oversegment
+from ipack.perception.segment import (
+    _fill,
+    _skimage,
+    _smooth_points,
+    cues,
+    isolated_pixels,
+    merge,
+    oversegment,
+)
 from ipack.perception.support import (
     ITEM_MAX_HEIGHT,
     Workspace,
     _basis,
+    _facing,
     _foot_unseen,
     find_workspace,
     inside_extent,
@@ -62,6 +71,11 @@ def segment_frame(
         if rgb is not None:  # pieces of one item that its dropout holes kept apart meet again
             merged = merge(grow_into_holes(merged, depth[sl] > 0, c.colour), c, min_pixels)
             merged = join_same_solid(merged, np.nan_to_num(ws.height[sl]), c.lab, depth[sl] > 0)
+        # a segment holding two items' top faces at different heights is split between them
+        ps = _smooth_points(pts, fg[sl], 7)
+        up, wall = _facing(ps, ws.plane.n, 3, 25.0), ~_facing(ps, ws.plane.n, 3, 70.0)
+        uv = pts @ _basis(ws.plane.n)
+        merged = split_levels(merged, np.nan_to_num(ws.height[sl]), up, wall, uv, fg[sl], min_pixels)
         lab[sl] = merged
     out = []
     below = np.nan_to_num(ws.height, nan=0.0) < -0.06
@@ -402,3 +416,208 @@ def absorb_fragments(lab: np.ndarray, fg: np.ndarray, min_pixels: int) -> np.nda
         if len(nb) >= 5:
             lab[grown][m] = np.bincount(nb, minlength=n + 1).argmax()
     return lab
+
+
+LEVEL_BIN = 0.005  # m: height bins of the up-facing pixels
+LEVEL_GAP = 0.01  # m: two top faces (a valley between them) this far apart in height: two items' tops
+
+
+def split_levels(
+    lab: np.ndarray,
+    height: np.ndarray,
+    up: np.ndarray,
+    wall: np.ndarray,
+    uv: np.ndarray,
+    measured: np.ndarray,
+    min_pixels: int,
+) -> np.ndarray:
+    """Split a segment that holds two items' top faces: up-facing pixels (``up``) at two
+    heights at least ``LEVEL_GAP`` apart, each a face of its own (``_top_levels``). A box of
+    one colour beside a lower or higher one (their fronts flush, one plane with no crease) or
+    on a box of its colour, a can on a tin, merged into one segment, measured as one item of
+    both lengths or of both heights. ``uv``: plane coordinates (H, W, 2) of every pixel;
+    ``height`` above the table; ``measured``: pixels with their own depth. Each part must keep
+    ``min_pixels`` and 15 % of the segment. Returns the new labels."""
+    from scipy import ndimage
+
+    out = lab.copy()
+    nxt = int(lab.max()) + 1
+    for k, sl in enumerate(ndimage.find_objects(lab), start=1):
+        if sl is None:
+            continue
+        m = lab[sl] == k
+        for part in _split_one(m, height[sl], up[sl], wall[sl], uv[sl], measured[sl], min_pixels)[1:]:
+            out[sl][part] = nxt
+            nxt += 1
+    return out
+
+
+def _top_levels(m: np.ndarray, h: np.ndarray, up: np.ndarray, ok: np.ndarray) -> list[np.ndarray]:
+    """The top faces in the mask ``m``, lowest first: runs of occupied 5 mm height bins of its
+    measured up-facing pixels, each holding 100 px and 5 % of the mask in one connected patch
+    (a face, not a band of a side wall crossing the level or noise); each face with all its
+    pixels at that level (a support's top cut into pieces by what stands on it)."""
+    from scipy import ndimage
+
+    top = m & up & ok
+    hs = h[top]
+    if len(hs) < 200:
+        return []
+    bins = np.floor(hs / LEVEL_BIN).astype(int)
+    lo = bins.min()
+    counts = np.bincount(bins - lo)
+    occupied = counts >= max(8, 0.01 * len(hs))
+    runs, n = ndimage.label(occupied)
+    need = max(100, 0.05 * int(m.sum()))
+    out = []
+    spans = [_valleys(counts, np.nonzero(runs == r)[0]) for r in range(1, n + 1)]
+    for idx in (i for span in spans for i in span):
+        a, b = (lo + idx[0]) * LEVEL_BIN, (lo + idx[-1] + 1) * LEVEL_BIN
+        face = top & (h >= a) & (h < b)
+        if face.sum() < need:
+            continue
+        patches, np_ = ndimage.label(face, structure=np.ones((3, 3)))
+        sizes = np.bincount(patches.ravel())[1:]
+        if np_ and sizes.max() >= need:
+            out.append(face)  # all of it: the pieces of a support's top around what is on it
+    return out
+
+
+def _wall_below(
+    m: np.ndarray,
+    h: np.ndarray,
+    wall_px: np.ndarray,
+    uv: np.ndarray,
+    ok: np.ndarray,
+    face: np.ndarray,
+    z_top: float,
+    min_pixels: int,
+    margin: float = 0.015,
+) -> np.ndarray | None:
+    """The pixels of ``m`` that are an upright wall of another item below its only top face
+    (``face``, at ``z_top``): measured pixels over ``margin`` outside that face's footprint
+    rectangle in plan, 80 % of them on a vertical surface (``wall_px``; a ball's sides curve),
+    spanning 3 cm of height and topping out 3 cm below ``z_top`` (a dark box's own side whose
+    top dropout thinned reaches up to its top), at least ``min_pixels`` and 15 % of the
+    segment, with the pixels under their top connected to them: the side of a support of
+    the item's colour under it, the side of a tin under a can. None where there is none."""
+    from scipy import ndimage
+
+    from ipack.perception.geometry import footprint
+
+    pix = m & ok
+    out = np.zeros(m.shape, bool)
+    out[pix] = _rect_distance(uv[pix], footprint(uv[face])) > margin
+    pieces, n = ndimage.label(out, structure=np.ones((3, 3)))
+    if n == 0:
+        return None
+    sizes = np.bincount(pieces.ravel())[1:]
+    out = np.isin(pieces, 1 + np.nonzero(sizes >= 0.25 * sizes.max())[0])
+    need = max(min_pixels, 0.15 * int(pix.sum()))
+    z = h[out]
+    if int(out.sum()) < need or float(np.mean(wall_px[out])) < 0.8:
+        return None
+    top, span = float(np.quantile(z, 0.95)), float(np.quantile(z, 0.95) - np.quantile(z, 0.05))
+    if top > z_top - 0.03 or span < 0.03:
+        return None
+    grown = ndimage.binary_propagation(out, mask=m & (~ok | (h <= top + 0.005)))
+    rest = m & ~grown
+    if int((rest & ok).sum()) < need:
+        return None
+    # not the item's own side further down (a shiny can's side below a dropout band, its top
+    # face seen in part): in plan that lies on the item's own side above it
+    own = rest & ok & wall_px & (h < z_top - 0.01)
+    if int(own.sum()) >= 10 and _same_wall(uv[grown & ok], uv[own], 0.005):
+        return None
+    return grown
+
+
+def _plan_distance(a: np.ndarray, b: np.ndarray, cap: int = 3000) -> np.ndarray:
+    """Distance in plan from each point of ``a`` to the nearest of ``b`` (at most ``cap`` of
+    them, evenly taken)."""
+    from scipy.spatial import cKDTree
+
+    if len(b) > cap:
+        b = b[:: int(np.ceil(len(b) / cap))]
+    return np.asarray(cKDTree(b).query(a)[0])
+
+
+def _valleys(counts: np.ndarray, idx: np.ndarray, deep: float = 0.1) -> list[np.ndarray]:
+    """The run of bins ``idx`` cut at its valleys: a bin holding under ``deep`` of the peaks
+    on both sides of it (two top faces 1-2 cm apart whose noise tails meet)."""
+    if len(idx) < 3:
+        return [idx]
+    c = counts[idx]
+    k = 1 + int(np.argmin(c[1:-1]))
+    if c[k] >= deep * min(c[:k].max(), c[k + 1 :].max()):
+        return [idx]
+    return _valleys(counts, idx[:k], deep) + _valleys(counts, idx[k + 1 :], deep)
+
+
+def _rect_distance(uv: np.ndarray, rect: tuple[float, float, float, tuple[float, float]]) -> np.ndarray:
+    """Plan distance of the points ``uv`` (N, 2) outside the rectangle (0 inside)."""
+    L, W, yaw, (cx, cy) = rect
+    c, s = np.cos(yaw), np.sin(yaw)
+    loc = (uv - np.array([cx, cy])) @ np.array([[c, -s], [s, c]])
+    return np.hypot(np.maximum(np.abs(loc[:, 0]) - L / 2, 0), np.maximum(np.abs(loc[:, 1]) - W / 2, 0))
+
+
+def _split_one(
+    m: np.ndarray,
+    h: np.ndarray,
+    up: np.ndarray,
+    wall_px: np.ndarray,
+    uv: np.ndarray,
+    ok: np.ndarray,
+    min_pixels: int,
+    depth: int = 2,
+) -> list[np.ndarray]:
+    """``m`` as [remainder, split-off parts...]: the highest top face's item is the pixels
+    nearer its face's footprint rectangle than the lower face's, or over it (within 1 cm)
+    and 1 cm above the lower face (an item standing on the other); the rest is the lower
+    item, split again where it holds two faces itself."""
+    from scipy import ndimage
+
+    from ipack.perception.geometry import footprint
+
+    levels = _top_levels(m, h, up, ok)
+    if not levels or depth == 0:
+        return [m]
+    hi = levels[-1]
+    z_hi = float(np.median(h[hi]))
+    below = [f for f in levels[:-1] if z_hi - float(np.median(h[f])) >= LEVEL_GAP]
+    if not below:
+        wall = _wall_below(m, h, wall_px, uv, ok, hi, z_hi, min_pixels)
+        return [m] if wall is None else [wall, m & ~wall]
+    lo = max(below, key=lambda f: int(f.sum()))  # the largest lower face
+    z_lo = float(np.median(h[lo]))
+    r_hi, r_lo = footprint(uv[hi]), footprint(uv[lo])
+    pix = m & ok
+    p = uv[pix]
+    d_hi, d_lo = _rect_distance(p, r_hi), _rect_distance(p, r_lo)
+    above = (d_hi <= 0.01) & (h[pix] > z_lo + 0.01)  # the higher item's own, over the lower top
+    # lower down, nearer the higher face: the higher item's wall only where in plan it lies on
+    # that item's own points above (one upright face: the taller of two boxes side by side),
+    # not on a wall of its own (the side of a support larger than its top seen)
+    near = (d_hi + 0.005 < d_lo) & ~above
+    if near.any() and above.sum() >= 10:
+        near[near] = _plan_distance(p[near], p[above]) < 0.005
+    upper = above | near
+    lab = np.zeros(m.shape, int)
+    lab[pix] = np.where(upper, 1, 2)
+    # pixels without depth go with the nearest measured pixel
+    idx = ndimage.distance_transform_edt(lab == 0, return_distances=False, return_indices=True)
+    lab = np.where(m, lab[tuple(idx)], 0)
+    # each part keeps its large connected pieces; stray bits go to the other part
+    for v in (1, 2):
+        pieces, n = ndimage.label(lab == v)
+        if n > 1:
+            sizes = np.bincount(pieces.ravel())[1:]
+            stray = np.isin(pieces, 1 + np.nonzero(sizes < 0.25 * sizes.max())[0])
+            lab[stray] = 3 - v
+    a, b = lab == 1, lab == 2
+    need = max(min_pixels, 0.15 * int(pix.sum()))
+    if int((a & ok).sum()) < need or int((b & ok).sum()) < need:
+        return [m]
+    rest = _split_one(b, h, up, wall_px, uv, ok, min_pixels, depth - 1)
+    return [rest[0], a, *rest[1:]]
