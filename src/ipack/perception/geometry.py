@@ -512,6 +512,25 @@ def _base_and_ring(
     return low, base, ring
 
 
+def _lies_over(p: np.ndarray, support: np.ndarray, top: float, m: Measured) -> bool:
+    """The item of points ``p`` lies over the support's footprint rectangle ``m``: 75 % of its
+    points within 1 cm of it, or 40 % within 1 cm of it and 25 % 1 cm inside it where its lowest
+    points sit on the support's top (median 3D distance to the support's points at its top under
+    2 cm): a support seen in part (the rest hidden by what stands on it, by an item in front or
+    by dropout on a dark top) has a short rectangle, and two items standing side by side do not
+    overlap in plan (the tall box of a touching pair behind the lower one, which hides its feet,
+    has its front face on that box's edge and nothing 1 cm inside it)."""
+    from scipy.spatial import cKDTree
+
+    share = _over(p[:, :2], m)
+    if share > 0.75:
+        return True
+    if share <= 0.4 or _over(p[:, :2], m, -0.01) <= 0.25:
+        return False
+    seen = _base_and_ring(p, support, top)
+    return seen is not None and float(np.median(cKDTree(seen[2]).query(seen[1])[0])) < 0.02
+
+
 def _band_support(p: np.ndarray, support: np.ndarray, top: float) -> bool:
     """The item of points ``p`` stands on a support seen only as a band around its base (a
     tin's ring in front of the can on it, the rest hidden by the can): the item's lowest points
@@ -635,7 +654,7 @@ def measure_instances(
             b
             for b in below
             if low12 > top_of[b] - 0.03
-            and _over(pts[a][:, :2], out[b]) > 0.75  # type: ignore[arg-type]
+            and _lies_over(pts[a], pts[b], top_of[b], out[b])  # type: ignore[arg-type]
             and _not_larger(_above(pts[a], top_of[b], ma, memo), out[b])  # type: ignore[arg-type]
         ]
         # within the circle of a round support: not larger than it by that test itself (its
