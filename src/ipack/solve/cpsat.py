@@ -90,6 +90,11 @@ class CheckModels:
         #: a check of this search needed the presolve stage (``CpSatBackend._run_staged``): the
         #: later checks, all near that box, start with presolve
         self.hard = False
+        #: deterministic seconds of a check's first stage without presolve (None:
+        #: ``PRESOLVE_AFTER``), and whether a check that needed presolve leaves the later ones
+        #: staged (no ``hard``): a budgeted search of many items (``ipack.solve.minbox``) sets both
+        self.first_stage: float | None = None
+        self.stay_staged = False
 
     def cover(self, dims: tuple[int, int, int]) -> None:
         """The search asks about a box of ``dims`` (grid units, decided by a solve or not): a
@@ -266,7 +271,8 @@ class CpSatBackend(SolverBackend):
         t1 = time.perf_counter()
         left = seconds if det else seconds - (t1 - built_from)
         if shared is None or not shared.hard:
-            first = min(seconds, PRESOLVE_AFTER)
+            stage = shared.first_stage if shared is not None and shared.first_stage else PRESOLVE_AFTER
+            first = min(seconds, stage)
             solver = self._solver(cp, prob, left)
             solver.parameters.max_deterministic_time = first
             code = self._solve(cp, prob, solver, b.m)
@@ -277,7 +283,7 @@ class CpSatBackend(SolverBackend):
             if code != cp.UNKNOWN or not ran_out or left < 0.01:
                 return self._status_map(cp)[code], solver
         self.staged += 1
-        if shared is not None:
+        if shared is not None and not shared.stay_staged:
             shared.hard = True
         second = self._solver(cp, prob, left)
         second.parameters.cp_model_presolve = True

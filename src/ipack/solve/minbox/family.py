@@ -127,6 +127,15 @@ class _Budget:
         assert self.deadline is not None
         return max(0.01, min(self.base, (self.deadline - time.perf_counter()) / share))
 
+    def left(self) -> float:
+        """Seconds (deterministic: granted work) left of the budget (infinite without one)."""
+        if self.total is None:
+            return float("inf")
+        if self.work:
+            return self.total - self.granted
+        assert self.deadline is not None
+        return self.deadline - time.perf_counter()
+
     @property
     def spent(self) -> bool:
         if self.total is None:

@@ -37,6 +37,18 @@ PAPER_POLISH_S = 1.0
 #: is kept, proven optimal or not (the same plan on any machine). The 1 s cap above ran to its
 #: end on about half the bench scenes, whose plan was then discarded.
 PAPER_POLISH_WORK = 0.05
+#: A search under a budget (``--budget``) of at least this many items checks its boxes as a
+#: race against the clock: every CP-SAT check starts with ``BUDGET_FIRST_STAGE`` deterministic
+#: seconds without presolve, and a check that needed presolve does not make the later ones start
+#: with it (``CheckModels.stay_staged``). At 30 items presolve alone takes about 0.45 s of a
+#: 0.7-1 s feasible check near the smallest box; without it the same checks took 0.15-0.6 s.
+BUDGET_FAST_ITEMS = 20
+BUDGET_FIRST_STAGE = 0.3
+#: first step of the descent below the smallest box with what a budget has left
+#: (``_Search.descend``), as a share of ``a``
+DESCENT_STEP = 0.01
+#: seconds of a budget the descent leaves for the final re-plan (at 30 items about 0.3 s)
+DESCENT_RESERVE = 0.35
 #: Largest side (metres) the search tries.
 MAX_SIDE = 64.0
 
@@ -165,6 +177,38 @@ class _Search:
             a = nxt
         res.message = f"stopped after {self.max_calls} calls"
 
+    def descend(self) -> bool:
+        """A search budget that is not spent when the bracket closed, or when the paper
+        protocol's density stop ended the search, goes on boxes below the smallest found: steps
+        of ``DESCENT_STEP`` of ``a``, doubled after a packing and halved after none, never at or
+        below a box proven empty, each check seeded with the last plan (the final re-plan, kept
+        low, before the first) and given half of what is left, until ``DESCENT_RESERVE`` seconds
+        are left for the final re-plan of the new box. True: a smaller box was found."""
+        res, clock = self.res, self.clock
+        if clock.total is None or self.check is not None or self.hi is None or res.plan is None:
+            return False
+        self.hint = _as_hint(self.scene, res.plan)
+        step, found = DESCENT_STEP * self.hi, False
+        while len(res.calls) < self.max_calls and clock.left() > DESCENT_RESERVE and step >= self.tol / 2:
+            a = self.hi - step
+            if self.lo is not None and self.lo_proven and a <= self.lo:
+                step /= 2
+                continue
+            d = self.fam.dims(a)
+            tc = time.perf_counter()
+            status, p, solved, why = self.settle(d, 2)
+            dt = time.perf_counter() - tc
+            res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+            if status.has_solution:
+                self.hi, found = a, True
+                res.plan, res.dims, res.density = p, d, self.scene.item_volume / _volume(d)
+                step *= 2
+            else:
+                if status is Status.INFEASIBLE and (self.lo is None or a > self.lo):
+                    self.lo, self.lo_proven = a, True
+                step /= 2
+        return found
+
     def refine(self, free: bool, prefer_growth: float) -> None:
         """Shrink every side of a free box on its own, polish the final box with the scene's
         objective and (CP-SAT) look for a box that honours the soft preferences."""
@@ -279,11 +323,15 @@ def minbox(
     )
     s = _Search(scene, res, fam, name, clock, protocol, tol, max_calls, check, hints)
     s.models.build_by = clock.deadline
+    if budget and len(scene.items) >= BUDGET_FAST_ITEMS:
+        s.models.first_stage, s.models.stay_staged = BUDGET_FIRST_STAGE, True
     if protocol is Protocol.IPACK:
         s.lo, s.lo_proven = lb * (1 - 1e-9), True
     a = fam.start() if s.lo is None else max(fam.start(), 2 * lb) if lb >= fam.start() else fam.start()
     s.run(a)
     s.refine(free, prefer_growth)
+    if not free and s.descend():
+        s.polish()
     if clock.spent:
         _note(res, f"search budget of {budget:g} s spent")
     s.summarise(t0)
