@@ -75,7 +75,13 @@ def segment_frame(
         ps = _smooth_points(pts, fg[sl], 7)
         up, wall = _facing(ps, ws.plane.n, 3, 25.0), ~_facing(ps, ws.plane.n, 3, 70.0)
         uv = pts @ _basis(ws.plane.n)
-        merged = split_levels(merged, np.nan_to_num(ws.height[sl]), up, wall, uv, fg[sl], min_pixels)
+        walls: list[tuple[int, int]] = []
+        h_sl = np.nan_to_num(ws.height[sl])
+        merged = split_levels(merged, h_sl, up, wall, uv, fg[sl], min_pixels, walls)
+        if rgb is not None and walls:  # a lower item's wall split off the item on it meets the
+            # rest of that item beside it (a tin's front split from the can on it)
+            pairs = wall_neighbours(merged, walls)
+            merged = join_same_solid(merged, h_sl, c.lab, depth[sl] > 0, only=pairs)
         lab[sl] = merged
     out = []
     below = np.nan_to_num(ws.height, nan=0.0) < -0.06
@@ -228,7 +234,12 @@ def grow_into_holes(lab: np.ndarray, measured: np.ndarray, colour: np.ndarray, r
 
 
 def join_same_solid(
-    lab: np.ndarray, height: np.ndarray, colour: np.ndarray, measured: np.ndarray, solidity: float = 0.8
+    lab: np.ndarray,
+    height: np.ndarray,
+    colour: np.ndarray,
+    measured: np.ndarray,
+    solidity: float = 0.8,
+    only: set[tuple[int, int]] | None = None,
 ) -> np.ndarray:
     """Join neighbouring segments that are pieces of one solid: the same colour (or the same
     hue, a lit and a shaded half of a shiny can), tops at the same height (within max(1 cm,
@@ -237,7 +248,8 @@ def join_same_solid(
     counts as a boundary, of five where it has no depth) and a compact union
     (``solidity`` of its convex hull, holes filled; 0.55 where they meet across the narrower
     one's whole width): a dark or shiny item that dropout cut in two, a lying can split along
-    its length, an item bent in the middle (a banana)."""
+    its length, an item bent in the middle (a banana). With ``only``, only those pairs
+    (smaller label first) are joined."""
     from scipy import ndimage
 
     from ipack.perception.segment import COLOUR_CLOSE, _colour_distance, _solidity
@@ -272,6 +284,8 @@ def join_same_solid(
         return k
 
     for (a, b), d in sorted(steps.items(), key=lambda kv: -len(kv[1])):
+        if only is not None and (a, b) not in only:
+            continue
         ta, tb = top[a - 1], top[b - 1]
         if len(d) < 5 or not np.isfinite(ta + tb) or abs(ta - tb) > max(0.01, 0.10 * max(ta, tb)):
             continue
@@ -290,6 +304,24 @@ def join_same_solid(
     roots = np.array([root(k) for k in range(n + 1)])
     _, out = np.unique(roots[lab], return_inverse=True)
     return out.reshape(lab.shape)
+
+
+def wall_neighbours(lab: np.ndarray, walls: list[tuple[int, int]], reach: int = 2) -> set[tuple[int, int]]:
+    """The pairs (smaller label first) of a wall part ``w`` and a segment that borders both
+    it and the item ``u`` above it (``walls``: pairs (w, u) from ``split_levels``), within
+    ``reach`` pixels: the rest of the lower item beside the higher one."""
+    from scipy import ndimage
+
+    def touching(k: int) -> set[int]:
+        m = lab == k
+        ring = lab[ndimage.binary_dilation(m, iterations=reach) & ~m]
+        return {int(j) for j in np.unique(ring) if j > 0 and j != k}
+
+    out: set[tuple[int, int]] = set()
+    for w, u in walls:
+        for j in touching(w) & touching(u):
+            out.add((min(w, j), max(w, j)))
+    return out
 
 
 def _joined_across(a: np.ndarray, b: np.ndarray, share: float = 0.6) -> bool:
@@ -420,6 +452,7 @@ def absorb_fragments(lab: np.ndarray, fg: np.ndarray, min_pixels: int) -> np.nda
 
 LEVEL_BIN = 0.005  # m: height bins of the up-facing pixels
 LEVEL_GAP = 0.01  # m: two top faces (a valley between them) this far apart in height: two items' tops
+RIM = 0.04  # m: how far around an item's top face a support's rim seen beside it reaches
 
 
 def split_levels(
@@ -430,6 +463,7 @@ def split_levels(
     uv: np.ndarray,
     measured: np.ndarray,
     min_pixels: int,
+    walls: list[tuple[int, int]] | None = None,
 ) -> np.ndarray:
     """Split a segment that holds two items' top faces: up-facing pixels (``up``) at two
     heights at least ``LEVEL_GAP`` apart, each a face of its own (``_top_levels``). A box of
@@ -437,7 +471,9 @@ def split_levels(
     on a box of its colour, a can on a tin, merged into one segment, measured as one item of
     both lengths or of both heights. ``uv``: plane coordinates (H, W, 2) of every pixel;
     ``height`` above the table; ``measured``: pixels with their own depth. Each part must keep
-    ``min_pixels`` and 15 % of the segment. Returns the new labels."""
+    ``min_pixels`` and 15 % of the segment. Returns the new labels; ``walls`` gets a pair
+    (lower part, the item above it) of labels for each part split off as a wall below an
+    item's only top face (``_wall_below``)."""
     from scipy import ndimage
 
     out = lab.copy()
@@ -446,9 +482,18 @@ def split_levels(
         if sl is None:
             continue
         m = lab[sl] == k
-        for part in _split_one(m, height[sl], up[sl], wall[sl], uv[sl], measured[sl], min_pixels)[1:]:
+        found: list[tuple[np.ndarray, np.ndarray]] = []
+        parts = _split_one(m, height[sl], up[sl], wall[sl], uv[sl], measured[sl], min_pixels, walls=found)
+        labels = [k]
+        for part in parts[1:]:
             out[sl][part] = nxt
+            labels.append(nxt)
             nxt += 1
+        for w, u in found:
+            iw = [labels[i] for i, p in enumerate(parts) if p is w]
+            iu = [labels[i] for i, p in enumerate(parts) if p is u]
+            if walls is not None and iw and iu:
+                walls.append((iw[0], iu[0]))
     return out
 
 
@@ -493,34 +538,48 @@ def _wall_below(
     z_top: float,
     min_pixels: int,
     margin: float = 0.015,
+    up_px: np.ndarray | None = None,
 ) -> np.ndarray | None:
     """The pixels of ``m`` that are an upright wall of another item below its only top face
     (``face``, at ``z_top``): measured pixels over ``margin`` outside that face's footprint
-    rectangle in plan, 80 % of them on a vertical surface (``wall_px``; a ball's sides curve),
+    rectangle in plan, 80 % of them on a vertical surface (``wall_px``) or facing up
+    (``up_px``) 3 cm below ``z_top`` (a tin's rim beside the can on it; a ball's sides curve),
     spanning 3 cm of height and topping out 3 cm below ``z_top`` (a dark box's own side whose
-    top dropout thinned reaches up to its top), at least ``min_pixels`` and 15 % of the
-    segment, with the pixels under their top connected to them: the side of a support of
-    the item's colour under it, the side of a tin under a can. None where there is none."""
+    top dropout thinned reaches up to its top), with the pixels under their top connected to
+    them, all that at least ``min_pixels`` and 15 % of the segment (the pixels outside the
+    footprint alone under that only within ``RIM`` of it: a support's rim around the item on
+    it, not a box's side beside it): the side of a support of the item's colour under it, the
+    side of a tin under a can. None where there is none."""
     from scipy import ndimage
 
     from ipack.perception.geometry import footprint
 
     pix = m & ok
-    out = np.zeros(m.shape, bool)
-    out[pix] = _rect_distance(uv[pix], footprint(uv[face])) > margin
-    pieces, n = ndimage.label(out, structure=np.ones((3, 3)))
+    dist = np.zeros(m.shape)
+    dist[pix] = _rect_distance(uv[pix], footprint(uv[face]))
+    pieces, n = ndimage.label(dist > margin, structure=np.ones((3, 3)))
     if n == 0:
         return None
     sizes = np.bincount(pieces.ravel())[1:]
     out = np.isin(pieces, 1 + np.nonzero(sizes >= 0.25 * sizes.max())[0])
     need = max(min_pixels, 0.15 * int(pix.sum()))
+    # under that size only as a ring close around the face (within ``RIM`` of its footprint):
+    # a support's rim and side around the item on it, not the side of a box beside it
+    small = int(out.sum()) < need
+    if small and float(np.quantile(dist[out], 0.95)) > RIM:
+        return None
     z = h[out]
-    if int(out.sum()) < need or float(np.mean(wall_px[out])) < 0.8:
+    # upright, or facing up well below the top face: the lower item's own top (a tin's rim
+    # seen beside the can on it); a ball's sides curve between the two
+    upright = wall_px[out] if up_px is None else wall_px[out] | (up_px[out] & (z < z_top - 0.03))
+    if not out.any() or float(np.mean(upright)) < 0.8:
         return None
     top, span = float(np.quantile(z, 0.95)), float(np.quantile(z, 0.95) - np.quantile(z, 0.05))
     if top > z_top - 0.03 or span < 0.03:
         return None
     grown = ndimage.binary_propagation(out, mask=m & (~ok | (h <= top + 0.005)))
+    if int((grown & ok).sum()) < need:  # the lower item: the wall and what continues it below
+        return None
     rest = m & ~grown
     if int((rest & ok).sum()) < need:
         return None
@@ -571,6 +630,7 @@ def _split_one(
     ok: np.ndarray,
     min_pixels: int,
     depth: int = 2,
+    walls: list[tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> list[np.ndarray]:
     """``m`` as [remainder, split-off parts...]: the highest top face's item is the pixels
     nearer its face's footprint rectangle than the lower face's, or over it (within 1 cm)
@@ -587,8 +647,13 @@ def _split_one(
     z_hi = float(np.median(h[hi]))
     below = [f for f in levels[:-1] if z_hi - float(np.median(h[f])) >= LEVEL_GAP]
     if not below:
-        wall = _wall_below(m, h, wall_px, uv, ok, hi, z_hi, min_pixels)
-        return [m] if wall is None else [wall, m & ~wall]
+        wall = _wall_below(m, h, wall_px, uv, ok, hi, z_hi, min_pixels, up_px=up)
+        if wall is None:
+            return [m]
+        parts = [wall, m & ~wall]
+        if walls is not None:
+            walls.append((parts[0], parts[1]))
+        return parts
     lo = max(below, key=lambda f: int(f.sum()))  # the largest lower face
     z_lo = float(np.median(h[lo]))
     r_hi, r_lo = footprint(uv[hi]), footprint(uv[lo])
@@ -619,5 +684,5 @@ def _split_one(
     need = max(min_pixels, 0.15 * int(pix.sum()))
     if int((a & ok).sum()) < need or int((b & ok).sum()) < need:
         return [m]
-    rest = _split_one(b, h, up, wall_px, uv, ok, min_pixels, depth - 1)
+    rest = _split_one(b, h, up, wall_px, uv, ok, min_pixels, depth - 1, walls)
     return [rest[0], a, *rest[1:]]
