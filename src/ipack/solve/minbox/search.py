@@ -111,6 +111,15 @@ class _Search:
         p = _plan_box(self.scene, d, self.name, limit, None, self.check, feasibility=self.fast)
         return p.status, p, True, "check"
 
+    def ask(self, d: Vec3, share: int = 1) -> tuple[Status, Plan | None]:
+        """``settle`` a box of ``d`` and record the call (its time, whether a solver ran and
+        what decided) in the result; returns (status, plan)."""
+        tc = time.perf_counter()
+        status, p, solved, why = self.settle(d, share)
+        dt = time.perf_counter() - tc
+        self.res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+        return status, p
+
     def record(self, a: float, d: Vec3, status: Status, p: Plan | None) -> bool:
         """Narrow the bracket with the outcome at ``a``; True: the paper protocol's density stop."""
         if not status.has_solution:
@@ -157,16 +166,10 @@ class _Search:
                 )
                 return
             share = self.calls_left(a) if self.clock.total is not None else 1
-            tc = time.perf_counter()
-            status, p, solved, why = self.settle(d, share)
-            dt = time.perf_counter() - tc
-            res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+            status, p = self.ask(d, share)
             up = None if status.has_solution else self.fam.turned(a, d)
             if up is not None and len(res.calls) < self.max_calls and not self.clock.spent:
-                tc = time.perf_counter()
-                s2, p2, solved2, why2 = self.settle(up, share)
-                dt = time.perf_counter() - tc
-                res.calls.append(MinBoxCall(dims=up, status=s2, seconds=dt, solved=solved2, decided_by=why2))
+                s2, p2 = self.ask(up, share)
                 if s2.has_solution or s2 is not Status.INFEASIBLE:
                     d, status, p = up, s2, p2
             if self.record(a, d, status, p):
@@ -195,10 +198,7 @@ class _Search:
                 step /= 2
                 continue
             d = self.fam.dims(a)
-            tc = time.perf_counter()
-            status, p, solved, why = self.settle(d, 2)
-            dt = time.perf_counter() - tc
-            res.calls.append(MinBoxCall(dims=d, status=status, seconds=dt, solved=solved, decided_by=why))
+            status, p = self.ask(d, 2)
             if status.has_solution:
                 self.hi, found = a, True
                 res.plan, res.dims, res.density = p, d, self.scene.item_volume / _volume(d)
